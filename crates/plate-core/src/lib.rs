@@ -1,0 +1,2 @@
+//! plate-core (being written).
+#![cfg_attr(not(feature = "std"), no_std)]

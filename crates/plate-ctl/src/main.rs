@@ -1,0 +1,2 @@
+//! The control binary (to be written).
+fn main() {}

@@ -1,0 +1,1 @@
+//! The Python bindings (to be written).

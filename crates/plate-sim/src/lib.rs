@@ -1,0 +1,1 @@
+//! The rapier scene (to be written).

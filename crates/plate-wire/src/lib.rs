@@ -1,0 +1,1 @@
+//! The plant socket protocol (to be written).
