@@ -1,0 +1,1 @@
+//! patch (being written).

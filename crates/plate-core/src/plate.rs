@@ -1,0 +1,1 @@
+//! plate (being written).
