@@ -1,0 +1,842 @@
+//! Channel names, schemas and the per-tick message types.
+//!
+//! Every numeric channel is a flat JSON object (MCAP message encoding `json`,
+//! schema encoding `jsonschema`) whose keys carry their unit (`x_m`,
+//! `theta_rad`, `compute_ns`). The tables [`CHANNELS`] and the message
+//! structs below are the single source of truth: the JSON Schema written
+//! into the log, the reader's columns and the `CHANNELS.md` table in the
+//! crate docs are all generated from them (a test keeps them in sync).
+
+use serde::{Deserialize, Serialize};
+
+/// The value type of one field of a numeric channel.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FieldType {
+    /// An IEEE-754 double (JSON number; written with the shortest
+    /// representation that round-trips exactly).
+    F64,
+    /// An unsigned 64-bit integer (tick counts, nanoseconds, codes, 0/1 flags).
+    U64,
+    /// A UTF-8 string (mode and fault names, event text).
+    Text,
+}
+
+impl FieldType {
+    /// The JSON Schema `type` of this field.
+    pub fn json_type(self) -> &'static str {
+        match self {
+            FieldType::F64 => "number",
+            FieldType::U64 => "integer",
+            FieldType::Text => "string",
+        }
+    }
+}
+
+/// One field of a numeric channel: its JSON key, type, unit and meaning.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct FieldSpec {
+    /// The JSON key (also the reader's column name).
+    pub name: &'static str,
+    /// Its value type.
+    pub ty: FieldType,
+    /// Its unit (SI, or `-` for counts, codes and flags).
+    pub unit: &'static str,
+    /// What it means.
+    pub doc: &'static str,
+}
+
+/// How a channel's messages are encoded.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Encoding {
+    /// A flat JSON object described by [`ChannelSpec::fields`].
+    Json,
+    /// A Foxglove well-known protobuf message (schema from the `foxglove` crate).
+    FoxgloveProtobuf,
+}
+
+/// One channel of the log.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ChannelSpec {
+    /// The MCAP topic.
+    pub topic: &'static str,
+    /// The MCAP schema name.
+    pub schema_name: &'static str,
+    /// How messages are encoded.
+    pub encoding: Encoding,
+    /// When messages are written.
+    pub rate: &'static str,
+    /// What the channel holds.
+    pub doc: &'static str,
+    /// The fields (empty for the Foxglove protobuf channels).
+    pub fields: &'static [FieldSpec],
+}
+
+impl ChannelSpec {
+    /// The JSON Schema document (draft 2020-12) of a JSON channel.
+    pub fn json_schema(&self) -> String {
+        let mut props = serde_json::Map::new();
+        for f in self.fields {
+            let mut p = serde_json::Map::new();
+            p.insert("type".into(), f.ty.json_type().into());
+            if f.ty == FieldType::U64 {
+                p.insert("minimum".into(), 0.into());
+            }
+            p.insert(
+                "description".into(),
+                format!("{} [{}]", f.doc, f.unit).into(),
+            );
+            props.insert(f.name.into(), p.into());
+        }
+        let required: Vec<serde_json::Value> = self.fields.iter().map(|f| f.name.into()).collect();
+        let schema = serde_json::json!({
+            "$schema": "https://json-schema.org/draft/2020-12/schema",
+            "title": self.schema_name,
+            "description": self.doc,
+            "type": "object",
+            "properties": props,
+            "required": required,
+            "additionalProperties": false,
+        });
+        schema.to_string()
+    }
+}
+
+macro_rules! field {
+    ($name:literal, $ty:ident, $unit:literal, $doc:literal) => {
+        FieldSpec {
+            name: $name,
+            ty: FieldType::$ty,
+            unit: $unit,
+            doc: $doc,
+        }
+    };
+}
+
+const PLATE_STATE_FIELDS: [FieldSpec; 7] = [
+    field!(
+        "tick",
+        U64,
+        "-",
+        "controller tick index (simulated time = tick × 1 ms)"
+    ),
+    field!("x_m", F64, "m", "plate translation X along the bar"),
+    field!("x_dot_m_s", F64, "m/s", "Ẋ"),
+    field!("x_ddot_m_s2", F64, "m/s²", "Ẍ"),
+    field!(
+        "theta_rad",
+        F64,
+        "rad",
+        "plate roll Θ about x_m (0 = level)"
+    ),
+    field!("theta_dot_rad_s", F64, "rad/s", "Θ̇"),
+    field!("theta_ddot_rad_s2", F64, "rad/s²", "Θ̈"),
+];
+
+const fn concat_fields<const A: usize, const B: usize, const N: usize>(
+    a: [FieldSpec; A],
+    b: [FieldSpec; B],
+) -> [FieldSpec; N] {
+    assert!(A + B == N);
+    let mut out = [a[0]; N];
+    let mut i = 0;
+    while i < A {
+        out[i] = a[i];
+        i += 1;
+    }
+    let mut j = 0;
+    while j < B {
+        out[A + j] = b[j];
+        j += 1;
+    }
+    out
+}
+
+const SETPOINT_FIELDS: [FieldSpec; 8] = concat_fields(
+    PLATE_STATE_FIELDS,
+    [field!(
+        "clamped",
+        U64,
+        "-",
+        "how many of the six components the loop's limiter had to clamp to the actuator limits this tick (0 unless the controller misbehaves)"
+    )],
+);
+
+const MEASURED_FIELDS: [FieldSpec; 8] = concat_fields(
+    PLATE_STATE_FIELDS,
+    [field!(
+        "stale",
+        U64,
+        "-",
+        "1 when the plant gave no fresh reply this tick and the previous measurement is held"
+    )],
+);
+
+const OBSERVATION_FIELDS: [FieldSpec; 6] = [
+    field!("tick", U64, "-", "controller tick index"),
+    field!(
+        "valid",
+        U64,
+        "-",
+        "1 when a vision sample arrived this tick, 0 on a dropout or between frames (then x, y, θ repeat the last sample)"
+    ),
+    field!(
+        "capture_tick",
+        U64,
+        "-",
+        "tick at which the sample was taken (latency = tick − capture_tick)"
+    ),
+    field!("x_m", F64, "m", "observed object x in Σm"),
+    field!("y_m", F64, "m", "observed object y in Σm"),
+    field!(
+        "theta_rad",
+        F64,
+        "rad",
+        "observed object heading θ, counter-clockwise from x_m"
+    ),
+];
+
+const TRUTH_FIELDS: [FieldSpec; 9] = [
+    field!("tick", U64, "-", "controller tick index"),
+    field!("x_m", F64, "m", "true object centre of mass x in Σm"),
+    field!("y_m", F64, "m", "true object centre of mass y in Σm"),
+    field!(
+        "theta_rad",
+        F64,
+        "rad",
+        "true heading θ (CCW from x_m, unwrapped)"
+    ),
+    field!("vx_m_s", F64, "m/s", "ẋ relative to the plate"),
+    field!("vy_m_s", F64, "m/s", "ẏ relative to the plate"),
+    field!("omega_rad_s", F64, "rad/s", "ω relative to the plate"),
+    field!(
+        "contact",
+        U64,
+        "-",
+        "contact status code: 0 stick, 1 slip, 2 lift-off, 3 fell, 4 unknown"
+    ),
+    field!(
+        "normal_force_n",
+        F64,
+        "N",
+        "total normal force of the patch"
+    ),
+];
+
+const STATUS_FIELDS: [FieldSpec; 9] = [
+    field!("tick", U64, "-", "controller tick index"),
+    field!("mode", U64, "-", "controller mode code (see mode_name)"),
+    field!(
+        "mode_name",
+        Text,
+        "-",
+        "controller mode, e.g. rotate / translate_x / translate_y / hold / fault"
+    ),
+    field!(
+        "fault",
+        U64,
+        "-",
+        "0 = no fault, otherwise the fault code (see fault_name)"
+    ),
+    field!(
+        "fault_name",
+        Text,
+        "-",
+        "why the controller is in its fault state (empty when none)"
+    ),
+    field!("err_x_m", F64, "m", "goal x − observed x"),
+    field!("err_y_m", F64, "m", "goal y − observed y"),
+    field!(
+        "err_theta_rad",
+        F64,
+        "rad",
+        "goal θ − observed θ, wrapped to (−π, π]"
+    ),
+    field!(
+        "reached",
+        U64,
+        "-",
+        "1 once the goal is reached within tolerance"
+    ),
+];
+
+const EVENT_FIELDS: [FieldSpec; 4] = [
+    field!("tick", U64, "-", "tick at which the event happened"),
+    field!("level", Text, "-", "info, warn or error"),
+    field!(
+        "kind",
+        Text,
+        "-",
+        "machine-readable kind, e.g. start, overrun, plant_timeout, fault, sigint, goal_reached, end"
+    ),
+    field!("message", Text, "-", "human-readable text"),
+];
+
+const TIMING_FIELDS: [FieldSpec; 7] = [
+    field!("tick", U64, "-", "controller tick index"),
+    field!(
+        "slot",
+        U64,
+        "-",
+        "index of the 1 ms deadline this tick ran in (slot − tick = deadlines skipped so far)"
+    ),
+    field!(
+        "wake_late_ns",
+        U64,
+        "ns",
+        "how late the tick started after its absolute deadline (0 in --fast)"
+    ),
+    field!(
+        "compute_ns",
+        U64,
+        "ns",
+        "time from the tick's clock sample to the set-point being handed to the plant"
+    ),
+    field!(
+        "missed",
+        U64,
+        "-",
+        "1 when the tick started more than 0.5 ms late"
+    ),
+    field!(
+        "skipped_slots",
+        U64,
+        "-",
+        "deadlines skipped just before this tick after an overrun (no catch-up burst)"
+    ),
+    field!(
+        "dropped_total",
+        U64,
+        "-",
+        "log records dropped so far because the log queue was full"
+    ),
+];
+
+const SUMMARY_FIELDS: [FieldSpec; 22] = [
+    field!("tick", U64, "-", "last executed tick"),
+    field!(
+        "reached",
+        U64,
+        "-",
+        "1 when the goal was reached (and held) at the end of the run"
+    ),
+    field!(
+        "end_reason",
+        Text,
+        "-",
+        "goal_reached, duration, sigint, plant_timeout, fault or error"
+    ),
+    field!("sim_time_s", F64, "s", "simulated time run (ticks × 1 ms)"),
+    field!("wall_time_s", F64, "s", "wall-clock time of the loop"),
+    field!(
+        "reached_time_s",
+        F64,
+        "s",
+        "simulated time at which the goal was first reached (−1 if never)"
+    ),
+    field!(
+        "final_err_x_m",
+        F64,
+        "m",
+        "final goal x − object x (true pose if known, else observed)"
+    ),
+    field!("final_err_y_m", F64, "m", "final goal y − object y"),
+    field!(
+        "final_err_theta_rad",
+        F64,
+        "rad",
+        "final goal θ − object θ, wrapped"
+    ),
+    field!(
+        "misses",
+        U64,
+        "-",
+        "ticks that started more than 0.5 ms late"
+    ),
+    field!(
+        "overruns",
+        U64,
+        "-",
+        "ticks after which one or more deadlines had to be skipped"
+    ),
+    field!("skipped_slots", U64, "-", "deadlines skipped in total"),
+    field!("jitter_p50_ns", U64, "ns", "wake-up lateness, median"),
+    field!(
+        "jitter_p99_ns",
+        U64,
+        "ns",
+        "wake-up lateness, 99th percentile"
+    ),
+    field!(
+        "jitter_p999_ns",
+        U64,
+        "ns",
+        "wake-up lateness, 99.9th percentile"
+    ),
+    field!("jitter_max_ns", U64, "ns", "wake-up lateness, maximum"),
+    field!("compute_p50_ns", U64, "ns", "tick compute time, median"),
+    field!(
+        "compute_p99_ns",
+        U64,
+        "ns",
+        "tick compute time, 99th percentile"
+    ),
+    field!("compute_max_ns", U64, "ns", "tick compute time, maximum"),
+    field!(
+        "dropped",
+        U64,
+        "-",
+        "log records dropped (queue full), all kinds"
+    ),
+    field!(
+        "plant_missed_replies",
+        U64,
+        "-",
+        "ticks without a fresh plant reply"
+    ),
+    field!(
+        "clamped_ticks",
+        U64,
+        "-",
+        "ticks in which the limiter clamped the set-point"
+    ),
+];
+
+/// `/plate/setpoint`: the plate set-point sent to the plant each tick.
+pub const SETPOINT: ChannelSpec = ChannelSpec {
+    topic: "/plate/setpoint",
+    schema_name: "hyperplate.PlateSetpoint",
+    encoding: Encoding::Json,
+    rate: "every tick (1 kHz)",
+    doc: "Plate set-point commanded this tick, after the loop's limiter; always within the actuator limits.",
+    fields: &SETPOINT_FIELDS,
+};
+
+/// `/plate/measured`: the plate state reported by the plant.
+pub const MEASURED: ChannelSpec = ChannelSpec {
+    topic: "/plate/measured",
+    schema_name: "hyperplate.PlateMeasured",
+    encoding: Encoding::Json,
+    rate: "every tick (1 kHz)",
+    doc: "Measured plate state (encoders) the controller used this tick.",
+    fields: &MEASURED_FIELDS,
+};
+
+/// `/object/observation`: what vision reported.
+pub const OBSERVATION: ChannelSpec = ChannelSpec {
+    topic: "/object/observation",
+    schema_name: "hyperplate.ObjectObservation",
+    encoding: Encoding::Json,
+    rate: "every tick (1 kHz)",
+    doc: "The object pose as the controller saw it (sensor model: rate, latency, noise, dropouts).",
+    fields: &OBSERVATION_FIELDS,
+};
+
+/// `/object/true`: the true object state, when the plant knows it.
+pub const TRUTH: ChannelSpec = ChannelSpec {
+    topic: "/object/true",
+    schema_name: "hyperplate.ObjectTruth",
+    encoding: Encoding::Json,
+    rate: "every tick (1 kHz), only when the plant knows the true pose",
+    doc: "True object state from the plant (simulation only; never seen by the controller).",
+    fields: &TRUTH_FIELDS,
+};
+
+/// `/controller/status`: mode, fault and goal error.
+pub const STATUS: ChannelSpec = ChannelSpec {
+    topic: "/controller/status",
+    schema_name: "hyperplate.ControllerStatus",
+    encoding: Encoding::Json,
+    rate: "every tick (1 kHz)",
+    doc: "Controller mode, fault state and remaining goal error.",
+    fields: &STATUS_FIELDS,
+};
+
+/// `/events`: discrete events (start, overrun, faults, end).
+pub const EVENTS: ChannelSpec = ChannelSpec {
+    topic: "/events",
+    schema_name: "hyperplate.Event",
+    encoding: Encoding::Json,
+    rate: "when something happens",
+    doc: "Run events: start, deadline overruns, plant timeouts, faults, SIGINT, goal reached, end.",
+    fields: &EVENT_FIELDS,
+};
+
+/// `/timing`: real-time loop timing of each tick.
+pub const TIMING: ChannelSpec = ChannelSpec {
+    topic: "/timing",
+    schema_name: "hyperplate.Timing",
+    encoding: Encoding::Json,
+    rate: "every tick (1 kHz)",
+    doc: "Wake-up lateness, compute time, misses and skipped deadlines of each tick (wall clock; the only channel that differs between a real-time and a --fast run).",
+    fields: &TIMING_FIELDS,
+};
+
+/// `/summary`: one message at the end of the run.
+pub const SUMMARY: ChannelSpec = ChannelSpec {
+    topic: "/summary",
+    schema_name: "hyperplate.RunSummary",
+    encoding: Encoding::Json,
+    rate: "once, at the end of the run (absent in a killed run)",
+    doc: "The run's outcome and loop statistics, as printed by `plate-ctl run`.",
+    fields: &SUMMARY_FIELDS,
+};
+
+/// `/tf`: Foxglove frame transforms of the plate and the object.
+pub const TF: ChannelSpec = ChannelSpec {
+    topic: "/tf",
+    schema_name: "foxglove.FrameTransforms",
+    encoding: Encoding::FoxgloveProtobuf,
+    rate: "every 10 ticks (100 Hz)",
+    doc: "world → plate (translation X along x, rotation Θ about x), plate → object (true pose if known, else observed; translation (x, y, 0), rotation θ about z), plate → object_observed. Metres, unit quaternions.",
+    fields: &[],
+};
+
+/// `/scene`: Foxglove scene with the plate and object shapes.
+pub const SCENE: ChannelSpec = ChannelSpec {
+    topic: "/scene",
+    schema_name: "foxglove.SceneUpdate",
+    encoding: Encoding::FoxgloveProtobuf,
+    rate: "at the start, then every 1 s",
+    doc: "Entities `plate` (a box in frame plate spanning the plate's x/y extent, 3 mm thick, top face at z = 0), `object` (outline and filled polygon in frame object) and `goal` (outline at the goal pose in frame plate). Metres.",
+    fields: &[],
+};
+
+/// Every channel, in the order they are registered in the log.
+pub const CHANNELS: [&ChannelSpec; 10] = [
+    &SETPOINT,
+    &MEASURED,
+    &OBSERVATION,
+    &TRUTH,
+    &STATUS,
+    &EVENTS,
+    &TIMING,
+    &SUMMARY,
+    &TF,
+    &SCENE,
+];
+
+/// Looks a channel up by topic.
+pub fn channel(topic: &str) -> Option<&'static ChannelSpec> {
+    CHANNELS.iter().copied().find(|c| c.topic == topic)
+}
+
+/// A message of one of the JSON channels.
+pub trait LogMessage: Serialize {
+    /// The channel it belongs to.
+    const CHANNEL: &'static ChannelSpec;
+    /// The tick it belongs to (sets its MCAP log time: tick × 1 ms).
+    fn tick(&self) -> u64;
+}
+
+macro_rules! log_message {
+    ($ty:ident, $spec:ident) => {
+        impl LogMessage for $ty {
+            const CHANNEL: &'static ChannelSpec = &$spec;
+            fn tick(&self) -> u64 {
+                self.tick
+            }
+        }
+    };
+}
+
+/// A plate state sample as logged (shared by set-point and measurement).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct PlateSample {
+    /// X [m].
+    pub x_m: f64,
+    /// Ẋ [m/s].
+    pub x_dot_m_s: f64,
+    /// Ẍ [m/s²].
+    pub x_ddot_m_s2: f64,
+    /// Θ [rad].
+    pub theta_rad: f64,
+    /// Θ̇ [rad/s].
+    pub theta_dot_rad_s: f64,
+    /// Θ̈ [rad/s²].
+    pub theta_ddot_rad_s2: f64,
+}
+
+/// A `/plate/setpoint` message.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct SetpointMsg {
+    /// Tick index.
+    pub tick: u64,
+    /// The set-point.
+    #[serde(flatten)]
+    pub plate: PlateSample,
+    /// Components clamped by the limiter this tick.
+    pub clamped: u64,
+}
+log_message!(SetpointMsg, SETPOINT);
+
+/// A `/plate/measured` message.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct MeasuredMsg {
+    /// Tick index.
+    pub tick: u64,
+    /// The measured plate state.
+    #[serde(flatten)]
+    pub plate: PlateSample,
+    /// 1 when held from an earlier tick (no fresh plant reply).
+    pub stale: u64,
+}
+log_message!(MeasuredMsg, MEASURED);
+
+/// An `/object/observation` message.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ObservationMsg {
+    /// Tick index.
+    pub tick: u64,
+    /// 1 when a new sample arrived this tick.
+    pub valid: u64,
+    /// Tick the sample was taken at.
+    pub capture_tick: u64,
+    /// x [m].
+    pub x_m: f64,
+    /// y [m].
+    pub y_m: f64,
+    /// θ [rad].
+    pub theta_rad: f64,
+}
+log_message!(ObservationMsg, OBSERVATION);
+
+/// An `/object/true` message.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TruthMsg {
+    /// Tick index.
+    pub tick: u64,
+    /// x [m].
+    pub x_m: f64,
+    /// y [m].
+    pub y_m: f64,
+    /// θ [rad].
+    pub theta_rad: f64,
+    /// ẋ [m/s], relative to the plate.
+    pub vx_m_s: f64,
+    /// ẏ [m/s], relative to the plate.
+    pub vy_m_s: f64,
+    /// ω [rad/s], relative to the plate.
+    pub omega_rad_s: f64,
+    /// Contact status code (0 stick, 1 slip, 2 lift-off, 3 fell, 4 unknown).
+    pub contact: u64,
+    /// Normal force [N].
+    pub normal_force_n: f64,
+}
+log_message!(TruthMsg, TRUTH);
+
+/// A `/controller/status` message.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StatusMsg {
+    /// Tick index.
+    pub tick: u64,
+    /// Mode code.
+    pub mode: u64,
+    /// Mode name.
+    pub mode_name: String,
+    /// Fault code (0 = none).
+    pub fault: u64,
+    /// Fault name (empty = none).
+    pub fault_name: String,
+    /// Goal x − observed x [m].
+    pub err_x_m: f64,
+    /// Goal y − observed y [m].
+    pub err_y_m: f64,
+    /// Goal θ − observed θ [rad], wrapped.
+    pub err_theta_rad: f64,
+    /// 1 once the goal is reached.
+    pub reached: u64,
+}
+log_message!(StatusMsg, STATUS);
+
+/// An `/events` message.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EventMsg {
+    /// Tick index.
+    pub tick: u64,
+    /// info, warn or error.
+    pub level: String,
+    /// Machine-readable kind.
+    pub kind: String,
+    /// Human-readable text.
+    pub message: String,
+}
+log_message!(EventMsg, EVENTS);
+
+/// A `/timing` message.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TimingMsg {
+    /// Tick index.
+    pub tick: u64,
+    /// Deadline slot index.
+    pub slot: u64,
+    /// Wake-up lateness [ns].
+    pub wake_late_ns: u64,
+    /// Compute time [ns].
+    pub compute_ns: u64,
+    /// 1 when more than 0.5 ms late.
+    pub missed: u64,
+    /// Deadlines skipped before this tick.
+    pub skipped_slots: u64,
+    /// Log records dropped so far.
+    pub dropped_total: u64,
+}
+log_message!(TimingMsg, TIMING);
+
+/// The `/summary` message.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SummaryMsg {
+    /// Last tick.
+    pub tick: u64,
+    /// 1 when the goal was reached.
+    pub reached: u64,
+    /// Why the run ended.
+    pub end_reason: String,
+    /// Simulated time [s].
+    pub sim_time_s: f64,
+    /// Wall-clock time [s].
+    pub wall_time_s: f64,
+    /// Simulated time the goal was first reached [s], −1 if never.
+    pub reached_time_s: f64,
+    /// Final x error [m].
+    pub final_err_x_m: f64,
+    /// Final y error [m].
+    pub final_err_y_m: f64,
+    /// Final θ error [rad].
+    pub final_err_theta_rad: f64,
+    /// Deadline misses.
+    pub misses: u64,
+    /// Overruns (ticks followed by skipped deadlines).
+    pub overruns: u64,
+    /// Deadlines skipped.
+    pub skipped_slots: u64,
+    /// Wake-up lateness p50 [ns].
+    pub jitter_p50_ns: u64,
+    /// Wake-up lateness p99 [ns].
+    pub jitter_p99_ns: u64,
+    /// Wake-up lateness p99.9 [ns].
+    pub jitter_p999_ns: u64,
+    /// Wake-up lateness max [ns].
+    pub jitter_max_ns: u64,
+    /// Compute time p50 [ns].
+    pub compute_p50_ns: u64,
+    /// Compute time p99 [ns].
+    pub compute_p99_ns: u64,
+    /// Compute time max [ns].
+    pub compute_max_ns: u64,
+    /// Log records dropped.
+    pub dropped: u64,
+    /// Ticks without a fresh plant reply.
+    pub plant_missed_replies: u64,
+    /// Ticks in which the limiter clamped.
+    pub clamped_ticks: u64,
+}
+log_message!(SummaryMsg, SUMMARY);
+
+/// The markdown table of every channel and field (the content of `CHANNELS.md`).
+pub fn channels_markdown() -> String {
+    let mut s = String::new();
+    s.push_str("| topic | schema | encoding | rate | content |\n|---|---|---|---|---|\n");
+    for c in CHANNELS {
+        let enc = match c.encoding {
+            Encoding::Json => "json / jsonschema",
+            Encoding::FoxgloveProtobuf => "protobuf (Foxglove well-known)",
+        };
+        s.push_str(&format!(
+            "| `{}` | `{}` | {} | {} | {} |\n",
+            c.topic, c.schema_name, enc, c.rate, c.doc
+        ));
+    }
+    for c in CHANNELS.iter().filter(|c| c.encoding == Encoding::Json) {
+        s.push_str(&format!(
+            "\n### `{}` (`{}`)\n\n| field | type | unit | meaning |\n|---|---|---|---|\n",
+            c.topic, c.schema_name
+        ));
+        for f in c.fields {
+            let ty = match f.ty {
+                FieldType::F64 => "f64",
+                FieldType::U64 => "u64",
+                FieldType::Text => "string",
+            };
+            s.push_str(&format!(
+                "| `{}` | {} | {} | {} |\n",
+                f.name, ty, f.unit, f.doc
+            ));
+        }
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn keys<T: Serialize>(v: &T) -> Vec<String> {
+        match serde_json::to_value(v).unwrap() {
+            serde_json::Value::Object(m) => m.keys().cloned().collect(),
+            _ => panic!("not an object"),
+        }
+    }
+
+    fn spec_keys(c: &ChannelSpec) -> Vec<String> {
+        let mut k: Vec<String> = c.fields.iter().map(|f| f.name.to_string()).collect();
+        k.sort();
+        k
+    }
+
+    fn sorted(mut v: Vec<String>) -> Vec<String> {
+        v.sort();
+        v
+    }
+
+    /// The structs and the spec tables must name exactly the same fields,
+    /// or the reader would miss columns and the docs would lie.
+    #[test]
+    fn structs_match_specs() {
+        assert_eq!(sorted(keys(&SetpointMsg::default())), spec_keys(&SETPOINT));
+        assert_eq!(sorted(keys(&MeasuredMsg::default())), spec_keys(&MEASURED));
+        assert_eq!(
+            sorted(keys(&ObservationMsg::default())),
+            spec_keys(&OBSERVATION)
+        );
+        assert_eq!(sorted(keys(&TruthMsg::default())), spec_keys(&TRUTH));
+        assert_eq!(sorted(keys(&StatusMsg::default())), spec_keys(&STATUS));
+        assert_eq!(sorted(keys(&EventMsg::default())), spec_keys(&EVENTS));
+        assert_eq!(sorted(keys(&TimingMsg::default())), spec_keys(&TIMING));
+        assert_eq!(sorted(keys(&SummaryMsg::default())), spec_keys(&SUMMARY));
+    }
+
+    /// The crate docs include `CHANNELS.md`; it must be what the tables say.
+    /// Regenerate with `PLATE_LOG_BLESS=1 cargo test -p plate-log`.
+    #[test]
+    fn channels_md_is_current() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/CHANNELS.md");
+        let want = format!(
+            "{}{}",
+            include_str!("../CHANNELS.head.md"),
+            channels_markdown()
+        );
+        if std::env::var_os("PLATE_LOG_BLESS").is_some() {
+            std::fs::write(path, &want).unwrap();
+        }
+        let have = std::fs::read_to_string(path).unwrap_or_default();
+        assert!(
+            have == want,
+            "CHANNELS.md is out of date with the channel tables; rerun with PLATE_LOG_BLESS=1"
+        );
+    }
+
+    #[test]
+    fn schemas_are_valid_json() {
+        for c in CHANNELS.iter().filter(|c| c.encoding == Encoding::Json) {
+            let v: serde_json::Value = serde_json::from_str(&c.json_schema()).unwrap();
+            assert_eq!(v["title"], c.schema_name);
+            assert_eq!(v["properties"].as_object().unwrap().len(), c.fields.len());
+        }
+    }
+}

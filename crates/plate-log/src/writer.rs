@@ -1,0 +1,265 @@
+//! The MCAP writer: chunked, zstd-compressed, one chunk per second of ticks.
+
+use std::collections::BTreeMap;
+use std::fs::File;
+use std::io::BufWriter;
+use std::path::Path;
+
+use foxglove::Encode;
+use foxglove::messages::{FrameTransforms, SceneUpdate};
+use mcap::records::MessageHeader;
+
+use crate::channels::{self, ChannelSpec, Encoding, LogMessage};
+use crate::error::LogError;
+use crate::scene::{self, ObjectPose, SceneSpec};
+
+/// Ticks per second of the control loop (the log's time base: tick × 1 ms).
+pub const TICKS_PER_SECOND: u64 = 1000;
+/// Nanoseconds per tick.
+pub const NS_PER_TICK: u64 = 1_000_000;
+
+/// Options of [`LogWriter`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct WriterOptions {
+    /// A chunk is closed (compressed, written and flushed to the OS) once its
+    /// messages span this many ticks, so a SIGKILL loses at most this much
+    /// log time plus what is still queued (default: 1000 = 1 s; range
+    /// 1..=60000).
+    pub chunk_ticks: u64,
+    /// Transforms are written every this many ticks (default 10 = 100 Hz;
+    /// range 1..=1000).
+    pub tf_every_ticks: u64,
+    /// The scene is rewritten every this many ticks (default 1000 = 1 s;
+    /// range 1..=600000).
+    pub scene_every_ticks: u64,
+}
+
+impl Default for WriterOptions {
+    fn default() -> Self {
+        Self {
+            chunk_ticks: TICKS_PER_SECOND,
+            tf_every_ticks: 10,
+            scene_every_ticks: TICKS_PER_SECOND,
+        }
+    }
+}
+
+impl WriterOptions {
+    fn validate(&self) -> Result<(), LogError> {
+        let check = |name: &'static str, v: u64, max: u64| {
+            if v == 0 || v > max {
+                Err(LogError::BadOption {
+                    name,
+                    value: v,
+                    allowed: format!("1..={max}"),
+                })
+            } else {
+                Ok(())
+            }
+        };
+        check("chunk_ticks", self.chunk_ticks, 60_000)?;
+        check("tf_every_ticks", self.tf_every_ticks, 1000)?;
+        check("scene_every_ticks", self.scene_every_ticks, 600_000)
+    }
+}
+
+/// Writes a run's log. Not real-time safe (allocates, compresses, does I/O):
+/// use it from a logging thread, never from the control tick.
+pub struct LogWriter {
+    w: mcap::Writer<BufWriter<File>>,
+    opts: WriterOptions,
+    ids: BTreeMap<&'static str, u16>,
+    seq: BTreeMap<u16, u32>,
+    chunk_start_tick: Option<u64>,
+    scene: SceneSpec,
+    last_scene_tick: Option<u64>,
+    buf: Vec<u8>,
+    messages: u64,
+}
+
+impl std::fmt::Debug for LogWriter {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("LogWriter")
+            .field("opts", &self.opts)
+            .field("messages", &self.messages)
+            .finish_non_exhaustive()
+    }
+}
+
+fn tick_ns(tick: u64) -> u64 {
+    tick.saturating_mul(NS_PER_TICK)
+}
+
+impl LogWriter {
+    /// Creates the file and registers every channel of [`channels::CHANNELS`].
+    /// `metadata` is written as the MCAP metadata record `hyperplate.run`
+    /// (e.g. the config text, the plant, the mode).
+    pub fn create(
+        path: &Path,
+        opts: WriterOptions,
+        scene: SceneSpec,
+        metadata: &BTreeMap<String, String>,
+    ) -> Result<Self, LogError> {
+        opts.validate()?;
+        scene.validate()?;
+        let file = File::create(path).map_err(|source| LogError::Create {
+            path: path.display().to_string(),
+            source,
+        })?;
+        let mut w = mcap::WriteOptions::new()
+            .compression(Some(mcap::Compression::Zstd))
+            // Single-threaded zstd: worker threads would compete with the
+            // control thread on a 2-core machine.
+            .compression_threads(0)
+            // Chunks are closed explicitly every `chunk_ticks`; this only
+            // bounds a chunk if a burst of messages ever exceeds it.
+            .chunk_size(Some(16 * 1024 * 1024))
+            .profile("hyperplate")
+            .create(BufWriter::new(file))?;
+        let mut ids = BTreeMap::new();
+        for spec in channels::CHANNELS {
+            let schema_id = match spec.encoding {
+                Encoding::Json => w.add_schema(
+                    spec.schema_name,
+                    "jsonschema",
+                    spec.json_schema().as_bytes(),
+                )?,
+                Encoding::FoxgloveProtobuf => {
+                    let s = if spec.schema_name == channels::TF.schema_name {
+                        FrameTransforms::get_schema()
+                    } else {
+                        SceneUpdate::get_schema()
+                    }
+                    .ok_or(LogError::MissingSchema(spec.schema_name))?;
+                    w.add_schema(&s.name, &s.encoding, &s.data)?
+                }
+            };
+            let enc = match spec.encoding {
+                Encoding::Json => "json".to_string(),
+                Encoding::FoxgloveProtobuf => FrameTransforms::get_message_encoding(),
+            };
+            let id = w.add_channel(schema_id, spec.topic, &enc, &BTreeMap::new())?;
+            ids.insert(spec.topic, id);
+        }
+        w.write_metadata(&mcap::records::Metadata {
+            name: crate::RUN_METADATA.to_string(),
+            metadata: metadata.clone(),
+        })?;
+        Ok(Self {
+            w,
+            opts,
+            ids,
+            seq: BTreeMap::new(),
+            chunk_start_tick: None,
+            scene,
+            last_scene_tick: None,
+            buf: Vec::with_capacity(1024),
+            messages: 0,
+        })
+    }
+
+    /// The writer's options.
+    pub fn options(&self) -> &WriterOptions {
+        &self.opts
+    }
+
+    /// Messages written so far.
+    pub fn messages(&self) -> u64 {
+        self.messages
+    }
+
+    fn raw(&mut self, spec: &ChannelSpec, tick: u64) -> Result<(), LogError> {
+        let id = *self
+            .ids
+            .get(spec.topic)
+            .ok_or(LogError::UnknownChannel(spec.topic))?;
+        let seq = self.seq.entry(id).or_insert(0);
+        *seq = seq.wrapping_add(1);
+        let t = tick_ns(tick);
+        self.w.write_to_known_channel(
+            &MessageHeader {
+                channel_id: id,
+                sequence: *seq,
+                log_time: t,
+                publish_time: t,
+            },
+            &self.buf,
+        )?;
+        self.messages += 1;
+        self.after_write(tick)
+    }
+
+    /// Closes the chunk once it spans `chunk_ticks` (the SIGKILL bound).
+    fn after_write(&mut self, tick: u64) -> Result<(), LogError> {
+        match self.chunk_start_tick {
+            None => self.chunk_start_tick = Some(tick),
+            Some(start) if tick >= start.saturating_add(self.opts.chunk_ticks) => {
+                self.w.flush()?;
+                self.chunk_start_tick = None;
+            }
+            Some(_) => {}
+        }
+        Ok(())
+    }
+
+    /// Writes one message of a JSON channel at its tick.
+    pub fn write<M: LogMessage>(&mut self, msg: &M) -> Result<(), LogError> {
+        self.buf.clear();
+        serde_json::to_writer(&mut self.buf, msg).map_err(LogError::Encode)?;
+        self.raw(M::CHANNEL, msg.tick())
+    }
+
+    /// Writes the transforms (`/tf`) if `tick` is on the transform grid, and
+    /// the scene (`/scene`) at the first call and every `scene_every_ticks`.
+    /// `plate` is (X [m], Θ [rad]); `object` the pose to draw the object at
+    /// (true if known, else observed); `observed` the last vision sample.
+    pub fn write_frame(
+        &mut self,
+        tick: u64,
+        plate: (f64, f64),
+        object: Option<ObjectPose>,
+        observed: Option<ObjectPose>,
+    ) -> Result<(), LogError> {
+        let scene_due = match self.last_scene_tick {
+            None => true,
+            Some(t) => tick >= t.saturating_add(self.opts.scene_every_ticks),
+        };
+        if scene_due {
+            self.write_scene(tick)?;
+        }
+        if tick.is_multiple_of(self.opts.tf_every_ticks) || scene_due {
+            let msg = scene::transforms(tick_ns(tick), plate, object, observed);
+            self.buf.clear();
+            msg.encode(&mut self.buf)
+                .map_err(|e| LogError::Protobuf(e.to_string()))?;
+            self.raw(&channels::TF, tick)?;
+        }
+        Ok(())
+    }
+
+    /// Writes the scene now.
+    pub fn write_scene(&mut self, tick: u64) -> Result<(), LogError> {
+        let msg = scene::scene_update(tick_ns(tick), &self.scene);
+        self.buf.clear();
+        msg.encode(&mut self.buf)
+            .map_err(|e| LogError::Protobuf(e.to_string()))?;
+        self.last_scene_tick = Some(tick);
+        self.raw(&channels::SCENE, tick)
+    }
+
+    /// Closes the current chunk and flushes it to the OS now.
+    pub fn flush(&mut self) -> Result<(), LogError> {
+        self.w.flush()?;
+        self.chunk_start_tick = None;
+        Ok(())
+    }
+
+    /// Writes the summary section and the footer, and syncs the file.
+    pub fn finish(mut self) -> Result<(), LogError> {
+        self.w.finish()?;
+        let bw = self.w.into_inner();
+        let file = bw.into_inner().map_err(|e| LogError::Io(e.into_error()))?;
+        file.sync_all().map_err(LogError::Io)?;
+        Ok(())
+    }
+}
