@@ -1,1 +1,587 @@
-//! friction (being written).
+//! Coulomb friction over the contact patch and the exact implicit
+//! stick-slip step.
+//!
+//! Each cell i (offset ρᵢ from the centre of mass, in Σm) carries a friction
+//! limit cᵢ = μ pᵢ Aᵢ and slides at uᵢ(V) = (ẋ − ω ρᵢy, ẏ + ω ρᵢx) for the
+//! object's velocity V = (ẋ, ẏ, ω). Over a step of length h the velocity
+//! after friction is (DESIGN.md, "Integrating stick and slip")
+//!
+//! `V⁺ = argmin_V ½ (V − V_free)ᵀ M (V − V_free) + h Σᵢ cᵢ |uᵢ(V)|`,
+//!
+//! a strictly convex problem in three unknowns: backward Euler with exact
+//! Coulomb friction. Its minimiser is V⁺ = 0 exactly when the wrench
+//! `w = M V_free / h` that would hold the object lies inside the patch's
+//! limit surface, so sticking needs no velocity threshold.
+//!
+//! The solver first decides stick or slip exactly: w lies inside the limit
+//! surface iff `w·d ≤ h g(d)` for every direction d, with `g(d) = Σ cᵢ|uᵢ(d)|`.
+//! Translations (d with ω = 0) reduce to `|w_t| ≤ hΣcᵢ`; every other d is a
+//! rotation about an instantaneous centre q, where the condition is that the
+//! convex function `Φ(q) = h Σ cᵢ|ρᵢ − q| − s (w_n + w_x q_y − w_y q_x)` stays
+//! non-negative; Jensen's inequality shows only one sign s can fail, so one
+//! 2-D Newton minimisation decides. On slip, Newton's method on the primal
+//! problem (3 unknowns, line search) starts from a point already better than
+//! V = 0, so it converges to the non-zero minimiser.
+//!
+//! Velocities are scaled by a length L (the object's size) so that all
+//! three unknowns are in m/s: z = (ẋ, ẏ, L ω), cells at ρ/L.
+
+use crate::math;
+
+/// Tolerances of the friction step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SolverParams {
+    /// Newton stops when a step changes no velocity by more than
+    /// `velocity_tolerance + relative_tolerance · |V|` \[m/s\] (default 1e-12).
+    pub velocity_tolerance: f64,
+    /// Relative part of the stopping rule (default 1e-10).
+    pub relative_tolerance: f64,
+    /// Iteration cap for either Newton loop (default 60).
+    pub max_iterations: u32,
+}
+
+impl Default for SolverParams {
+    fn default() -> Self {
+        Self {
+            velocity_tolerance: 1e-12,
+            relative_tolerance: 1e-10,
+            max_iterations: 60,
+        }
+    }
+}
+
+/// The cells of one step: scaled offsets ρ/L in Σm and friction limits cᵢ \[N\].
+#[derive(Debug, Clone, Copy)]
+pub struct FrictionCells<'a> {
+    /// ρᵢx / L.
+    pub x: &'a [f64],
+    /// ρᵢy / L.
+    pub y: &'a [f64],
+    /// cᵢ = μ pᵢ Aᵢ ≥ 0 \[N\].
+    pub limit: &'a [f64],
+}
+
+/// The outcome of one friction step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FrictionStep {
+    /// Scaled velocity after the step, z = (ẋ, ẏ, L ω).
+    pub z: [f64; 3],
+    /// Whether the object sticks (z = 0 exactly).
+    pub stuck: bool,
+    /// Whether Newton met its tolerance (always, in practice; reported, not hidden).
+    pub converged: bool,
+    /// Newton iterations spent (both loops).
+    pub iterations: u32,
+}
+
+/// The sliding friction wrench −Σ cᵢ Jᵢᵀ uᵢ/|uᵢ| for a scaled velocity `z`:
+/// (f_x, f_y, n/L) with n the moment about the centre of mass,
+/// counter-clockwise positive. Cells with uᵢ = 0 contribute nothing (their
+/// subgradient is not unique). The oracle of the paper's eqs. (6) and (8).
+pub fn sliding_wrench(cells: &FrictionCells<'_>, z: [f64; 3]) -> [f64; 3] {
+    let mut w = [0.0; 3];
+    for i in 0..cells.limit.len() {
+        let (rx, ry, c) = (cells.x[i], cells.y[i], cells.limit[i]);
+        let ux = z[0] - z[2] * ry;
+        let uy = z[1] + z[2] * rx;
+        let n = math::hypot(ux, uy);
+        if n > 0.0 {
+            let k = c / n;
+            w[0] -= k * ux;
+            w[1] -= k * uy;
+            w[2] -= k * (rx * uy - ry * ux);
+        }
+    }
+    w
+}
+
+/// g(z) = Σ cᵢ |uᵢ(z)|: the friction power per unit time, a norm of z.
+#[inline]
+fn dissipation(cells: &FrictionCells<'_>, z: [f64; 3]) -> f64 {
+    let mut g = 0.0;
+    for i in 0..cells.limit.len() {
+        let ux = z[0] - z[2] * cells.y[i];
+        let uy = z[1] + z[2] * cells.x[i];
+        g += cells.limit[i] * math::sqrt(ux * ux + uy * uy);
+    }
+    g
+}
+
+/// Solves a symmetric positive definite 3×3 system `a x = b` (upper triangle
+/// `a = [a00, a01, a02, a11, a12, a22]`) by Cholesky. None if not SPD.
+fn solve_spd3(a: [f64; 6], b: [f64; 3]) -> Option<[f64; 3]> {
+    let l00 = a[0];
+    if !(l00 > 0.0) {
+        return None;
+    }
+    let l00 = math::sqrt(l00);
+    let l10 = a[1] / l00;
+    let l20 = a[2] / l00;
+    let d1 = a[3] - l10 * l10;
+    if !(d1 > 0.0) {
+        return None;
+    }
+    let l11 = math::sqrt(d1);
+    let l21 = (a[4] - l20 * l10) / l11;
+    let d2 = a[5] - l20 * l20 - l21 * l21;
+    if !(d2 > 0.0) {
+        return None;
+    }
+    let l22 = math::sqrt(d2);
+    let y0 = b[0] / l00;
+    let y1 = (b[1] - l10 * y0) / l11;
+    let y2 = (b[2] - l20 * y0 - l21 * y1) / l22;
+    let x2 = y2 / l22;
+    let x1 = (y1 - l21 * x2) / l11;
+    let x0 = (y0 - l10 * x1 - l20 * x2) / l00;
+    Some([x0, x1, x2])
+}
+
+/// The implicit friction step with its warm-start memory (the last slip
+/// velocity and the last centre of rotation of the stick test). The memory
+/// only chooses starting points; the answer is the problem's unique minimiser.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FrictionSolver {
+    params: SolverParams,
+    last_slip: [f64; 3],
+    last_centre: [[f64; 2]; 2],
+}
+
+impl FrictionSolver {
+    /// A solver with the given tolerances and no memory.
+    pub fn new(params: SolverParams) -> Self {
+        Self {
+            params,
+            last_slip: [0.0; 3],
+            last_centre: [[0.0; 2]; 2],
+        }
+    }
+
+    /// Forgets the warm-start memory.
+    pub fn reset(&mut self) {
+        self.last_slip = [0.0; 3];
+        self.last_centre = [[0.0; 2]; 2];
+    }
+
+    /// One step: the minimiser of `½|z − z_free|²_M + h Σ cᵢ|uᵢ(z)|` with
+    /// `M = diag(mass[0], mass[1], mass[2])` (the third is I_z / L²).
+    pub fn solve(
+        &mut self,
+        cells: &FrictionCells<'_>,
+        mass: [f64; 3],
+        z_free: [f64; 3],
+        h: f64,
+    ) -> FrictionStep {
+        let total: f64 = cells.limit.iter().sum();
+        if !(total > 0.0) {
+            self.last_slip = z_free;
+            return FrictionStep {
+                z: z_free,
+                stuck: false,
+                converged: true,
+                iterations: 0,
+            };
+        }
+        let w = [
+            mass[0] * z_free[0],
+            mass[1] * z_free[1],
+            mass[2] * z_free[2],
+        ];
+        let mut iterations = 0;
+        let start = match self.slip_direction(cells, mass, w, h, total, &mut iterations) {
+            None => {
+                self.last_slip = [0.0; 3];
+                return FrictionStep {
+                    z: [0.0; 3],
+                    stuck: true,
+                    converged: true,
+                    iterations,
+                };
+            }
+            Some(d) => ray_minimiser(cells, mass, w, h, d),
+        };
+        let (z, converged, it) = self.newton(cells, mass, z_free, h, start);
+        self.last_slip = z;
+        FrictionStep {
+            z,
+            stuck: false,
+            converged,
+            iterations: iterations + it,
+        }
+    }
+
+    /// None if the wrench `w` (times 1/h) lies inside the limit surface
+    /// (stick); otherwise a direction d with `w·d > h g(d)` (descent from 0).
+    fn slip_direction(
+        &mut self,
+        cells: &FrictionCells<'_>,
+        mass: [f64; 3],
+        w: [f64; 3],
+        h: f64,
+        total: f64,
+        iterations: &mut u32,
+    ) -> Option<[f64; 3]> {
+        // Cheap tries first: keep sliding the way we slid, or move the way the
+        // free motion goes.
+        let z_free = [w[0] / mass[0], w[1] / mass[1], w[2] / mass[2]];
+        for d in [self.last_slip, z_free] {
+            if d != [0.0; 3] && dot(w, d) > h * dissipation(cells, d) {
+                return Some(d);
+            }
+        }
+        // Pure translation.
+        let wt = math::hypot(w[0], w[1]);
+        if wt > h * total {
+            return Some([w[0], w[1], 0.0]);
+        }
+        // Rotation about a centre q: only the sign of the moment about the
+        // pressure centroid can fail (Jensen bound, module docs).
+        let (mut cx, mut cy) = (0.0, 0.0);
+        for i in 0..cells.limit.len() {
+            cx += cells.limit[i] * cells.x[i];
+            cy += cells.limit[i] * cells.y[i];
+        }
+        cx /= total;
+        cy /= total;
+        let moment = w[2] + w[0] * cy - w[1] * cx;
+        if moment == 0.0 {
+            return None;
+        }
+        let s = if moment > 0.0 { 1.0 } else { -1.0 };
+        let slot = if s > 0.0 { 0 } else { 1 };
+        let mut q = self.last_centre[slot];
+        if !(q[0].is_finite() && q[1].is_finite()) || q == [0.0, 0.0] {
+            q = [cx, cy];
+        }
+        let phi = |q: [f64; 2]| -> (f64, [f64; 2], [f64; 3], usize, f64) {
+            // Φ, ∇Φ (a subgradient: a cell exactly at q is left out), the
+            // Hessian (h00, h01, h11), and the nearest cell with its distance,
+            // in one pass.
+            let mut g = 0.0;
+            let mut grad = [0.0; 2];
+            let mut hess = [0.0; 3];
+            let (mut nearest, mut nearest_r) = (0, f64::INFINITY);
+            for i in 0..cells.limit.len() {
+                let dx = q[0] - cells.x[i];
+                let dy = q[1] - cells.y[i];
+                let r = math::sqrt(dx * dx + dy * dy);
+                let c = cells.limit[i];
+                g += c * r;
+                if r < nearest_r && c > 0.0 {
+                    nearest = i;
+                    nearest_r = r;
+                }
+                if r > 1e-15 {
+                    let k = c / r;
+                    let (ex, ey) = (dx / r, dy / r);
+                    grad[0] += k * dx;
+                    grad[1] += k * dy;
+                    hess[0] += k * ey * ey;
+                    hess[1] -= k * ex * ey;
+                    hess[2] += k * ex * ex;
+                }
+            }
+            let value = h * g - s * (w[2] + w[0] * q[1] - w[1] * q[0]);
+            let grad = [h * grad[0] - s * (-w[1]), h * grad[1] - s * w[0]];
+            (
+                value,
+                grad,
+                [h * hess[0], h * hess[1], h * hess[2]],
+                nearest,
+                nearest_r,
+            )
+        };
+        let (mut val, mut grad, mut hess, mut near, mut near_r) = phi(q);
+        *iterations += 1;
+        let ridge = 1e-12 * h * total;
+        for _ in 0..self.params.max_iterations {
+            if val < 0.0 {
+                break;
+            }
+            // The minimum of a Weber-type function often sits exactly on a
+            // cell, where Φ has a kink and Newton crawls. The cell is the
+            // minimiser iff the rest of the gradient there is within its own
+            // weight h·c_j (Weiszfeld's test): then Φ(ρ_j) is the minimum.
+            if near_r < 1e-3 {
+                let qj = [cells.x[near], cells.y[near]];
+                let (vj, gj, hj, nj, rj) = phi(qj);
+                *iterations += 1;
+                if math::hypot(gj[0], gj[1]) <= h * cells.limit[near] {
+                    q = qj;
+                    val = vj;
+                    break;
+                }
+                if vj < val {
+                    (q, val, grad, hess, near, near_r) = (qj, vj, gj, hj, nj, rj);
+                    if val < 0.0 {
+                        break;
+                    }
+                }
+            }
+            let (a, b, c) = (hess[0] + ridge, hess[1], hess[2] + ridge);
+            let det = a * c - b * b;
+            let step = if det > 0.0 {
+                [
+                    -(c * grad[0] - b * grad[1]) / det,
+                    -(a * grad[1] - b * grad[0]) / det,
+                ]
+            } else {
+                [-grad[0] / a.max(ridge), -grad[1] / c.max(ridge)]
+            };
+            let decrement = -(grad[0] * step[0] + grad[1] * step[1]);
+            // Converged: the minimum is within a hair of the current value
+            // (the Newton decrement bounds val - min for this near-quadratic
+            // function), or below the rounding of val.
+            if decrement <= 1e-13 * h * total || decrement <= 1e-14 * val.abs() {
+                break;
+            }
+            let mut alpha = 1.0;
+            let mut accepted = false;
+            for _ in 0..40 {
+                let trial = [q[0] + alpha * step[0], q[1] + alpha * step[1]];
+                if trial == q {
+                    break;
+                }
+                let (v2, g2, h2, n2, r2) = phi(trial);
+                *iterations += 1;
+                if v2 <= val - 1e-4 * alpha * decrement {
+                    (q, val, grad, hess, near, near_r) = (trial, v2, g2, h2, n2, r2);
+                    accepted = true;
+                    break;
+                }
+                alpha *= 0.5;
+            }
+            if !accepted {
+                break;
+            }
+        }
+        self.last_centre[slot] = q;
+        if val < 0.0 {
+            Some([s * q[1], -s * q[0], s])
+        } else {
+            None
+        }
+    }
+
+    /// Damped Newton on the primal problem from `z0` (with f(z0) < f(0)).
+    fn newton(
+        &self,
+        cells: &FrictionCells<'_>,
+        mass: [f64; 3],
+        z_free: [f64; 3],
+        h: f64,
+        z0: [f64; 3],
+    ) -> ([f64; 3], bool, u32) {
+        let objective = |z: [f64; 3]| -> f64 {
+            let d = [z[0] - z_free[0], z[1] - z_free[1], z[2] - z_free[2]];
+            0.5 * (mass[0] * d[0] * d[0] + mass[1] * d[1] * d[1] + mass[2] * d[2] * d[2])
+                + h * dissipation(cells, z)
+        };
+        let mut z = z0;
+        let mut f = objective(z);
+        let mut iterations = 0;
+        for _ in 0..self.params.max_iterations {
+            iterations += 1;
+            let mut grad = [
+                mass[0] * (z[0] - z_free[0]),
+                mass[1] * (z[1] - z_free[1]),
+                mass[2] * (z[2] - z_free[2]),
+            ];
+            let mut hess = [mass[0], 0.0, 0.0, mass[1], 0.0, mass[2]];
+            for i in 0..cells.limit.len() {
+                let (rx, ry, c) = (cells.x[i], cells.y[i], cells.limit[i]);
+                let ux = z[0] - z[2] * ry;
+                let uy = z[1] + z[2] * rx;
+                let n = math::sqrt(ux * ux + uy * uy);
+                if n > 1e-300 && c > 0.0 {
+                    let (nx, ny) = (ux / n, uy / n);
+                    let hc = h * c;
+                    grad[0] += hc * nx;
+                    grad[1] += hc * ny;
+                    grad[2] += hc * (rx * ny - ry * nx);
+                    // Curvature across the sliding direction t = (−ny, nx).
+                    let k = hc / n;
+                    let a = [-ny, nx, rx * nx + ry * ny];
+                    hess[0] += k * a[0] * a[0];
+                    hess[1] += k * a[0] * a[1];
+                    hess[2] += k * a[0] * a[2];
+                    hess[3] += k * a[1] * a[1];
+                    hess[4] += k * a[1] * a[2];
+                    hess[5] += k * a[2] * a[2];
+                }
+            }
+            let Some(step) = solve_spd3(hess, [-grad[0], -grad[1], -grad[2]]) else {
+                return (z, false, iterations);
+            };
+            let size = step[0].abs().max(step[1].abs()).max(step[2].abs());
+            let scale = z[0].abs().max(z[1].abs()).max(z[2].abs());
+            let slope = dot(grad, step);
+            // Converged: the step is below tolerance, or the decrease it
+            // promises is below the rounding of f (then no line search can
+            // judge it, and the quadratic model is exact enough to trust).
+            if size <= self.params.velocity_tolerance + self.params.relative_tolerance * scale
+                || -slope <= 1e-13 * f.abs()
+            {
+                return (
+                    [z[0] + step[0], z[1] + step[1], z[2] + step[2]],
+                    true,
+                    iterations,
+                );
+            }
+            let mut alpha = 1.0;
+            let mut accepted = false;
+            for _ in 0..50 {
+                let trial = [
+                    z[0] + alpha * step[0],
+                    z[1] + alpha * step[1],
+                    z[2] + alpha * step[2],
+                ];
+                if trial == z {
+                    break;
+                }
+                let ft = objective(trial);
+                if ft <= f + 1e-4 * alpha * slope {
+                    z = trial;
+                    f = ft;
+                    accepted = true;
+                    break;
+                }
+                alpha *= 0.5;
+            }
+            if !accepted {
+                // No decrease along Newton's direction: z is the minimiser to
+                // machine precision.
+                return (z, true, iterations);
+            }
+        }
+        (z, false, iterations)
+    }
+}
+
+#[inline]
+fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+/// The minimiser of the objective along the ray t·d, t ≥ 0, for a descent
+/// direction d: t* = (w·d − h g(d)) / dᵀMd.
+fn ray_minimiser(
+    cells: &FrictionCells<'_>,
+    mass: [f64; 3],
+    w: [f64; 3],
+    h: f64,
+    d: [f64; 3],
+) -> [f64; 3] {
+    let dmd = mass[0] * d[0] * d[0] + mass[1] * d[1] * d[1] + mass[2] * d[2] * d[2];
+    let t = ((dot(w, d) - h * dissipation(cells, d)) / dmd).max(0.0);
+    [t * d[0], t * d[1], t * d[2]]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use alloc::vec::Vec;
+
+    /// A ring of cells: a crude disk patch of radius 1 (scaled units).
+    fn ring(n: usize, c: f64) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+        let mut x = Vec::new();
+        let mut y = Vec::new();
+        for r in [0.3, 0.7] {
+            for k in 0..n {
+                let a = 2.0 * core::f64::consts::PI * (k as f64 + 0.25) / n as f64;
+                x.push(r * math::cos(a));
+                y.push(r * math::sin(a));
+            }
+        }
+        let l = alloc::vec![c; x.len()];
+        (x, y, l)
+    }
+
+    #[test]
+    fn translation_inside_the_cone_sticks_exactly() {
+        let (x, y, l) = ring(12, 0.1); // Σc = 2.4 N
+        let cells = FrictionCells {
+            x: &x,
+            y: &y,
+            limit: &l,
+        };
+        let mut s = FrictionSolver::new(SolverParams::default());
+        let h = 1e-3;
+        // Free velocity from a force of 2.3 N on 1 kg: below Σc, sticks.
+        let r = s.solve(&cells, [1.0, 1.0, 0.5], [2.3 * h, 0.0, 0.0], h);
+        assert!(r.stuck && r.z == [0.0; 3]);
+        // 2.5 N: slides, and the decrement is exactly the friction impulse.
+        let r = s.solve(&cells, [1.0, 1.0, 0.5], [2.5 * h, 0.0, 0.0], h);
+        assert!(!r.stuck);
+        assert!((r.z[0] - 0.1 * h).abs() < 1e-12, "{:?}", r.z);
+        assert!(r.z[1].abs() < 1e-12 && r.z[2].abs() < 1e-12);
+    }
+
+    #[test]
+    fn pure_moment_threshold_is_the_limit_moment() {
+        // Limit moment about the centre: Σ c r = 12·0.1·(0.3+0.7) = 1.2 (N·L).
+        let (x, y, l) = ring(12, 0.1);
+        let cells = FrictionCells {
+            x: &x,
+            y: &y,
+            limit: &l,
+        };
+        let mut s = FrictionSolver::new(SolverParams::default());
+        let h = 1e-3;
+        let r = s.solve(&cells, [1.0, 1.0, 1.0], [0.0, 0.0, 1.19 * h], h);
+        assert!(r.stuck, "{r:?}");
+        let r = s.solve(&cells, [1.0, 1.0, 1.0], [0.0, 0.0, 1.21 * h], h);
+        assert!(!r.stuck);
+        assert!((r.z[2] - 0.01 * h).abs() < 1e-9, "{:?}", r.z);
+    }
+
+    #[test]
+    fn optimality_conditions_hold_on_slip() {
+        // At a slip solution the gradient of the objective vanishes:
+        // M(z − z_free) − h·wrench(z) = 0.
+        let (x, y, l) = ring(16, 0.05);
+        let cells = FrictionCells {
+            x: &x,
+            y: &y,
+            limit: &l,
+        };
+        let mut s = FrictionSolver::new(SolverParams::default());
+        let h = 1e-3;
+        let mass = [0.048, 0.048, 0.024];
+        let zf = [0.03, -0.01, 0.02];
+        let r = s.solve(&cells, mass, zf, h);
+        assert!(!r.stuck && r.converged);
+        let w = sliding_wrench(&cells, r.z);
+        for k in 0..3 {
+            let res = mass[k] * (r.z[k] - zf[k]) - h * w[k];
+            assert!(res.abs() < 1e-12, "component {k}: {res}");
+        }
+    }
+
+    #[test]
+    fn friction_alone_never_adds_energy() {
+        let (x, y, l) = ring(10, 0.03);
+        let cells = FrictionCells {
+            x: &x,
+            y: &y,
+            limit: &l,
+        };
+        let mut s = FrictionSolver::new(SolverParams::default());
+        let mass = [0.05, 0.05, 0.02];
+        let mut z = [0.2, -0.1, 0.3];
+        let ke = |z: [f64; 3]| {
+            0.5 * (mass[0] * z[0] * z[0] + mass[1] * z[1] * z[1] + mass[2] * z[2] * z[2])
+        };
+        let mut last = ke(z);
+        for _ in 0..2000 {
+            z = s.solve(&cells, mass, z, 1e-3).z;
+            let e = ke(z);
+            assert!(e <= last, "energy rose from {last} to {e}");
+            last = e;
+        }
+        assert_eq!(
+            z, [0.0; 3],
+            "friction must bring the object to rest exactly"
+        );
+    }
+}

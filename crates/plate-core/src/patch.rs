@@ -1,1 +1,263 @@
-//! patch (being written).
+//! The contact patch: the object's footprint cut into cells.
+//!
+//! Each cell is a point (the centroid of its piece of the footprint) with a
+//! weight (the piece's exact area), in the body frame about the centre of
+//! mass. A disk is cut into rings of equal width and each ring into sectors
+//! of about square shape; rectangles and polygons are cut by a square grid
+//! clipped to the outline. Either way the cell areas add up to the exact
+//! area and their first moments to zero, and the second moments converge to
+//! the exact ones as the resolution grows (tested below).
+
+use alloc::vec::Vec;
+use core::f64::consts::PI;
+
+use crate::error::{PlateError, Result};
+use crate::math;
+use crate::shape::{Shape, area_centroid};
+
+/// How finely the footprint is cut.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct PatchResolution {
+    /// Cells across the shape's largest extent (a disk's diameter: half as
+    /// many rings). Range 2..=200; default 16, where the paper's rotation
+    /// experiment has converged to better than 2 % (see the crate tests).
+    pub cells_across: u32,
+}
+
+impl Default for PatchResolution {
+    fn default() -> Self {
+        Self { cells_across: 16 }
+    }
+}
+
+impl PatchResolution {
+    /// Validates the resolution.
+    pub fn validate(&self) -> Result<()> {
+        if (2..=200).contains(&self.cells_across) {
+            Ok(())
+        } else {
+            Err(PlateError::OutOfRange {
+                name: "patch resolution cells_across",
+                value: self.cells_across as f64,
+                expected: "an integer in 2..=200",
+            })
+        }
+    }
+}
+
+/// The cells of a footprint, as parallel arrays (structure of arrays, so the
+/// friction loops vectorise).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ContactPatch {
+    /// Body-frame x of each cell's centroid, about the centre of mass \[m\].
+    pub x: Vec<f64>,
+    /// Body-frame y of each cell's centroid \[m\].
+    pub y: Vec<f64>,
+    /// Area of each cell \[m²\].
+    pub area: Vec<f64>,
+}
+
+impl ContactPatch {
+    /// Cuts `shape` at `resolution`.
+    pub fn new(shape: &Shape, resolution: PatchResolution) -> Result<Self> {
+        resolution.validate()?;
+        let mut patch = Self {
+            x: Vec::new(),
+            y: Vec::new(),
+            area: Vec::new(),
+        };
+        match shape {
+            Shape::Disk { radius } => patch.cut_disk(*radius, resolution.cells_across),
+            _ => patch.cut_polygon(&shape.as_polygon_vertices(), resolution.cells_across),
+        }
+        Ok(patch)
+    }
+
+    /// Number of cells.
+    pub fn len(&self) -> usize {
+        self.area.len()
+    }
+
+    /// Whether the patch has no cells (never, for a valid shape).
+    pub fn is_empty(&self) -> bool {
+        self.area.is_empty()
+    }
+
+    fn push(&mut self, x: f64, y: f64, a: f64) {
+        self.x.push(x);
+        self.y.push(y);
+        self.area.push(a);
+    }
+
+    fn cut_disk(&mut self, radius: f64, cells_across: u32) {
+        let rings = (cells_across / 2).max(1);
+        let dr = radius / rings as f64;
+        for k in 0..rings {
+            let r1 = k as f64 * dr;
+            let r2 = (k + 1) as f64 * dr;
+            // Sectors of about square shape; at least 3 so that no cell sits
+            // on the centre (a cell at the centre of rotation is a kink of
+            // the friction function).
+            let n = (math::round(2.0 * PI * (k as f64 + 0.5)) as u32).max(3);
+            let dphi = 2.0 * PI / n as f64;
+            let area = 0.5 * (r2 * r2 - r1 * r1) * dphi;
+            // Centroid radius of an annular sector.
+            let rc = (2.0 / 3.0) * (r2 * r2 * r2 - r1 * r1 * r1) / (r2 * r2 - r1 * r1)
+                * math::sin(0.5 * dphi)
+                / (0.5 * dphi);
+            // Stagger alternate rings by half a sector.
+            let offset = if k % 2 == 0 { 0.5 * dphi } else { 0.0 };
+            for j in 0..n {
+                let phi = offset + j as f64 * dphi;
+                let (s, c) = math::sin_cos(phi);
+                self.push(rc * c, rc * s, area);
+            }
+        }
+    }
+
+    fn cut_polygon(&mut self, poly: &[[f64; 2]], cells_across: u32) {
+        let (mut xmin, mut xmax, mut ymin, mut ymax) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+        for v in poly {
+            xmin = xmin.min(v[0]);
+            xmax = xmax.max(v[0]);
+            ymin = ymin.min(v[1]);
+            ymax = ymax.max(v[1]);
+        }
+        let step = (xmax - xmin).max(ymax - ymin) / cells_across as f64;
+        let nx = (math::floor((xmax - xmin) / step - 1e-9) as usize) + 1;
+        let ny = (math::floor((ymax - ymin) / step - 1e-9) as usize) + 1;
+        // Centre the grid on the bounding box so symmetric shapes get
+        // symmetric cells.
+        let x0 = 0.5 * (xmin + xmax) - 0.5 * nx as f64 * step;
+        let y0 = 0.5 * (ymin + ymax) - 0.5 * ny as f64 * step;
+        let mut buf_a: Vec<[f64; 2]> = Vec::with_capacity(poly.len() + 8);
+        let mut buf_b: Vec<[f64; 2]> = Vec::with_capacity(poly.len() + 8);
+        for iy in 0..ny {
+            for ix in 0..nx {
+                let (ax, ay) = (x0 + ix as f64 * step, y0 + iy as f64 * step);
+                let (bx, by) = (ax + step, ay + step);
+                buf_a.clear();
+                buf_a.extend_from_slice(&[[ax, ay], [bx, ay], [bx, by], [ax, by]]);
+                clip_convex(&mut buf_a, &mut buf_b, poly);
+                if buf_a.len() < 3 {
+                    continue;
+                }
+                let (a, cx, cy) = area_centroid(&buf_a);
+                if a > 1e-14 * step * step {
+                    self.push(cx, cy, a);
+                }
+            }
+        }
+    }
+}
+
+/// Sutherland–Hodgman: clips `subject` (in place) by the convex
+/// counter-clockwise polygon `clip`.
+fn clip_convex(subject: &mut Vec<[f64; 2]>, scratch: &mut Vec<[f64; 2]>, clip: &[[f64; 2]]) {
+    let n = clip.len();
+    for i in 0..n {
+        let a = clip[i];
+        let b = clip[(i + 1) % n];
+        let side = |p: [f64; 2]| (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0]);
+        scratch.clear();
+        let m = subject.len();
+        for j in 0..m {
+            let p = subject[j];
+            let q = subject[(j + 1) % m];
+            let (sp, sq) = (side(p), side(q));
+            if sp >= 0.0 {
+                scratch.push(p);
+            }
+            if (sp >= 0.0) != (sq >= 0.0) {
+                let t = sp / (sp - sq);
+                scratch.push([p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])]);
+            }
+        }
+        core::mem::swap(subject, scratch);
+        if subject.len() < 3 {
+            return;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::shape::MassProperties;
+
+    /// Relative errors of (area, first moment / (A r), I_z) of the patch.
+    fn patch_errors(shape: &Shape, cells: u32) -> (f64, f64, f64, f64) {
+        let p = ContactPatch::new(
+            shape,
+            PatchResolution {
+                cells_across: cells,
+            },
+        )
+        .unwrap();
+        let mp = MassProperties::of(shape, 1.0);
+        let a: f64 = p.area.iter().sum();
+        let mx: f64 = (0..p.len()).map(|i| p.area[i] * p.x[i]).sum();
+        let my: f64 = (0..p.len()).map(|i| p.area[i] * p.y[i]).sum();
+        let jyy: f64 = (0..p.len())
+            .map(|i| p.area[i] * p.y[i] * p.y[i])
+            .sum::<f64>()
+            / a;
+        let jz: f64 = (0..p.len())
+            .map(|i| p.area[i] * (p.x[i] * p.x[i] + p.y[i] * p.y[i]))
+            .sum::<f64>()
+            / a;
+        let r = shape.bounding_radius();
+        (
+            (a - mp.area).abs() / mp.area,
+            (mx.abs() + my.abs()) / (a * r),
+            (jz - mp.i_z).abs() / mp.i_z,
+            (jyy - mp.body_yy).abs() / mp.body_yy,
+        )
+    }
+
+    #[test]
+    fn patch_sums_converge_to_exact_mass_properties() {
+        let shapes = [
+            Shape::disk(0.034).unwrap(),
+            Shape::rectangle(0.06, 0.02).unwrap(),
+            Shape::polygon(&[[0.0, 0.0], [0.05, 0.01], [0.03, 0.04], [-0.01, 0.03]]).unwrap(),
+        ];
+        for s in &shapes {
+            let mut last_iz = f64::MAX;
+            for &n in &[4u32, 8, 16, 32, 64] {
+                let (ea, em, eiz, eix) = patch_errors(s, n);
+                // Areas are exact pieces: only rounding error.
+                assert!(ea < 1e-12, "{s:?} n={n}: area error {ea}");
+                assert!(em < 1e-12, "{s:?} n={n}: centroid error {em}");
+                // Point-centroid quadrature drops each cell's own second
+                // moment, an error O((h/r)^2): falls as n grows.
+                assert!(
+                    eiz <= last_iz * 1.0001 || eiz < 1e-3,
+                    "{s:?} n={n}: {eiz} after {last_iz}"
+                );
+                last_iz = eiz;
+                if n == 64 {
+                    // O((cell/width)^2): the 20 mm side of the rectangle is
+                    // 21 cells across at n = 64, so 0.2 %.
+                    assert!(
+                        eiz < 3e-3 && eix < 3e-3,
+                        "{s:?}: I_z err {eiz}, I_x err {eix}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn default_disk_patch_is_within_one_percent() {
+        let (_, _, eiz, eix) = patch_errors(&Shape::disk(0.034).unwrap(), 16);
+        assert!(eiz < 0.01 && eix < 0.01, "I_z {eiz}, I_x {eix}");
+    }
+
+    #[test]
+    fn resolution_is_validated() {
+        let d = Shape::disk(0.01).unwrap();
+        assert!(ContactPatch::new(&d, PatchResolution { cells_across: 1 }).is_err());
+        assert!(ContactPatch::new(&d, PatchResolution { cells_across: 201 }).is_err());
+    }
+}

@@ -1,1 +1,148 @@
-//! pressure (being written).
+//! The normal pressure over the contact patch.
+//!
+//! The contact must supply, at each material point, the normal specific
+//! force `a_n(ρ) = −b_z` of [`crate::kinematics`]; for the (X, Θ) plate
+//! `a_n = g cos Θ + Θ̈ y_r + 2 Θ̇ ẏ_r` (the paper's eq. (3) is Θ ≈ Θ̇ ≈ 0).
+//! `a_n` is affine in the offset ρ from the centre of mass, so it is fixed by
+//! three numbers (α, βx, βy).
+//!
+//! With the whole footprint on the plate, the pressure is `p = (m/A) a_n`
+//! (DESIGN.md). Where part of the footprint overhangs the plate edge, the
+//! pressure is the linear field over the supported cells that carries the
+//! same normal force and both tipping moments as the full field. Negative
+//! pressure anywhere is a lift-off (tipping) event, reported to the caller:
+//! the friction then uses the positive part, and the report says so.
+
+/// The affine normal specific force `a_n(ρ) = alpha + beta_x ρx + beta_y ρy` \[m/s²\].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NormalField {
+    /// a_n at the centre of mass \[m/s²\].
+    pub alpha: f64,
+    /// ∂a_n/∂ρx \[1/s²\].
+    pub beta_x: f64,
+    /// ∂a_n/∂ρy \[1/s²\].
+    pub beta_y: f64,
+}
+
+/// What the pressure computation found.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PressureSummary {
+    /// Total normal force N = m a_n(0) \[N\].
+    pub normal_force: f64,
+    /// Smallest pressure over the supported cells (before taking the
+    /// positive part) \[Pa\].
+    pub min_pressure: f64,
+    /// Number of cells on the plate.
+    pub supported_cells: usize,
+    /// Whether the object lifts or tips (negative pressure somewhere, no net
+    /// normal force, or too few supported cells to carry the moments).
+    pub lift_off: bool,
+}
+
+/// Fills `limit[i] = μ max(pᵢ, 0) Aᵢ` for cells at plate-frame offsets
+/// (`rx`, `ry`) from the centre of mass (`cx`, `cy`), given which cells are
+/// on the plate (`on_plate`), and returns the summary.
+#[allow(clippy::too_many_arguments)]
+pub fn friction_limits(
+    field: NormalField,
+    mass: f64,
+    area: f64,
+    mu: f64,
+    rx: &[f64],
+    ry: &[f64],
+    cell_area: &[f64],
+    on_plate: &[bool],
+    limit: &mut [f64],
+) -> PressureSummary {
+    let n = rx.len();
+    let normal_force = mass * field.alpha;
+    let supported = on_plate.iter().filter(|&&s| s).count();
+    // Pressure coefficients p(ρ) = p0 + px ρx + py ρy.
+    let (p0, px, py) = if supported == n {
+        let k = mass / area;
+        (k * field.alpha, k * field.beta_x, k * field.beta_y)
+    } else {
+        // Match force and both moments of the full field over the patch:
+        // Σ_S p Aᵢ [1, ρx, ρy] = Σ_all (m/A) a_n(ρᵢ) Aᵢ [1, ρx, ρy].
+        let k = mass / area;
+        let mut s = [0.0; 6]; // S0, Sx, Sy, Sxx, Sxy, Syy over supported cells
+        let mut t = [0.0; 3];
+        for i in 0..n {
+            let (x, y, a) = (rx[i], ry[i], cell_area[i]);
+            let an = field.alpha + field.beta_x * x + field.beta_y * y;
+            t[0] += k * an * a;
+            t[1] += k * an * a * x;
+            t[2] += k * an * a * y;
+            if on_plate[i] {
+                s[0] += a;
+                s[1] += a * x;
+                s[2] += a * y;
+                s[3] += a * x * x;
+                s[4] += a * x * y;
+                s[5] += a * y * y;
+            }
+        }
+        match solve3(
+            [[s[0], s[1], s[2]], [s[1], s[3], s[4]], [s[2], s[4], s[5]]],
+            t,
+        ) {
+            Some(p) => (p[0], p[1], p[2]),
+            None => {
+                // Too few cells to carry the moments: the object tips.
+                for l in limit.iter_mut() {
+                    *l = 0.0;
+                }
+                return PressureSummary {
+                    normal_force,
+                    min_pressure: f64::NEG_INFINITY,
+                    supported_cells: supported,
+                    lift_off: true,
+                };
+            }
+        }
+    };
+    let mut min_p = f64::INFINITY;
+    for i in 0..n {
+        if on_plate[i] {
+            let p = p0 + px * rx[i] + py * ry[i];
+            min_p = min_p.min(p);
+            limit[i] = mu * p.max(0.0) * cell_area[i];
+        } else {
+            limit[i] = 0.0;
+        }
+    }
+    if !(normal_force > 0.0) {
+        for l in limit.iter_mut() {
+            *l = 0.0;
+        }
+    }
+    PressureSummary {
+        normal_force,
+        min_pressure: min_p,
+        supported_cells: supported,
+        lift_off: !(normal_force > 0.0) || min_p < 0.0,
+    }
+}
+
+/// Solves a 3×3 system by Cramer's rule; None when (nearly) singular.
+fn solve3(a: [[f64; 3]; 3], b: [f64; 3]) -> Option<[f64; 3]> {
+    let det = |m: [[f64; 3]; 3]| {
+        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+            - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+            + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
+    };
+    let d = det(a);
+    let scale = a[0][0] * a[1][1] * a[2][2];
+    if !(d.abs() > 1e-9 * scale.abs()) || !d.is_finite() {
+        return None;
+    }
+    let mut x = [0.0; 3];
+    for (k, xk) in x.iter_mut().enumerate() {
+        let mut m = a;
+        for r in 0..3 {
+            m[r][k] = b[r];
+        }
+        *xk = det(m) / d;
+    }
+    Some(x)
+}
