@@ -1,0 +1,1 @@
+//! Six-DOF plate motion and the computed Table I (issue 7; being written).
