@@ -1,0 +1,193 @@
+//! Mapping of plate-core's [`PlateError`] onto the Python exception tree.
+//!
+//! The classes live in `hyperplate._errors` (pure Python, so that they can
+//! derive from both `PlateError` and `ValueError`/`TypeError`); each
+//! variant maps to one class, its message is the core's `Display` text and its
+//! fields become attributes of the exception.
+
+use std::any::Any;
+
+use plate_core::PlateError;
+use pyo3::exceptions::PyRuntimeError;
+use pyo3::prelude::*;
+
+/// The module that defines the exception classes.
+const ERRORS_MODULE: &str = "hyperplate._errors";
+
+/// Builds an instance of `hyperplate._errors.<class>` with `message` and the
+/// given attributes. Falls back to a `RuntimeError` only if the Python side
+/// is missing (a broken install), so an error is never lost.
+pub fn raise(
+    py: Python<'_>,
+    class: &str,
+    message: String,
+    attrs: &[(&str, Bound<'_, PyAny>)],
+) -> PyErr {
+    let build = || -> PyResult<PyErr> {
+        let cls = py.import(ERRORS_MODULE)?.getattr(class)?;
+        let exc = cls.call1((message.clone(),))?;
+        for (name, value) in attrs {
+            exc.setattr(*name, value)?;
+        }
+        Ok(PyErr::from_value(exc))
+    };
+    build().unwrap_or_else(|e| {
+        PyRuntimeError::new_err(format!(
+            "{message} (and {ERRORS_MODULE}.{class} failed: {e})"
+        ))
+    })
+}
+
+/// `hyperplate.PlateTypeError` with `message`.
+pub fn type_error(py: Python<'_>, message: String) -> PyErr {
+    raise(py, "PlateTypeError", message, &[])
+}
+
+/// `hyperplate.LogError` with `message`.
+pub fn log_error(py: Python<'_>, message: String) -> PyErr {
+    raise(py, "LogError", message, &[])
+}
+
+/// `hyperplate.ControlError` with `message`.
+pub fn control_error(py: Python<'_>, message: String) -> PyErr {
+    raise(py, "ControlError", message, &[])
+}
+
+/// The Python exception for a core error, with `prefix` (e.g. `"rollout 3: "`)
+/// in front of the core's message.
+pub fn plate_error_with(py: Python<'_>, err: &PlateError, prefix: &str) -> PyErr {
+    let msg = format!("{prefix}{err}");
+    let s = |v: &str| v.into_pyobject(py).map(|o| o.into_any());
+    let f = |v: f64| v.into_pyobject(py).map(|o| o.into_any());
+    let u = |v: u64| v.into_pyobject(py).map(|o| o.into_any());
+    let built: PyResult<PyErr> = (|| {
+        Ok(match *err {
+            PlateError::OutOfRange {
+                name,
+                value,
+                expected,
+            } => raise(
+                py,
+                "OutOfRangeError",
+                msg.clone(),
+                &[
+                    ("name", s(name)?),
+                    ("value", f(value)?),
+                    ("expected", s(expected)?),
+                ],
+            ),
+            PlateError::NonFinite { name, value } => raise(
+                py,
+                "NonFiniteError",
+                msg.clone(),
+                &[("name", s(name)?), ("value", f(value)?)],
+            ),
+            PlateError::InvalidPolygon { index, reason } => raise(
+                py,
+                "InvalidPolygonError",
+                msg.clone(),
+                &[("index", u(index as u64)?), ("reason", s(reason)?)],
+            ),
+            PlateError::InvalidTrajectory { reason } => raise(
+                py,
+                "InvalidTrajectoryError",
+                msg.clone(),
+                &[("reason", s(reason)?)],
+            ),
+            PlateError::SolverDiverged {
+                iterations,
+                residual,
+            } => raise(
+                py,
+                "SolverDivergedError",
+                msg.clone(),
+                &[
+                    ("iterations", u(u64::from(iterations))?),
+                    ("residual", f(residual)?),
+                ],
+            ),
+        })
+    })();
+    built.unwrap_or_else(|e| e)
+}
+
+/// The Python exception for a core error.
+pub fn plate_error(py: Python<'_>, err: &PlateError) -> PyErr {
+    plate_error_with(py, err, "")
+}
+
+/// Extension to turn `Result<T, PlateError>` into `PyResult<T>`.
+pub trait IntoPy<T> {
+    /// Maps the error with [`plate_error`].
+    fn py_err(self, py: Python<'_>) -> PyResult<T>;
+}
+
+impl<T> IntoPy<T> for Result<T, PlateError> {
+    fn py_err(self, py: Python<'_>) -> PyResult<T> {
+        self.map_err(|e| plate_error(py, &e))
+    }
+}
+
+/// A panic caught at the boundary (a bug: the core must not panic on any
+/// input); becomes `hyperplate.PlateError` so that no panic reaches Python.
+#[derive(Debug, Clone)]
+pub struct Panicked(pub String);
+
+impl Panicked {
+    /// From a `catch_unwind` payload.
+    pub fn from_payload(payload: Box<dyn Any + Send>) -> Self {
+        let text = payload
+            .downcast_ref::<&str>()
+            .map(|s| (*s).to_owned())
+            .or_else(|| payload.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "unknown panic payload".to_owned());
+        Panicked(text)
+    }
+
+    /// The Python exception.
+    pub fn to_py(&self, py: Python<'_>) -> PyErr {
+        raise(
+            py,
+            "PlateError",
+            format!(
+                "internal error in the Rust core (a bug, please report it with the inputs): {}",
+                self.0
+            ),
+            &[],
+        )
+    }
+}
+
+/// A core failure or a caught panic, carried out of a GIL-free section.
+#[derive(Debug, Clone)]
+pub enum CoreFailure {
+    /// A typed core error.
+    Plate(PlateError),
+    /// A panic (bug).
+    Panic(Panicked),
+}
+
+impl CoreFailure {
+    /// The Python exception, with `prefix` in front of the message.
+    pub fn to_py(&self, py: Python<'_>, prefix: &str) -> PyErr {
+        match self {
+            CoreFailure::Plate(e) => plate_error_with(py, e, prefix),
+            CoreFailure::Panic(p) => p.to_py(py),
+        }
+    }
+}
+
+impl From<PlateError> for CoreFailure {
+    fn from(e: PlateError) -> Self {
+        CoreFailure::Plate(e)
+    }
+}
+
+/// Runs `f`, turning a panic into [`CoreFailure::Panic`] (so it cannot
+/// unwind into Python or poison a worker thread's siblings).
+pub fn guarded<T>(f: impl FnOnce() -> Result<T, CoreFailure>) -> Result<T, CoreFailure> {
+    match std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)) {
+        Ok(r) => r,
+        Err(payload) => Err(CoreFailure::Panic(Panicked::from_payload(payload))),
+    }
+}

@@ -1,0 +1,79 @@
+"""hyperplate: dynamic non-prehensile manipulation on a two-DOF "hyper plate".
+
+A flat plate at the tip of a bar moves a thin object to any pose on itself
+with two motions: X (push/pull along the bar) and Θ (roll about the bar)
+(Higashimori, Utsumi, Kaneko, "Dexterous hyper plate inspired by pizza
+manipulation"). This package is the Python face of the Rust core:
+
+- parameters: :class:`Disk`, :class:`Rectangle`, :class:`Polygon`,
+  :class:`Object`, :class:`Plate`, :class:`Model`, :class:`ObjectState`;
+- open loop: :class:`Sinusoid`, :class:`SampledTrajectory`,
+  :class:`ConstantPlate`, :func:`simulate`, :func:`simulate_batch`;
+- errors: :class:`PlateError` and its subclasses;
+- figures: :mod:`hyperplate.plot`.
+
+Units are SI everywhere (m, kg, s, rad); the plots show mm and degrees.
+"""
+
+from __future__ import annotations
+
+from ._errors import (
+    ControlError,
+    InvalidPolygonError,
+    InvalidTrajectoryError,
+    LogError,
+    NonFiniteError,
+    OutOfRangeError,
+    PlateError,
+    PlateTypeError,
+    PlateValueError,
+    SolverDivergedError,
+)
+from .model import STANDARD_GRAVITY, Disk, Model, Object, ObjectState, Plate, Polygon, Rectangle, Shape
+from .simulate import (
+    OBJECT_FIELDS,
+    BatchRollout,
+    ContactStatus,
+    Events,
+    Rollout,
+    default_threads,
+    simulate,
+    simulate_batch,
+)
+from .trajectory import PLATE_FIELDS, ConstantPlate, SampledTrajectory, Sinusoid
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "STANDARD_GRAVITY",
+    "PLATE_FIELDS",
+    "OBJECT_FIELDS",
+    "Shape",
+    "Disk",
+    "Rectangle",
+    "Polygon",
+    "Object",
+    "Plate",
+    "Model",
+    "ObjectState",
+    "Sinusoid",
+    "SampledTrajectory",
+    "ConstantPlate",
+    "ContactStatus",
+    "Events",
+    "Rollout",
+    "BatchRollout",
+    "simulate",
+    "simulate_batch",
+    "default_threads",
+    "PlateError",
+    "PlateValueError",
+    "OutOfRangeError",
+    "NonFiniteError",
+    "InvalidPolygonError",
+    "InvalidTrajectoryError",
+    "ControlError",
+    "PlateTypeError",
+    "SolverDivergedError",
+    "LogError",
+]
