@@ -9,6 +9,7 @@ manipulation"). This package is the Python face of the Rust core:
   :class:`Object`, :class:`Plate`, :class:`Model`, :class:`ObjectState`;
 - open loop: :class:`Sinusoid`, :class:`SampledTrajectory`,
   :class:`ConstantPlate`, :func:`simulate`, :func:`simulate_batch`;
+- logs: :func:`read_log` (the control binary's MCAP logs into numpy);
 - errors: :class:`PlateError` and its subclasses;
 - figures: :mod:`hyperplate.plot`.
 
@@ -22,6 +23,7 @@ from ._errors import (
     InvalidPolygonError,
     InvalidTrajectoryError,
     LogError,
+    LogNotFoundError,
     NonFiniteError,
     OutOfRangeError,
     PlateError,
@@ -29,6 +31,7 @@ from ._errors import (
     PlateValueError,
     SolverDivergedError,
 )
+from .log import Channel, LogData, read_log
 from .model import STANDARD_GRAVITY, Disk, Model, Object, ObjectState, Plate, Polygon, Rectangle, Shape
 from .simulate import (
     OBJECT_FIELDS,
@@ -76,4 +79,8 @@ __all__ = [
     "PlateTypeError",
     "SolverDivergedError",
     "LogError",
+    "LogNotFoundError",
+    "read_log",
+    "LogData",
+    "Channel",
 ]

@@ -25,6 +25,7 @@ module raises these very classes (see ``crates/plate-py/src/errors.rs``).
     ├── PlateTypeError (TypeError)
     ├── SolverDivergedError (RuntimeError)  iterations, residual
     └── LogError (OSError)
+        └── LogNotFoundError (FileNotFoundError)
 """
 
 from __future__ import annotations
@@ -40,6 +41,7 @@ __all__ = [
     "PlateTypeError",
     "SolverDivergedError",
     "LogError",
+    "LogNotFoundError",
 ]
 
 
@@ -112,3 +114,7 @@ class SolverDivergedError(PlateError, RuntimeError):
 class LogError(PlateError, OSError):
     """An MCAP log could not be read: missing file, not an MCAP file, an
     unknown channel schema, or a corrupt record."""
+
+
+class LogNotFoundError(LogError, FileNotFoundError):
+    """The log file does not exist."""

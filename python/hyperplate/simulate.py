@@ -212,7 +212,8 @@ class BatchRollout(_Columns):
         return Rollout(t=self.t, plate=self.plate, object=self.object[i], status=self.status[i])
 
     def __repr__(self) -> str:
-        return f"BatchRollout(N={len(self)}, n={len(self.t)}, t_end={self.t[-1]:.4g} s)"
+        t_end = f"{self.t[-1]:.4g} s" if len(self.t) else "-"
+        return f"BatchRollout(N={len(self)}, n={len(self.t)}, t_end={t_end})"
 
 
 def default_threads() -> int:
@@ -230,7 +231,7 @@ def _steps(trajectory: Trajectory, dt: float, duration: float | None, steps: int
         if isinstance(trajectory, SampledTrajectory):
             duration = trajectory.duration
         else:
-            raise PlateTypeError("a Sinusoid never ends: give duration (s) or steps")
+            raise PlateTypeError(f"a {type(trajectory).__name__} never ends: give duration (s) or steps")
     d = real("duration", duration)
     if not np.isfinite(d) or d < 0:
         err = OutOfRangeError(f"duration [s] = {d!r} is out of range: expected a finite duration >= 0 s")

@@ -43,16 +43,6 @@ pub fn type_error(py: Python<'_>, message: String) -> PyErr {
     raise(py, "PlateTypeError", message, &[])
 }
 
-/// `hyperplate.LogError` with `message`.
-pub fn log_error(py: Python<'_>, message: String) -> PyErr {
-    raise(py, "LogError", message, &[])
-}
-
-/// `hyperplate.ControlError` with `message`.
-pub fn control_error(py: Python<'_>, message: String) -> PyErr {
-    raise(py, "ControlError", message, &[])
-}
-
 /// The Python exception for a core error, with `prefix` (e.g. `"rollout 3: "`)
 /// in front of the core's message.
 pub fn plate_error_with(py: Python<'_>, err: &PlateError, prefix: &str) -> PyErr {
@@ -189,5 +179,17 @@ pub fn guarded<T>(f: impl FnOnce() -> Result<T, CoreFailure>) -> Result<T, CoreF
     match std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)) {
         Ok(r) => r,
         Err(payload) => Err(CoreFailure::Panic(Panicked::from_payload(payload))),
+    }
+}
+
+/// Runs a plate-log call, catching a panic: `Err(Ok(e))` is the log error,
+/// `Err(Err(p))` a caught panic.
+pub fn guarded_log<T>(
+    f: impl FnOnce() -> Result<T, plate_log::LogError>,
+) -> Result<T, Result<plate_log::LogError, Panicked>> {
+    match std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)) {
+        Ok(Ok(v)) => Ok(v),
+        Ok(Err(e)) => Err(Ok(e)),
+        Err(payload) => Err(Err(Panicked::from_payload(payload))),
     }
 }

@@ -13,6 +13,7 @@
 mod batch;
 mod conv;
 mod errors;
+mod log;
 mod sim;
 
 use numpy::ndarray::Array1;
@@ -185,5 +186,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sim::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(sim::simulate_batch, m)?)?;
     m.add_function(wrap_pyfunction!(sim::trajectory_states, m)?)?;
+    m.add_function(wrap_pyfunction!(log::read_log, m)?)?;
     Ok(())
 }

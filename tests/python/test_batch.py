@@ -1,0 +1,90 @@
+"""Batches: a Monte Carlo batch equals the same rollouts run one by one, bit
+for bit, whatever the thread count; results come back in index order.
+
+Run: ``pytest tests/python/test_batch.py``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import hyperplate as hp
+
+
+def bits(a: np.ndarray) -> np.ndarray:
+    """The raw bits, so that -0.0 != 0.0 and NaNs compare (bitwise equality)."""
+    return np.ascontiguousarray(a).view(np.uint8)
+
+
+@pytest.fixture(scope="module")
+def setup() -> tuple[hp.Model, hp.Sinusoid, np.ndarray, np.ndarray]:
+    rng = np.random.default_rng(7)
+    n = 7  # odd, so that no thread count below splits it evenly
+    initial = np.column_stack(
+        [rng.uniform(0.040, 0.060, n), rng.uniform(-0.01, 0.01, n), rng.uniform(-np.pi, np.pi, n)]
+    )
+    mu = rng.uniform(0.4, 0.8, n)
+    motion = hp.Sinusoid(x_amplitude=0.008, theta_amplitude=-np.deg2rad(12.0), frequency=5.0)
+    return hp.Model.paper_disk(), motion, initial, mu
+
+
+def test_batch_equals_single_rollouts_bitwise(setup) -> None:
+    model, motion, initial, mu = setup
+    batch = hp.simulate_batch(model, motion, initial, mu=mu, duration=0.3, threads=2)
+    assert batch.object.shape == (len(mu), 301, 6)
+    for i in range(len(mu)):
+        one = hp.simulate(model.with_mu(float(mu[i])), motion, initial[i], duration=0.3)
+        assert np.array_equal(bits(batch.object[i]), bits(one.object)), f"rollout {i} differs"
+        assert np.array_equal(batch.status[i], one.status)
+        assert np.array_equal(bits(batch.t), bits(one.t))
+        assert np.array_equal(bits(batch.plate), bits(one.plate))
+        assert np.array_equal(bits(batch[i].object), bits(one.object))
+
+
+@pytest.mark.parametrize("threads", [1, 3, 8])
+def test_batch_does_not_depend_on_thread_count(setup, threads: int) -> None:
+    model, motion, initial, mu = setup
+    ref = hp.simulate_batch(model, motion, initial, mu=mu, duration=0.2, threads=2)
+    other = hp.simulate_batch(model, motion, initial, mu=mu, duration=0.2, threads=threads)
+    assert np.array_equal(bits(ref.object), bits(other.object))
+    assert np.array_equal(ref.status, other.status)
+
+
+def test_final_only_batch_keeps_the_last_sample(setup) -> None:
+    model, motion, initial, mu = setup
+    full = hp.simulate_batch(model, motion, initial, mu=mu, duration=0.2)
+    last = hp.simulate_batch(model, motion, initial, mu=mu, duration=0.2, keep_trajectories=False)
+    assert last.object.shape == (len(mu), 1, 6)
+    assert np.array_equal(bits(last.final), bits(full.final))
+    assert np.array_equal(last.fell, full.fell)
+    with pytest.raises(IndexError):
+        last[0]
+
+
+def test_default_mu_is_the_models(setup) -> None:
+    model, motion, initial, _ = setup
+    b = hp.simulate_batch(model, motion, initial[:2], steps=50)
+    assert np.all(b.mu == model.object.mu)
+    one = hp.simulate(model, motion, initial[1], steps=50)
+    assert np.array_equal(bits(b.object[1]), bits(one.object))
+
+
+def test_error_names_the_first_bad_rollout(setup) -> None:
+    model, motion, initial, mu = setup
+    bad = initial.copy()
+    bad[4, 0] = np.nan
+    bad[6, 1] = np.inf
+    for threads in (1, 2, 7):
+        with pytest.raises(hp.NonFiniteError, match=r"^rollout 4: "):
+            hp.simulate_batch(model, motion, bad, mu=mu, steps=10, threads=threads)
+    mus = mu.copy()
+    mus[2] = -1.0
+    with pytest.raises(hp.OutOfRangeError, match=r"^rollout 2: friction coefficient"):
+        hp.simulate_batch(model, motion, initial, mu=mus, steps=10)
+
+
+def test_empty_batch(setup) -> None:
+    model, motion, _, _ = setup
+    b = hp.simulate_batch(model, motion, np.zeros((0, 3)), steps=10)
+    assert len(b) == 0
