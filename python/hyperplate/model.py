@@ -250,7 +250,7 @@ class Model:
             object=Object(shape=Disk(radius=p["radius"]), mass=p["mass"], mu=p["mu"]),
             plate=Plate(x_min=p["x_min"], x_max=p["x_max"], y_min=p["y_min"], y_max=p["y_max"]),
             gravity=p["gravity"],
-            cells_across=p["cells_across"],
+            cells_across=int(p["cells_across"]),
         )
 
     def with_mu(self, mu: float) -> "Model":

@@ -55,7 +55,10 @@ def series(source: Any) -> Series:
         return source
     if hasattr(source, "series") and callable(source.series):
         return series(source.series())
-    get = (lambda k: source[k]) if isinstance(source, Mapping) else (lambda k: getattr(source, k))
+
+    def get(k: str) -> Any:
+        return source[k] if isinstance(source, Mapping) else getattr(source, k)
+
     try:
         vals = {k: np.asarray(get(k), dtype=np.float64) for k in _KEYS}
     except (KeyError, AttributeError) as exc:
@@ -201,12 +204,13 @@ def top_view(
     its centre's path. ``shape`` is a :class:`~hyperplate.Shape`, ``plate``
     a :class:`~hyperplate.Plate`; ``goal`` an ``(x, y, θ)`` drawn dashed."""
     import matplotlib.pyplot as plt
+    from matplotlib.patches import Rectangle
 
     s = series(source)
     outline = np.asarray(shape.outline())
     fig, ax = plt.subplots(figsize=(5.0, 5.0 * (plate.y_max - plate.y_min) / (plate.x_max - plate.x_min) + 0.6))
     ax.add_patch(
-        plt.Rectangle(
+        Rectangle(
             (plate.x_min * 1e3, plate.y_min * 1e3),
             (plate.x_max - plate.x_min) * 1e3,
             (plate.y_max - plate.y_min) * 1e3,

@@ -194,7 +194,7 @@ class BatchRollout(_Columns):
     mu: NDArray[np.float64]
 
     def __len__(self) -> int:
-        return self.object.shape[0]
+        return int(self.object.shape[0])
 
     @property
     def final(self) -> NDArray[np.float64]:
@@ -204,7 +204,8 @@ class BatchRollout(_Columns):
     @property
     def fell(self) -> NDArray[np.bool_]:
         """Whether each rollout's object fell, shape ``(N,)``."""
-        return self.status[:, -1] == ContactStatus.FELL
+        fell: NDArray[np.bool_] = self.status[:, -1] == ContactStatus.FELL
+        return fell
 
     def __getitem__(self, i: int) -> Rollout:
         if self.object.shape[1] != len(self.t):

@@ -1,0 +1,53 @@
+"""Type stub of the private native module ``hyperplate._native``
+(crates/plate-py). Use the public API in :mod:`hyperplate` instead: these
+functions take the public classes (duck-typed by attribute), already
+type-checked arrays, and return plain dicts of numpy arrays.
+
+Every function raises the classes of :mod:`hyperplate._errors`."""
+
+from typing import Any, Final
+
+import numpy as np
+from numpy.typing import NDArray
+
+STANDARD_GRAVITY: Final[float]
+CONTACT_STATUS_NAMES: Final[list[str]]
+__version__: Final[str]
+
+# shapes, objects, models (the argument is a hyperplate.Disk/Rectangle/Polygon,
+# Object, Plate or Model; validated by the core)
+def check_shape(shape: Any, /) -> None: ...
+def shape_area(shape: Any, /) -> float: ...
+def shape_bounding_radius(shape: Any, /) -> float: ...
+def shape_outline(shape: Any, /) -> NDArray[np.float64]: ...
+def shape_contains(shape: Any, points: NDArray[np.float64], /) -> NDArray[np.bool_]: ...
+def check_object(object: Any, /) -> None: ...
+def object_inertia(
+    object: Any, theta: NDArray[np.float64], /
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]: ...
+def check_plate(plate: Any, /) -> None: ...
+def check_model(model: Any, /) -> None: ...
+def check_trajectory(trajectory: Any, /) -> None: ...
+def paper_disk() -> dict[str, float]: ...  # plus "cells_across": int
+def default_cells_across() -> int: ...
+def default_threads() -> int: ...
+
+# open loop: returns {"t", "plate", "object", "status"}
+def simulate(
+    model: Any, trajectory: Any, initial: list[float] | NDArray[np.float64], h: float, steps: int, /
+) -> dict[str, NDArray[Any]]: ...
+def simulate_batch(
+    model: Any,
+    trajectory: Any,
+    initial: NDArray[np.float64],
+    mu: NDArray[np.float64],
+    h: float,
+    steps: int,
+    threads: int,
+    keep: bool,
+    /,
+) -> dict[str, NDArray[Any]]: ...
+def trajectory_states(trajectory: Any, t: NDArray[np.float64], /) -> NDArray[np.float64]: ...
+
+# logs: {"channels": {topic: {...}}, "metadata", "complete", "stopped_early", "messages"}
+def read_log(path: str, /) -> dict[str, Any]: ...
