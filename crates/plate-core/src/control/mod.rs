@@ -1,1 +1,208 @@
-//! Motion primitives, goal-set planner, sensor model and the 1 kHz controller (issue 3; being written).
+//! Motion primitives, the goal-set planner, the sensor model and the
+//! deterministic 1 kHz controller (paper Section V-D, eqs. (13)-(15), Fig. 9).
+//!
+//! # The pieces
+//!
+//! - [`limits`]: the actuator limits (stroke, speed, acceleration of X and Θ)
+//!   and the allocation-free return-to-rest law used on faults;
+//! - [`profile`]: plate trajectories that start and end at rest at X = 0, Θ = 0
+//!   (piecewise-constant acceleration and windowed sinusoids), evaluated
+//!   analytically at tick times;
+//! - [`predict`]: a one-dimensional Coulomb slide predictor the primitives use
+//!   to size a cycle (the same implicit step as the plant, on one axis);
+//! - [`primitives`]: the x-translation (eq. 13), y-translation (eq. 14) and
+//!   rotation (eq. 15) cycles, sized by the remaining error;
+//! - [`planner`]: the paper's Fig. 9 scheme (rotate, then x, then y, with
+//!   re-entry) as a small decision function;
+//! - [`sensor`]: vision with rate, latency, Gaussian noise and dropouts from an
+//!   explicit seed;
+//! - [`controller`]: the [`Controller`], one pure `update` per millisecond;
+//! - [`runner`]: the closed loop plant + sensor + controller at 1 kHz.
+//!
+//! # The 1 kHz contract
+//!
+//! [`Controller::update`] is called once per tick with the latest vision
+//! observation (or `None` on a dropout or between frames), the measured plate
+//! state and the tick index. It returns the plate set-point for the END of the
+//! tick (the state the plant should reach at `(tick + 1) · dt`), which is what
+//! [`crate::Model::step`] expects. It allocates nothing, reads no clock, draws
+//! no random numbers, and the same input sequence gives bit-identical output.
+//! The set-point never exceeds the [`ActuatorLimits`]; invalid or implausible
+//! input latches a [`Mode::Fault`] that brings the plate back to level and rest
+//! within the limits.
+//!
+//! # Signs
+//!
+//! θ, ω are counter-clockwise positive seen from +z_m (DESIGN.md). X and Θ in
+//! phase turn the object clockwise, anti-phase counter-clockwise (paper, after
+//! eq. 12); a positive rotation cycle (CCW) therefore commands Θ ∝ −X.
+
+pub mod controller;
+pub mod error;
+pub mod limits;
+pub mod planner;
+pub mod predict;
+pub mod primitives;
+pub mod profile;
+pub mod runner;
+pub mod sensor;
+mod util;
+
+pub use controller::{Controller, ControllerParams, Progress, Tuning};
+pub use error::ControlError;
+pub use limits::ActuatorLimits;
+pub use planner::Step;
+pub use runner::{Event, EventKind, RunOptions, RunResult, TickRecord, run_closed_loop};
+pub use sensor::{Observation, Sensor, SensorParams};
+
+/// The plate set-point the controller commands each tick: X \[m\], Ẋ \[m/s\],
+/// Ẍ \[m/s²\], Θ \[rad\], Θ̇ \[rad/s\], Θ̈ \[rad/s²\], for the end of the tick.
+pub type SetPoint = crate::PlateState;
+
+/// A goal pose of the object's centre of mass and heading in Σm \[m, m, rad\].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Goal {
+    /// x of the centre of mass in Σm \[m\].
+    pub x: f64,
+    /// y of the centre of mass in Σm \[m\].
+    pub y: f64,
+    /// Heading, counter-clockwise positive \[rad\]; any finite value, compared modulo 2π.
+    pub theta: f64,
+}
+
+impl Goal {
+    /// A goal from millimetres and degrees (the paper's units), e.g.
+    /// `Goal::from_mm_deg(70.0, 20.0, 120.0)`.
+    pub fn from_mm_deg(x_mm: f64, y_mm: f64, theta_deg: f64) -> Goal {
+        Goal {
+            x: x_mm * 1e-3,
+            y: y_mm * 1e-3,
+            theta: theta_deg.to_radians(),
+        }
+    }
+}
+
+/// Which axes a goal constrains. The paper's basic x- and y-motion experiments
+/// drive one axis alone; the goal-set experiment drives all three.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Axes {
+    /// Drive the heading θ (the rotation primitive, eq. 15).
+    pub theta: bool,
+    /// Drive x (the x-translation primitive, eq. 13).
+    pub x: bool,
+    /// Drive y (the y-translation primitive, eq. 14).
+    pub y: bool,
+}
+
+impl Axes {
+    /// All three axes: the goal-set scheme of Fig. 9.
+    pub const ALL: Axes = Axes {
+        theta: true,
+        x: true,
+        y: true,
+    };
+    /// x alone (the paper's Fig. 13 experiment).
+    pub const X_ONLY: Axes = Axes {
+        theta: false,
+        x: true,
+        y: false,
+    };
+    /// y alone (the paper's Fig. 15 experiment).
+    pub const Y_ONLY: Axes = Axes {
+        theta: false,
+        x: false,
+        y: true,
+    };
+}
+
+impl Default for Axes {
+    fn default() -> Self {
+        Axes::ALL
+    }
+}
+
+/// The goal tolerance: the controller reports [`Mode::Done`] when its pose
+/// estimate is inside it on every driven axis.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tolerance {
+    /// Position tolerance on x and y \[m\] (default 1 mm, range (0, 20 mm]).
+    pub position: f64,
+    /// Heading tolerance \[rad\] (default 2°, range (0, 45°]).
+    pub angle: f64,
+}
+
+impl Default for Tolerance {
+    fn default() -> Self {
+        Tolerance {
+            position: 1.0e-3,
+            angle: 2.0_f64.to_radians(),
+        }
+    }
+}
+
+/// Why the controller faulted. The fault is latched until
+/// [`Controller::clear_fault`]; meanwhile the plate returns to level and rest.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FaultReason {
+    /// An observation had a NaN or infinite coordinate.
+    NonFiniteObservation,
+    /// The measured plate state had a NaN or infinite entry.
+    NonFinitePlate,
+    /// The measured plate state is outside the actuator limits or far from
+    /// the last set-point (the actuators do not follow).
+    PlateTracking,
+    /// The observed centre of mass is off the plate (the object fell or vision
+    /// reports nonsense).
+    ObjectOffPlate,
+    /// Two successive observations are further apart than the object can move.
+    ObservationJump,
+    /// An observation claims a capture tick in the future, or ticks went backwards.
+    BadTiming,
+    /// No observation for longer than [`Tuning::vision_timeout`] while one was needed.
+    VisionLost,
+}
+
+impl FaultReason {
+    /// A short human-readable explanation.
+    pub fn describe(&self) -> &'static str {
+        match self {
+            FaultReason::NonFiniteObservation => "observation has a non-finite coordinate",
+            FaultReason::NonFinitePlate => "measured plate state has a non-finite entry",
+            FaultReason::PlateTracking => {
+                "measured plate state is outside the limits or does not follow the set-point"
+            }
+            FaultReason::ObjectOffPlate => "observed object centre is off the plate",
+            FaultReason::ObservationJump => {
+                "observation jumped further than the object can move between frames"
+            }
+            FaultReason::BadTiming => "tick did not increase or observation is from the future",
+            FaultReason::VisionLost => "no observation within the vision timeout",
+        }
+    }
+}
+
+impl core::fmt::Display for FaultReason {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str(self.describe())
+    }
+}
+
+/// What the controller is doing (paper Fig. 9 steps plus bookkeeping states).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Mode {
+    /// No goal: the plate is held level at rest.
+    Idle,
+    /// Step 1 of Fig. 9: a rotation cycle (eq. 15) is running.
+    Rotate,
+    /// Step 2 of Fig. 9: an x-translation cycle (eq. 13) is running.
+    TranslateX,
+    /// Step 3 of Fig. 9: a y-translation cycle (eq. 14) is running.
+    TranslateY,
+    /// Between cycles: plate level at rest while the pose estimate settles.
+    Hold,
+    /// The pose estimate is inside the goal tolerance; the plate is held level
+    /// and the pose watched (a disturbance re-enters the needed step).
+    Done,
+    /// Latched fault: the plate returns to level and rest. Carries the reason.
+    Fault(FaultReason),
+}

@@ -1,0 +1,785 @@
+//! The deterministic 1 kHz controller: Fig. 9's goal-set scheme driving the
+//! primitives of eqs. (13)-(15) from vision observations.
+//!
+//! Each tick it either plays the current cycle (open loop: a cycle is a
+//! rest-to-rest plate trajectory planned from the pose estimate), or, with
+//! the plate level at rest, averages observations into a pose estimate and,
+//! once [`Tuning::measure_frames`] frames are in, decides the next step with
+//! the [`crate::control::planner`] and designs its cycle, sized by the
+//! remaining error times [`Tuning::gain`] and corrected by an adaptive factor
+//! per step (observed change / predicted change of the previous cycles).
+
+use super::error::{ControlError, check_range};
+use super::limits::{ActuatorLimits, return_to_rest};
+use super::planner::{Planner, Step};
+use super::primitives::{Ctx, Cycle, design_rotation, design_x, design_y};
+use super::sensor::Observation;
+use super::util::{abs, atan, sign, wrap_angle};
+use super::{Axes, FaultReason, Goal, Mode, SetPoint, Tolerance};
+use crate::{ModelParams, PlateGeometry, PlateState};
+
+/// Tuning of the primitives and the scheme. The defaults are what the
+/// closed-loop tests on the paper's disk were run with.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tuning {
+    /// Fraction of the remaining error a cycle aims for (default 0.8, range (0, 1]).
+    pub gain: f64,
+    /// An axis is completed when its error is within this fraction of the
+    /// goal tolerance (default 0.4, range (0, 1]).
+    pub aim_fraction: f64,
+    /// A completed axis is re-entered when its error exceeds this fraction of
+    /// the goal tolerance (default 0.8, range [aim_fraction, 1]).
+    pub reenter_fraction: f64,
+    /// x pull: |Ẍ| of the hard pull as a fraction of the X acceleration
+    /// limit (default 0.95, range (0, 1]).
+    pub x_pull_accel_fraction: f64,
+    /// x pull: |Ẍ| of the gentle stop after the pull, in units of μg
+    /// (default 0.85, range (0, 1)): below μg so the object sticks again.
+    pub x_stop_accel_mu: f64,
+    /// x: |Ẍ| of the slow moves that carry the object, in units of μg
+    /// (default 0.7, range (0, 1)).
+    pub x_slow_accel_mu: f64,
+    /// y: largest tilt as a fraction of the Θ stroke (default 0.9, range (0, 1]).
+    pub y_tilt_max_fraction: f64,
+    /// y: longest hold at the largest tilt \[s\] (default 0.3, range [0, 2]).
+    pub y_hold_max: f64,
+    /// Lift-off margin: |Θ̈| · (distance of the object's far edge from the
+    /// bar axis) is kept below this fraction of g cos Θ (default 0.5, range (0, 1)).
+    pub liftoff_margin: f64,
+    /// A y cycle is refused if the predicted normal specific force anywhere
+    /// on the object drops below this fraction of g (default 0.2, range [0, 1)).
+    pub liftoff_min_normal: f64,
+    /// Rotation: frequency of the X and Θ sinusoids \[Hz\] (default 5, as the
+    /// paper's 10π rad/s; range (0, 50]).
+    pub rot_frequency: f64,
+    /// Rotation: X amplitude \[m\] (default 0.008, as the paper; range (0, stroke]).
+    pub rot_x_amplitude: f64,
+    /// Rotation: the window's ramps, in periods (default 1, range [0.5, 10]).
+    pub rot_ramp_periods: f64,
+    /// Rotation: most flat periods per cycle (default 4, range 1..=50).
+    pub rot_max_flat_periods: u32,
+    /// Rotation: largest Θ amplitude \[rad\] (default 12°, the paper's; range (0, stroke]).
+    pub rot_theta_max: f64,
+    /// Rotation: smallest Θ amplitude \[rad\] (default 0.5°, range [0, rot_theta_max]).
+    pub rot_theta_min: f64,
+    /// Rotation: phase of Θ relative to the anti-phase (CCW) sinusoid \[rad\]
+    /// (default 0, the paper's pure anti-phase; range [−π, π]).
+    pub rot_phase: f64,
+    /// Rotation: extra rest ticks after a rotation burst (default 30).
+    pub rot_extra_settle_ticks: u64,
+    /// Rest ticks after every cycle's motion before frames are averaged (default 10).
+    pub settle_ticks: u64,
+    /// Frames averaged into one pose estimate (default 15, range 1..=1000).
+    pub measure_frames: u32,
+    /// Fault if no frame arrives for this long while one is needed \[s\]
+    /// (default 0.3, range (0, 10]).
+    pub vision_timeout: f64,
+    /// The reachable region is the plate shrunk by this margin \[m\] (default
+    /// 0.005, range [0, 0.05]).
+    pub goal_margin: f64,
+    /// Fault braking uses this fraction of the acceleration limits (default
+    /// 0.5, range (0, 1]); every cycle is checked brakeable at 0.9 × that.
+    pub fault_decel_fraction: f64,
+    /// Fastest plausible object speed relative to the plate \[m/s\] (default
+    /// 1.0): a frame further than this allows from the previous one (plus
+    /// [`Tuning::jump_slack`]) is implausible.
+    pub max_object_speed: f64,
+    /// Slack of the jump test \[m\] (default 0.005, 25 σ of the default noise).
+    pub jump_slack: f64,
+    /// Largest |measured − commanded| plate X \[m\] before a tracking fault (default 0.002).
+    pub tracking_tolerance_x: f64,
+    /// Largest |measured − commanded| plate Θ \[rad\] before a tracking fault (default 2°).
+    pub tracking_tolerance_theta: f64,
+}
+
+impl Default for Tuning {
+    fn default() -> Self {
+        Tuning {
+            gain: 0.8,
+            aim_fraction: 0.4,
+            reenter_fraction: 0.8,
+            x_pull_accel_fraction: 0.95,
+            x_stop_accel_mu: 0.85,
+            x_slow_accel_mu: 0.7,
+            y_tilt_max_fraction: 0.9,
+            y_hold_max: 0.3,
+            liftoff_margin: 0.5,
+            liftoff_min_normal: 0.2,
+            rot_frequency: 5.0,
+            rot_x_amplitude: 0.008,
+            rot_ramp_periods: 1.0,
+            rot_max_flat_periods: 4,
+            rot_theta_max: 12.0_f64.to_radians(),
+            rot_theta_min: 0.5_f64.to_radians(),
+            rot_phase: 0.0,
+            rot_extra_settle_ticks: 30,
+            settle_ticks: 10,
+            measure_frames: 15,
+            vision_timeout: 0.3,
+            goal_margin: 0.005,
+            fault_decel_fraction: 0.5,
+            max_object_speed: 1.0,
+            jump_slack: 0.005,
+            tracking_tolerance_x: 0.002,
+            tracking_tolerance_theta: 2.0_f64.to_radians(),
+        }
+    }
+}
+
+impl Tuning {
+    /// Checks every field's range (see the field docs).
+    pub fn validate(&self) -> Result<(), ControlError> {
+        check_range("tuning.gain [-]", self.gain, 1e-3, 1.0)?;
+        check_range("tuning.aim_fraction [-]", self.aim_fraction, 1e-3, 1.0)?;
+        check_range(
+            "tuning.reenter_fraction [-]",
+            self.reenter_fraction,
+            self.aim_fraction,
+            1.0,
+        )?;
+        check_range(
+            "tuning.x_pull_accel_fraction [-]",
+            self.x_pull_accel_fraction,
+            1e-3,
+            1.0,
+        )?;
+        check_range(
+            "tuning.x_stop_accel_mu [-]",
+            self.x_stop_accel_mu,
+            1e-3,
+            0.999,
+        )?;
+        check_range(
+            "tuning.x_slow_accel_mu [-]",
+            self.x_slow_accel_mu,
+            1e-3,
+            0.999,
+        )?;
+        check_range(
+            "tuning.y_tilt_max_fraction [-]",
+            self.y_tilt_max_fraction,
+            1e-3,
+            1.0,
+        )?;
+        check_range("tuning.y_hold_max [s]", self.y_hold_max, 0.0, 2.0)?;
+        check_range(
+            "tuning.liftoff_margin [-]",
+            self.liftoff_margin,
+            1e-3,
+            0.999,
+        )?;
+        check_range(
+            "tuning.liftoff_min_normal [-]",
+            self.liftoff_min_normal,
+            0.0,
+            0.999,
+        )?;
+        check_range("tuning.rot_frequency [Hz]", self.rot_frequency, 1e-3, 50.0)?;
+        check_range(
+            "tuning.rot_x_amplitude [m]",
+            self.rot_x_amplitude,
+            1e-6,
+            0.5,
+        )?;
+        check_range(
+            "tuning.rot_ramp_periods [-]",
+            self.rot_ramp_periods,
+            0.5,
+            10.0,
+        )?;
+        check_range(
+            "tuning.rot_max_flat_periods [-]",
+            self.rot_max_flat_periods as f64,
+            1.0,
+            50.0,
+        )?;
+        check_range("tuning.rot_theta_max [rad]", self.rot_theta_max, 1e-4, 1.4)?;
+        check_range(
+            "tuning.rot_theta_min [rad]",
+            self.rot_theta_min,
+            0.0,
+            self.rot_theta_max,
+        )?;
+        check_range(
+            "tuning.rot_phase [rad]",
+            self.rot_phase,
+            -core::f64::consts::PI,
+            core::f64::consts::PI,
+        )?;
+        check_range(
+            "tuning.measure_frames [-]",
+            self.measure_frames as f64,
+            1.0,
+            1000.0,
+        )?;
+        check_range("tuning.vision_timeout [s]", self.vision_timeout, 1e-3, 10.0)?;
+        check_range("tuning.goal_margin [m]", self.goal_margin, 0.0, 0.05)?;
+        check_range(
+            "tuning.fault_decel_fraction [-]",
+            self.fault_decel_fraction,
+            1e-3,
+            1.0,
+        )?;
+        check_range(
+            "tuning.max_object_speed [m/s]",
+            self.max_object_speed,
+            1e-3,
+            100.0,
+        )?;
+        check_range("tuning.jump_slack [m]", self.jump_slack, 0.0, 1.0)?;
+        check_range(
+            "tuning.tracking_tolerance_x [m]",
+            self.tracking_tolerance_x,
+            0.0,
+            1.0,
+        )?;
+        check_range(
+            "tuning.tracking_tolerance_theta [rad]",
+            self.tracking_tolerance_theta,
+            0.0,
+            1.0,
+        )?;
+        Ok(())
+    }
+}
+
+/// Everything the controller needs to know, fixed at construction.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ControllerParams {
+    /// Actuator limits (default: [`ActuatorLimits::default`]).
+    pub limits: ActuatorLimits,
+    /// The plate's extent (for goal validation and the off-plate test).
+    pub plate: PlateGeometry,
+    /// Friction coefficient μ assumed by the primitives (range (0, 2]).
+    pub mu: f64,
+    /// Gravity \[m/s²\] (range (0, 100]).
+    pub gravity: f64,
+    /// The object's bounding radius \[m\] (range (0, 0.5]): sizes the lift-off caps.
+    pub object_radius: f64,
+    /// The goal tolerance (default [`Tolerance::default`]).
+    pub tolerance: Tolerance,
+    /// Which axes goals drive (default all: the Fig. 9 scheme).
+    pub axes: Axes,
+    /// Tick length \[s\] (default 0.001; range [1e-4, 0.01]).
+    pub dt: f64,
+    /// Tuning of the primitives and the scheme.
+    pub tuning: Tuning,
+}
+
+impl ControllerParams {
+    /// Parameters matching a plant model: its μ, g, plate and the object's
+    /// bounding radius, with default limits, tolerance, axes, dt and tuning.
+    pub fn for_model(model: &ModelParams) -> ControllerParams {
+        ControllerParams {
+            limits: ActuatorLimits::default(),
+            plate: model.plate,
+            mu: model.object.mu,
+            gravity: model.gravity,
+            object_radius: model.object.shape.bounding_radius(),
+            tolerance: Tolerance::default(),
+            axes: Axes::ALL,
+            dt: 1e-3,
+            tuning: Tuning::default(),
+        }
+    }
+
+    /// Checks the ranges, and that the limits can generate every primitive the
+    /// driven axes need: x needs the pull's |Ẍ| above μg (eq. 1), y needs the
+    /// largest tilt above atan μ (eq. 2), rotation needs the X sinusoid's
+    /// A(2πf)² above μg (eq. 12) and inside the X limits.
+    pub fn validate(&self) -> Result<(), ControlError> {
+        self.limits.validate()?;
+        self.tuning.validate()?;
+        check_range("mu [-]", self.mu, 1e-3, 2.0)?;
+        check_range("gravity [m/s^2]", self.gravity, 1e-3, 100.0)?;
+        check_range("object_radius [m]", self.object_radius, 1e-4, 0.5)?;
+        check_range("dt [s]", self.dt, 1e-4, 0.01)?;
+        check_range(
+            "tolerance.position [m]",
+            self.tolerance.position,
+            1e-6,
+            0.02,
+        )?;
+        check_range(
+            "tolerance.angle [rad]",
+            self.tolerance.angle,
+            1e-6,
+            core::f64::consts::FRAC_PI_4,
+        )?;
+        let p = &self.plate;
+        if !(p.x_min.is_finite()
+            && p.x_max.is_finite()
+            && p.y_min.is_finite()
+            && p.y_max.is_finite()
+            && p.x_max - p.x_min > 2.0 * self.tuning.goal_margin
+            && p.y_max - p.y_min > 2.0 * self.tuning.goal_margin)
+        {
+            return Err(ControlError::ParamOutOfRange {
+                name: "plate width minus 2 goal_margin [m]",
+                value: (p.x_max - p.x_min).min(p.y_max - p.y_min),
+                min: 2.0 * self.tuning.goal_margin,
+                max: f64::INFINITY,
+            });
+        }
+        let mug = self.mu * self.gravity;
+        if self.axes.x {
+            let a = self.tuning.x_pull_accel_fraction * self.limits.x.accel;
+            if a <= 1.05 * mug {
+                return Err(ControlError::LimitsTooLow {
+                    primitive: "slide the object along x (eq. 1)",
+                    quantity: "pull |X''| [m/s^2]",
+                    needed: 1.05 * mug,
+                    limit: a,
+                });
+            }
+        }
+        if self.axes.y {
+            let tilt = self.tuning.y_tilt_max_fraction * self.limits.theta.stroke;
+            let needed = atan(self.mu) + 1.0_f64.to_radians();
+            if tilt <= needed {
+                return Err(ControlError::LimitsTooLow {
+                    primitive: "slide the object along y (eq. 2)",
+                    quantity: "tilt |Theta| [rad]",
+                    needed,
+                    limit: tilt,
+                });
+            }
+        }
+        if self.axes.theta {
+            let om = 2.0 * core::f64::consts::PI * self.tuning.rot_frequency;
+            let a = self.tuning.rot_x_amplitude * om * om;
+            if a <= 1.05 * mug {
+                return Err(ControlError::LimitsTooLow {
+                    primitive: "rotate the object (eq. 12): the X sinusoid must slide it",
+                    quantity: "rot_x_amplitude (2 pi rot_frequency)^2 [m/s^2]",
+                    needed: 1.05 * mug,
+                    limit: a,
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// How far the controller has got, for displays and logs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Progress {
+    /// The current mode.
+    pub mode: Mode,
+    /// The step of the running or last cycle.
+    pub step: Option<Step>,
+    /// The latest pose estimate \[x m, y m, θ rad\] (averaged frames at rest).
+    pub estimate: Option<[f64; 3]>,
+    /// Goal minus estimate \[x m, y m, θ rad (wrapped to (−π, π])\].
+    pub error: Option<[f64; 3]>,
+    /// Cycles started since the goal was set.
+    pub cycles: u32,
+    /// Adaptive correction factors (observed / predicted change) \[θ, x, y\].
+    pub adapt: [f64; 3],
+}
+
+#[derive(Debug, Clone, Copy, Default)]
+struct Accum {
+    n: u32,
+    sx: f64,
+    sy: f64,
+    sdt: f64,
+    ref_theta: f64,
+}
+
+impl Accum {
+    fn add(&mut self, o: &Observation) {
+        if self.n == 0 {
+            self.ref_theta = o.theta;
+        }
+        self.n += 1;
+        self.sx += o.x;
+        self.sy += o.y;
+        self.sdt += wrap_angle(o.theta - self.ref_theta);
+    }
+    fn mean(&self) -> [f64; 3] {
+        let n = self.n as f64;
+        [
+            self.sx / n,
+            self.sy / n,
+            wrap_angle(self.ref_theta + self.sdt / n),
+        ]
+    }
+}
+
+/// The 1 kHz controller. See the module docs of [`crate::control`] for the
+/// contract of [`Controller::update`].
+#[derive(Debug, Clone)]
+pub struct Controller {
+    params: ControllerParams,
+    goal: Option<Goal>,
+    mode: Mode,
+    planner: Planner,
+    cycle: Option<(Cycle, u64)>,
+    last_step: Option<Step>,
+    last_sp: SetPoint,
+    last_tick: Option<u64>,
+    last_obs: Option<Observation>,
+    last_obs_tick: u64,
+    wait_since: u64,
+    acc: Accum,
+    measure_from: u64,
+    estimate: Option<[f64; 3]>,
+    before: Option<[f64; 3]>,
+    last_pred: Option<f64>,
+    adapt: [f64; 3],
+    cycles: u32,
+    fault: Option<FaultReason>,
+}
+
+impl Controller {
+    /// A controller from validated parameters, with no goal (mode Idle).
+    pub fn new(params: ControllerParams) -> Result<Controller, ControlError> {
+        params.validate()?;
+        Ok(Controller {
+            params,
+            goal: None,
+            mode: Mode::Idle,
+            planner: Planner::default(),
+            cycle: None,
+            last_step: None,
+            last_sp: SetPoint::default(),
+            last_tick: None,
+            last_obs: None,
+            last_obs_tick: 0,
+            wait_since: 0,
+            acc: Accum::default(),
+            measure_from: 0,
+            estimate: None,
+            before: None,
+            last_pred: None,
+            adapt: [1.0; 3],
+            cycles: 0,
+            fault: None,
+        })
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &ControllerParams {
+        &self.params
+    }
+
+    /// The reachable region for goal centres: (x_min, x_max, y_min, y_max) \[m\].
+    pub fn reachable_region(&self) -> (f64, f64, f64, f64) {
+        let p = &self.params.plate;
+        let m = self.params.tuning.goal_margin;
+        (p.x_min + m, p.x_max - m, p.y_min + m, p.y_max - m)
+    }
+
+    /// Sets the goal. Refuses a non-finite goal and a centre outside the
+    /// reachable region ([`Controller::reachable_region`]). A running cycle
+    /// finishes first; the scheme then restarts from step 1 of Fig. 9.
+    pub fn set_goal(&mut self, goal: Goal) -> Result<(), ControlError> {
+        if !(goal.x.is_finite() && goal.y.is_finite() && goal.theta.is_finite()) {
+            return Err(ControlError::GoalNotFinite {
+                x: goal.x,
+                y: goal.y,
+                theta: goal.theta,
+            });
+        }
+        let (x_min, x_max, y_min, y_max) = self.reachable_region();
+        if goal.x < x_min || goal.x > x_max || goal.y < y_min || goal.y > y_max {
+            return Err(ControlError::GoalUnreachable {
+                x: goal.x,
+                y: goal.y,
+                x_min,
+                x_max,
+                y_min,
+                y_max,
+            });
+        }
+        self.goal = Some(goal);
+        self.planner.reset();
+        self.cycles = 0;
+        if self.fault.is_none() && self.cycle.is_none() {
+            self.mode = Mode::Hold;
+        }
+        Ok(())
+    }
+
+    /// Drops the goal: the plate is held level at rest (after a running cycle).
+    pub fn clear_goal(&mut self) {
+        self.goal = None;
+        if self.fault.is_none() && self.cycle.is_none() {
+            self.mode = Mode::Idle;
+        }
+    }
+
+    /// The goal, if any.
+    pub fn goal(&self) -> Option<Goal> {
+        self.goal
+    }
+
+    /// Clears a latched fault. The plate keeps returning to rest if it is not
+    /// there yet; the scheme restarts from step 1 once it is.
+    pub fn clear_fault(&mut self) {
+        if self.fault.take().is_some() {
+            self.planner.reset();
+            self.last_obs = None;
+            self.acc = Accum::default();
+            self.mode = if self.goal.is_some() {
+                Mode::Hold
+            } else {
+                Mode::Idle
+            };
+        }
+    }
+
+    /// The current mode.
+    pub fn mode(&self) -> Mode {
+        self.mode
+    }
+
+    /// The last set-point returned by [`Controller::update`].
+    pub fn last_setpoint(&self) -> SetPoint {
+        self.last_sp
+    }
+
+    /// Progress of the scheme.
+    pub fn progress(&self) -> Progress {
+        let error = match (self.estimate, self.goal) {
+            (Some(e), Some(g)) => Some([g.x - e[0], g.y - e[1], wrap_angle(g.theta - e[2])]),
+            _ => None,
+        };
+        Progress {
+            mode: self.mode,
+            step: self.cycle.map(|(c, _)| c.step).or(self.last_step),
+            estimate: self.estimate,
+            error,
+            cycles: self.cycles,
+            adapt: self.adapt,
+        }
+    }
+
+    fn enter_fault(&mut self, why: FaultReason) {
+        if self.fault.is_none() {
+            self.fault = Some(why);
+        }
+        self.cycle = None;
+        self.mode = Mode::Fault(self.fault.unwrap_or(why));
+    }
+
+    fn rest_law(&self) -> SetPoint {
+        let l = &self.params.limits;
+        let f = self.params.tuning.fault_decel_fraction;
+        let dt = self.params.dt;
+        let s = &self.last_sp;
+        let (x, xd, xdd) = return_to_rest(s.x, s.x_dot, l.x.speed, f * l.x.accel, dt);
+        let (t, td, tdd) =
+            return_to_rest(s.theta, s.theta_dot, l.theta.speed, f * l.theta.accel, dt);
+        SetPoint {
+            x,
+            x_dot: xd,
+            x_ddot: xdd,
+            theta: t,
+            theta_dot: td,
+            theta_ddot: tdd,
+        }
+    }
+
+    fn check_inputs(&mut self, obs: Option<&Observation>, plate: &PlateState, tick: u64) {
+        if let Some(lt) = self.last_tick
+            && tick <= lt
+        {
+            self.enter_fault(FaultReason::BadTiming);
+        }
+        let finite = plate.x.is_finite()
+            && plate.x_dot.is_finite()
+            && plate.x_ddot.is_finite()
+            && plate.theta.is_finite()
+            && plate.theta_dot.is_finite()
+            && plate.theta_ddot.is_finite();
+        let t = self.params.tuning;
+        if !finite {
+            self.enter_fault(FaultReason::NonFinitePlate);
+        } else if abs(plate.x - self.last_sp.x) > t.tracking_tolerance_x
+            || abs(plate.theta - self.last_sp.theta) > t.tracking_tolerance_theta
+        {
+            self.enter_fault(FaultReason::PlateTracking);
+        }
+        if let Some(o) = obs {
+            let p = self.params.plate;
+            if !(o.x.is_finite() && o.y.is_finite() && o.theta.is_finite()) {
+                self.enter_fault(FaultReason::NonFiniteObservation);
+            } else if o.capture_tick > tick {
+                self.enter_fault(FaultReason::BadTiming);
+            } else if o.x < p.x_min || o.x > p.x_max || o.y < p.y_min || o.y > p.y_max {
+                self.enter_fault(FaultReason::ObjectOffPlate);
+            } else {
+                if let Some(prev) = self.last_obs {
+                    let gap = o.capture_tick.saturating_sub(prev.capture_tick) as f64;
+                    let allowed = t.jump_slack + t.max_object_speed * gap * self.params.dt;
+                    let (dx, dy) = (o.x - prev.x, o.y - prev.y);
+                    if o.capture_tick < prev.capture_tick {
+                        self.enter_fault(FaultReason::BadTiming);
+                    } else if dx * dx + dy * dy > allowed * allowed {
+                        self.enter_fault(FaultReason::ObservationJump);
+                    }
+                }
+                self.last_obs = Some(*o);
+                self.last_obs_tick = tick;
+            }
+        }
+    }
+
+    /// One tick: the set-point for the end of tick `tick`, from the latest
+    /// observation (`None` when no frame arrived this tick), the measured plate
+    /// state (at the start of the tick, i.e. where the last set-point should
+    /// have brought it) and the tick index (strictly increasing; the plant
+    /// runs at [`ControllerParams::dt`] per tick). Allocation-free, no clock,
+    /// no randomness; bit-identical outputs for identical input sequences.
+    /// Never returns a set-point outside the limits.
+    pub fn update(&mut self, obs: Option<&Observation>, plate: &PlateState, tick: u64) -> SetPoint {
+        self.check_inputs(obs, plate, tick);
+        self.last_tick = Some(tick);
+        if self.fault.is_some() {
+            let sp = self.rest_law();
+            self.last_sp = sp;
+            return sp;
+        }
+        // a running cycle: play it open loop
+        if let Some((c, start)) = self.cycle {
+            let k = tick - start + 1;
+            if k < c.total_ticks {
+                let sp = c.sample(k, self.params.dt);
+                self.last_sp = sp;
+                return sp;
+            }
+            // the cycle is over: measure the result before deciding again
+            self.cycle = None;
+            self.mode = Mode::Hold;
+            self.measure_from = tick;
+            self.acc = Accum::default();
+            self.wait_since = tick;
+        }
+        let sp = self.rest_law();
+        self.last_sp = sp;
+        let at_rest = sp == SetPoint::default();
+        let Some(goal) = self.goal else {
+            self.mode = Mode::Idle;
+            return sp;
+        };
+        if !matches!(self.mode, Mode::Hold | Mode::Done) {
+            self.mode = Mode::Hold;
+        }
+        if let Some(o) = obs
+            && o.capture_tick >= self.measure_from
+            && self.last_obs == Some(*o)
+        {
+            self.acc.add(o);
+        }
+        let timeout = (self.params.tuning.vision_timeout / self.params.dt) as u64;
+        let since = if self.last_obs_tick > self.wait_since {
+            self.last_obs_tick
+        } else {
+            self.wait_since
+        };
+        if tick.saturating_sub(since) > timeout {
+            self.enter_fault(FaultReason::VisionLost);
+            return sp;
+        }
+        if self.acc.n < self.params.tuning.measure_frames || !at_rest {
+            return sp;
+        }
+        let est = self.acc.mean();
+        self.acc = Accum::default();
+        self.estimate = Some(est);
+        self.adapt_after_cycle(est);
+        self.decide(goal, est, tick);
+        if let Some((c, start)) = self.cycle {
+            let s = c.sample(tick - start + 1, self.params.dt);
+            self.last_sp = s;
+            return s;
+        }
+        sp
+    }
+
+    fn adapt_after_cycle(&mut self, est: [f64; 3]) {
+        let (Some(before), Some(step)) = (self.before.take(), self.last_step) else {
+            return;
+        };
+        let Some(pred) = self.last_pred.take() else {
+            return;
+        };
+        let (i, obs, min) = match step {
+            Step::Rotate => (0, wrap_angle(est[2] - before[2]), 1.0_f64.to_radians()),
+            Step::TranslateX => (1, est[0] - before[0], 0.5e-3),
+            Step::TranslateY => (2, est[1] - before[1], 0.5e-3),
+        };
+        if abs(pred) < min {
+            return;
+        }
+        let r = (obs / pred).clamp(0.3, 3.0);
+        self.adapt[i] = (0.5 * self.adapt[i] + 0.5 * r).clamp(0.3, 3.0);
+    }
+
+    fn decide(&mut self, goal: Goal, est: [f64; 3], tick: u64) {
+        let p = &self.params;
+        let tol = p.tolerance;
+        let t = p.tuning;
+        let err = [
+            wrap_angle(goal.theta - est[2]),
+            goal.x - est[0],
+            goal.y - est[1],
+        ];
+        let aim = [
+            t.aim_fraction * tol.angle,
+            t.aim_fraction * tol.position,
+            t.aim_fraction * tol.position,
+        ];
+        let re = [
+            t.reenter_fraction * tol.angle,
+            t.reenter_fraction * tol.position,
+            t.reenter_fraction * tol.position,
+        ];
+        let Some(step) = self.planner.decide(err, p.axes, aim, re) else {
+            self.mode = Mode::Done;
+            return;
+        };
+        let ctx = Ctx {
+            mu: p.mu,
+            g: p.gravity,
+            dt: p.dt,
+            radius: p.object_radius,
+            limits: &p.limits,
+            tuning: &p.tuning,
+        };
+        let cyc = match step {
+            Step::Rotate => {
+                let e = err[0];
+                design_rotation(&ctx, sign(e), t.gain * abs(e), est[1], self.adapt[0])
+            }
+            Step::TranslateX => {
+                let e = err[1];
+                design_x(&ctx, sign(e), t.gain * abs(e) / self.adapt[1])
+            }
+            Step::TranslateY => {
+                let e = err[2];
+                design_y(&ctx, sign(e), t.gain * abs(e) / self.adapt[2], est[1])
+            }
+        };
+        match cyc {
+            Some(c) => {
+                self.mode = match step {
+                    Step::Rotate => Mode::Rotate,
+                    Step::TranslateX => Mode::TranslateX,
+                    Step::TranslateY => Mode::TranslateY,
+                };
+                self.before = Some(est);
+                self.last_step = Some(step);
+                self.last_pred = Some(c.predicted);
+                self.cycles += 1;
+                self.cycle = Some((c, tick));
+            }
+            None => {
+                // no feasible cycle from here: keep holding and measuring
+                self.mode = Mode::Hold;
+            }
+        }
+    }
+}

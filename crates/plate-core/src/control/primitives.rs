@@ -1,0 +1,466 @@
+//! The three motion primitives of the paper's Section V-D as rest-to-rest
+//! plate cycles, sized by the remaining error.
+//!
+//! - **x-translation, eq. (13)** `|Ẍ| = μg + ε₁, Θ = 0`: a slow move (|Ẍ| =
+//!   0.7 μg, the object sticks) to +D/2, a short hard pull (|Ẍ| near the
+//!   limit, well above μg: the object slides and is left behind) and a gentle
+//!   stop (0.85 μg: the object catches up and sticks), then a slow return to 0.
+//!   The asymmetric acceleration makes the object creep one way, by about
+//!   ½ (a_f − μg) τ² (a_f + a_d)/(μg + a_d) per cycle for a pull of length τ.
+//!   A symmetric sinusoid X = A sin ωt with Aω² > μg slides both ways
+//!   equally and gives no net creep; this profile does.
+//! - **y-translation, eq. (14)** `|Θ| = atan μ + ε₂, X = 0`: tilt to Θ_p beyond
+//!   atan μ (the object slides downhill), hold, tilt back, wait until the
+//!   object stops on the level plate. The Θ̈ y term of the normal force
+//!   (eq. 3) is accounted for twice: the predictor includes it (it lowers the
+//!   friction while the tilt decelerates on the object's side) and the tilt
+//!   acceleration of each sign is capped so the pressure stays positive over
+//!   the object's whole extent on its path (no lift-off).
+//! - **rotation, eq. (15)** `|Ẍ| = μg + ε₃, |Θ̈| = ε₄`: X and Θ as windowed
+//!   sinusoids, Θ ∝ −X (anti-phase) for a counter-clockwise turn and Θ ∝ +X
+//!   (in phase) for clockwise. By eq. (6) the friction moment is
+//!   `n_ccw = sgn(ẋ) μ I_x Θ̈`; when the slide speed dominates the spin, the
+//!   object turns at about `ω = Θ̈ ẋ / g`, which the predictor integrates
+//!   over the cycle to size the Θ amplitude.
+//!
+//! Each cycle is checked tick by tick: inside the actuator limits, and
+//! brakeable (the fault law, braking at 0.9 × the fault deceleration, stays
+//! inside the stroke).
+
+use super::SetPoint;
+use super::controller::Tuning;
+use super::limits::{ActuatorLimits, braking_excursion};
+use super::planner::Step;
+use super::predict::Slide;
+use super::profile::{AxisProfile, BangProfile, BurstProfile};
+use super::util::{abs, atan, cos, sqrt};
+
+/// The physical context a primitive is designed in.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Ctx<'a> {
+    /// Friction coefficient μ.
+    pub mu: f64,
+    /// Gravity \[m/s²\].
+    pub g: f64,
+    /// Tick length \[s\].
+    pub dt: f64,
+    /// The object's bounding radius \[m\].
+    pub radius: f64,
+    /// Actuator limits.
+    pub limits: &'a ActuatorLimits,
+    /// Tuning.
+    pub tuning: &'a Tuning,
+}
+
+impl Ctx<'_> {
+    fn brake_x(&self) -> f64 {
+        0.9 * self.tuning.fault_decel_fraction * self.limits.x.accel
+    }
+    fn brake_theta(&self) -> f64 {
+        0.9 * self.tuning.fault_decel_fraction * self.limits.theta.accel
+    }
+}
+
+/// One planned cycle of a primitive: plate trajectories of both axes that
+/// start and end at rest at 0, then a wait at rest.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Cycle {
+    /// Which step of Fig. 9 this cycle serves.
+    pub step: Step,
+    /// X trajectory.
+    pub x: AxisProfile,
+    /// Θ trajectory.
+    pub theta: AxisProfile,
+    /// Ticks of motion (the plate is at rest at 0 from then on).
+    pub motion_ticks: u64,
+    /// Ticks of the whole cycle including the wait for the object to stop.
+    pub total_ticks: u64,
+    /// The predicted change of the driven coordinate (signed, \[m\] or \[rad\]),
+    /// before the adaptive gain.
+    pub predicted: f64,
+    /// The primitive's scheduled amplitude (peak speed of the pull \[m/s\] for
+    /// x, tilt \[rad\] for y, Θ amplitude \[rad\] for rotation).
+    pub amplitude: f64,
+}
+
+impl Cycle {
+    /// The set-point at the end of local tick `k` (k = 1 is the first tick of
+    /// the cycle); exactly rest at 0 from `motion_ticks` on.
+    pub fn sample(&self, k: u64, dt: f64) -> SetPoint {
+        if k >= self.motion_ticks {
+            return SetPoint::default();
+        }
+        let t = k as f64 * dt;
+        let x = self.x.eval(t);
+        let th = self.theta.eval(t);
+        SetPoint {
+            x: x.p,
+            x_dot: x.v,
+            x_ddot: x.a,
+            theta: th.p,
+            theta_dot: th.v,
+            theta_ddot: th.a,
+        }
+    }
+
+    /// Whether every tick is inside the limits and brakeable.
+    pub(crate) fn verify(&self, ctx: &Ctx) -> bool {
+        let (bx, bt) = (ctx.brake_x(), ctx.brake_theta());
+        for k in 1..=self.motion_ticks {
+            let s = self.sample(k, ctx.dt);
+            if !ctx.limits.contains(&s)
+                || braking_excursion(s.x, s.x_dot, bx) > ctx.limits.x.stroke
+                || braking_excursion(s.theta, s.theta_dot, bt) > ctx.limits.theta.stroke
+            {
+                return false;
+            }
+        }
+        true
+    }
+}
+
+fn ticks_for(duration: f64, dt: f64) -> u64 {
+    let n = libm::ceil(duration / dt - 1e-9);
+    if n < 1.0 { 1 } else { n as u64 }
+}
+
+/// Appends a rest-to-rest move of `distance` with acceleration magnitudes
+/// `a1` (speeding up) and `a2` (slowing down), peak speed at most `vmax`,
+/// every segment a whole number of ticks (so the sampled accelerations
+/// integrate exactly to the sampled velocities).
+fn push_move_ticks(b: &mut BangProfile, distance: f64, a1: f64, a2: f64, vmax: f64, dt: f64) {
+    let d = abs(distance);
+    if d <= 0.0 {
+        return;
+    }
+    let s = if distance > 0.0 { 1.0 } else { -1.0 };
+    let mut w = sqrt(2.0 * d / (1.0 / a1 + 1.0 / a2));
+    let mut cruise = 0.0;
+    if w > vmax {
+        w = vmax;
+        cruise = (d - 0.5 * w * w * (1.0 / a1 + 1.0 / a2)) / w;
+    }
+    let n1 = ticks_for(w / a1, dt);
+    let n2 = ticks_for(w / a2, dt);
+    // with whole ticks the ramps cover w·dt·(n1+n2)/2; the cruise makes up the rest
+    let ramps = 0.5 * w * dt * (n1 + n2) as f64;
+    let mut w_eff = w;
+    if cruise <= 0.0 && ramps > d {
+        // shrink the peak speed so the ramps alone cover d
+        w_eff = d / (0.5 * dt * (n1 + n2) as f64);
+        cruise = 0.0;
+    } else if cruise > 0.0 {
+        cruise = (d - ramps) / w;
+    }
+    b.push(n1 as f64 * dt, s * w_eff / (n1 as f64 * dt));
+    if cruise > 0.0 {
+        let nc = libm::round(cruise / dt);
+        b.push(nc * dt, 0.0);
+    }
+    b.push(n2 as f64 * dt, -s * w_eff / (n2 as f64 * dt));
+}
+
+/// x-translation (eq. 13). `dir` = +1 moves the object towards +x.
+fn build_x(ctx: &Ctx, dir: f64, v: f64) -> (Cycle, f64) {
+    let dt = ctx.dt;
+    let t = ctx.tuning;
+    let mug = ctx.mu * ctx.g;
+    let a_f = t.x_pull_accel_fraction * ctx.limits.x.accel;
+    let a_d = t.x_stop_accel_mu * mug;
+    let a_s = t.x_slow_accel_mu * mug;
+    let vslow = 0.95 * ctx.limits.x.speed;
+    // the hard pull and the gentle stop, whole ticks each
+    let n_f = ticks_for(v / a_f, dt);
+    let n_d = ticks_for(v / a_d, dt);
+    let d = 0.5 * v * dt * (n_f + n_d) as f64;
+    let mut b = BangProfile::empty();
+    push_move_ticks(&mut b, dir * 0.5 * d, a_s, a_s, vslow, dt);
+    b.push(n_f as f64 * dt, -dir * v / (n_f as f64 * dt));
+    b.push(n_d as f64 * dt, dir * v / (n_d as f64 * dt));
+    push_move_ticks(&mut b, dir * 0.5 * d, a_s, a_s, vslow, dt);
+    let motion = ticks_for(b.duration(), dt);
+    let x = AxisProfile::Bang(b);
+    // predict the creep: the profile's ticks, then rest until the object sticks
+    let mut s = Slide::default();
+    for k in 1..=motion {
+        let a = x.eval(k as f64 * dt).a;
+        s.step_x(a, ctx.g, ctx.mu, dt);
+    }
+    let mut extra = 0;
+    while s.vel != 0.0 && extra < 500 {
+        s.step_x(0.0, ctx.g, ctx.mu, dt);
+        extra += 1;
+    }
+    let cyc = Cycle {
+        step: Step::TranslateX,
+        x,
+        theta: AxisProfile::Rest,
+        motion_ticks: motion + 1,
+        total_ticks: motion + 1 + extra + t.settle_ticks,
+        predicted: s.pos,
+        amplitude: v,
+    };
+    (cyc, s.pos)
+}
+
+/// Designs an x-translation cycle that moves the object by about `target`
+/// (> 0) in direction `dir` (±1). None if no cycle inside the limits exists.
+pub(crate) fn design_x(ctx: &Ctx, dir: f64, target: f64) -> Option<Cycle> {
+    let mut v_hi = 0.95 * ctx.limits.x.speed;
+    // stroke: the pull covers D = v²/2 (1/a_f + 1/a_d), centred on 0
+    let a_f = ctx.tuning.x_pull_accel_fraction * ctx.limits.x.accel;
+    let a_d = ctx.tuning.x_stop_accel_mu * ctx.mu * ctx.g;
+    let v_stroke = sqrt(2.0 * 1.8 * ctx.limits.x.stroke / (1.0 / a_f + 1.0 / a_d)) * 0.95;
+    if v_stroke < v_hi {
+        v_hi = v_stroke;
+    }
+    let mut best = None;
+    for _ in 0..12 {
+        let (c, _) = build_x(ctx, dir, v_hi);
+        if c.verify(ctx) {
+            best = Some(c);
+            break;
+        }
+        v_hi *= 0.9;
+    }
+    let mut best = best?;
+    if dir * best.predicted <= target {
+        return Some(best);
+    }
+    let mut lo = 0.0;
+    let mut hi = v_hi;
+    for _ in 0..14 {
+        let mid = 0.5 * (lo + hi);
+        let (c, p) = build_x(ctx, dir, mid);
+        if dir * p > target {
+            hi = mid;
+            best = c;
+        } else {
+            lo = mid;
+        }
+    }
+    let (c, _) = build_x(ctx, dir, hi);
+    if c.verify(ctx) { Some(c) } else { Some(best) }
+}
+
+/// y-translation (eq. 14). `dir` = +1 moves the object towards +y (tilt Θ < 0).
+/// `s` in \[0, 2\]: up to 1 the tilt grows from just under atan μ to the
+/// maximum, beyond 1 the hold at the maximum lengthens.
+fn build_y(ctx: &Ctx, dir: f64, s: f64, y0: f64, target: f64) -> Option<(Cycle, f64)> {
+    let dt = ctx.dt;
+    let t = ctx.tuning;
+    let th_c = atan(ctx.mu);
+    let th_lo = th_c - 2.0_f64.to_radians();
+    let th_hi = t.y_tilt_max_fraction * ctx.limits.theta.stroke;
+    let (tilt, hold) = if s <= 1.0 {
+        (th_lo + s * (th_hi - th_lo), 0.0)
+    } else {
+        (th_hi, (s - 1.0) * t.y_hold_max)
+    };
+    // lift-off: the pressure must stay positive over the object's extent on
+    // its whole path, y_r in [y_bot, y_top]
+    let y1 = y0 + dir * target;
+    let r = ctx.radius;
+    let y_top = if y0 > y1 { y0 } else { y1 } + r;
+    let y_bot = if y0 < y1 { y0 } else { y1 } - r;
+    let gc = ctx.g * cos(tilt);
+    let amax = 0.9 * ctx.limits.theta.accel;
+    let cap = |e: f64| {
+        let b = t.liftoff_margin * gc / if e > 1e-3 { e } else { 1e-3 };
+        if b < amax { b } else { amax }
+    };
+    let b_neg = cap(y_top); // for Θ̈ < 0 the pressure is lowest at y_top
+    let b_pos = cap(-y_bot); // for Θ̈ > 0 it is lowest at y_bot
+    // tilt towards −dir: for dir = +1, Θ goes negative (Θ̈ < 0 first)
+    let (a_first, a_second) = if dir > 0.0 {
+        (b_neg, b_pos)
+    } else {
+        (b_pos, b_neg)
+    };
+    let wmax = 0.9 * ctx.limits.theta.speed;
+    let mut b = BangProfile::empty();
+    push_move_ticks(&mut b, -dir * tilt, a_first, a_second, wmax, dt);
+    if hold > 0.0 {
+        b.push(libm::round(hold / dt) * dt, 0.0);
+    }
+    // back: speeding up towards 0 is Θ̈ of the sign of dir
+    push_move_ticks(&mut b, dir * tilt, a_second, a_first, wmax, dt);
+    let motion = ticks_for(b.duration(), dt);
+    let th = AxisProfile::Bang(b);
+    let mut sl = Slide { pos: y0, vel: 0.0 };
+    let mut min_n = f64::INFINITY;
+    for k in 1..=motion {
+        let smp = th.eval(k as f64 * dt);
+        let n = sl.step_y(smp.p, smp.v, smp.a, ctx.g, ctx.mu, r, dt);
+        if n < min_n {
+            min_n = n;
+        }
+    }
+    let mut extra = 0;
+    while sl.vel != 0.0 && extra < 1000 {
+        sl.step_y(0.0, 0.0, 0.0, ctx.g, ctx.mu, r, dt);
+        extra += 1;
+    }
+    if min_n < t.liftoff_min_normal * ctx.g {
+        return None;
+    }
+    let moved = sl.pos - y0;
+    let cyc = Cycle {
+        step: Step::TranslateY,
+        x: AxisProfile::Rest,
+        theta: th,
+        motion_ticks: motion + 1,
+        total_ticks: motion + 1 + extra + t.settle_ticks,
+        predicted: moved,
+        amplitude: tilt,
+    };
+    if !cyc.verify(ctx) {
+        return None;
+    }
+    Some((cyc, moved))
+}
+
+/// Designs a y-translation cycle moving the object at `y0` by about `target`
+/// (> 0) in direction `dir` (±1).
+pub(crate) fn design_y(ctx: &Ctx, dir: f64, target: f64, y0: f64) -> Option<Cycle> {
+    // the largest feasible scale
+    let mut hi = 2.0;
+    let mut top = None;
+    for _ in 0..16 {
+        if let Some(c) = build_y(ctx, dir, hi, y0, target) {
+            top = Some(c);
+            break;
+        }
+        hi *= 0.8;
+    }
+    let (mut best, p_hi) = top?;
+    if dir * p_hi <= target {
+        return Some(best);
+    }
+    let mut lo = 0.0;
+    for _ in 0..12 {
+        let mid = 0.5 * (lo + hi);
+        match build_y(ctx, dir, mid, y0, target) {
+            Some((c, p)) if dir * p > target => {
+                hi = mid;
+                best = c;
+            }
+            Some(_) => lo = mid,
+            None => hi = mid,
+        }
+    }
+    Some(best)
+}
+
+/// The rotation burst of unit Θ amplitude for `flat` flat periods; returns
+/// (X profile, Θ profile of amplitude `amp`, signed for `dir`).
+fn rotation_profiles(ctx: &Ctx, dir: f64, amp: f64, flat: u32) -> (BurstProfile, BurstProfile) {
+    let t = ctx.tuning;
+    let f = t.rot_frequency;
+    let x = BurstProfile {
+        amplitude: t.rot_x_amplitude,
+        frequency: f,
+        phase: 0.0,
+        ramp: t.rot_ramp_periods / f,
+        flat: flat as f64 / f,
+    };
+    // counter-clockwise (dir = +1): Θ in anti-phase with X (Θ ∝ −X)
+    let th = BurstProfile {
+        amplitude: -dir * amp,
+        phase: t.rot_phase,
+        ..x
+    };
+    (x, th)
+}
+
+/// Predicted turn (CCW positive) of a rotation burst: the x slide from the
+/// 1-D predictor and `ω = Θ̈ ẋ / g` integrated over the ticks.
+fn predict_turn(ctx: &Ctx, x: &BurstProfile, th: &BurstProfile, motion: u64) -> f64 {
+    let dt = ctx.dt;
+    let mut s = Slide::default();
+    let mut turn = 0.0;
+    for k in 1..=motion {
+        let tk = k as f64 * dt;
+        let xs = x.eval(tk);
+        let ts = th.eval(tk);
+        s.step(-xs.a, ctx.g * cos(ts.p), ctx.mu, dt);
+        turn += ts.a * s.vel / ctx.g * dt;
+    }
+    turn
+}
+
+/// Designs a rotation cycle turning by about `target` (> 0 rad) in direction
+/// `dir` (+1 counter-clockwise). `y0` is the object's y (for the lift-off cap
+/// on Θ̈); `gain` is the adaptive correction (observed / predicted turn).
+pub(crate) fn design_rotation(
+    ctx: &Ctx,
+    dir: f64,
+    target: f64,
+    y0: f64,
+    gain: f64,
+) -> Option<Cycle> {
+    let t = ctx.tuning;
+    let dt = ctx.dt;
+    for flat in 1..=t.rot_max_flat_periods {
+        let (x, th_unit) = rotation_profiles(ctx, dir, 1.0, flat);
+        let motion = ticks_for(x.duration(), dt);
+        // peaks of the unit Θ profile, sampled at the ticks (exact for what is commanded)
+        let (mut k1, mut k2) = (0.0_f64, 0.0_f64);
+        for k in 1..=motion {
+            let s = th_unit.eval(k as f64 * dt);
+            k1 = k1.max(abs(s.v));
+            k2 = k2.max(abs(s.a));
+        }
+        let extent = abs(y0) + ctx.radius;
+        let mut b_max = t.rot_theta_max;
+        let caps = [
+            0.9 * ctx.limits.theta.stroke,
+            0.9 * ctx.limits.theta.speed / k1,
+            0.9 * ctx.limits.theta.accel / k2,
+            t.liftoff_margin * ctx.g * cos(t.rot_theta_max) / (extent * k2),
+        ];
+        for c in caps {
+            if c < b_max {
+                b_max = c;
+            }
+        }
+        let unit_turn = dir * predict_turn(ctx, &x, &th_unit, motion);
+        if unit_turn <= 0.0 {
+            return None;
+        }
+        let per_b = unit_turn * gain;
+        if per_b * b_max >= target || flat == t.rot_max_flat_periods {
+            let mut amp = target / per_b;
+            if amp > b_max {
+                amp = b_max;
+            }
+            if amp < t.rot_theta_min {
+                amp = t.rot_theta_min.min(b_max);
+            }
+            let (x, th) = rotation_profiles(ctx, dir, amp, flat);
+            let mut cyc = Cycle {
+                step: Step::Rotate,
+                x: AxisProfile::Burst(x),
+                theta: AxisProfile::Burst(th),
+                motion_ticks: motion + 1,
+                total_ticks: motion + 1 + t.settle_ticks + t.rot_extra_settle_ticks,
+                predicted: dir * unit_turn * amp,
+                amplitude: amp,
+            };
+            // shrink until inside the limits and brakeable (the bounds above are
+            // per-axis; this is the final tick-by-tick check)
+            for _ in 0..10 {
+                if cyc.verify(ctx) {
+                    return Some(cyc);
+                }
+                cyc.amplitude *= 0.85;
+                let (x, th) = rotation_profiles(ctx, dir, cyc.amplitude, flat);
+                cyc.x = AxisProfile::Burst(x);
+                cyc.theta = AxisProfile::Burst(th);
+                cyc.predicted = dir * unit_turn * cyc.amplitude;
+            }
+            return None;
+        }
+    }
+    None
+}
