@@ -1,0 +1,692 @@
+//! The run configuration: a TOML file with units in its key names.
+//!
+//! Parsing is strict (`deny_unknown_fields`): a misspelt key is an error
+//! that names it and lists the keys allowed there. Every value is range
+//! checked; an error names the key, the value and what is allowed. The
+//! file is converted to SI ([`RunConfig`]) in one place, [`Config::to_run`].
+//!
+//! The shipped `configs/paper.toml` documents every key.
+
+use std::path::Path;
+
+use serde::Deserialize;
+
+/// A bad configuration file. `plate-ctl` prints it and exits with code 2.
+#[derive(Debug, thiserror::Error)]
+pub enum ConfigError {
+    /// The file could not be read.
+    #[error("cannot read config file {path}: {source}")]
+    Read {
+        /// The path.
+        path: String,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+    /// The file is not valid TOML, has an unknown key, a missing key or a
+    /// value of the wrong type (the TOML parser's message names the key and
+    /// the line).
+    #[error("config file {path}: {message}")]
+    Parse {
+        /// The path.
+        path: String,
+        /// The parser's message.
+        message: String,
+    },
+    /// A value is out of its allowed range.
+    #[error("config key `{key}` = {value} is not allowed; allowed: {allowed}")]
+    Value {
+        /// The full key, e.g. `object.mass_g`.
+        key: String,
+        /// The value found.
+        value: String,
+        /// What is allowed.
+        allowed: String,
+    },
+}
+
+/// The TOML file, as written (mm, deg, g, ms).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Config {
+    /// The object.
+    pub object: ObjectSection,
+    /// The plate.
+    pub plate: PlateSection,
+    /// Actuator limits.
+    pub limits: LimitsSection,
+    /// Vision sensor model.
+    pub sensor: SensorSection,
+    /// Start pose.
+    pub start: PoseSection,
+    /// Goal pose and tolerance.
+    pub goal: GoalSection,
+    /// Timing of the run.
+    pub timing: TimingSection,
+    /// The built-in model.
+    #[serde(default)]
+    pub model: ModelSection,
+}
+
+/// `[object]`: shape, mass and friction.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ObjectSection {
+    /// `disk`, `rectangle` or `polygon`.
+    pub shape: String,
+    /// Disk radius [mm] (disk only).
+    pub radius_mm: Option<f64>,
+    /// Rectangle length along its body x [mm] (rectangle only).
+    pub length_mm: Option<f64>,
+    /// Rectangle width [mm] (rectangle only).
+    pub width_mm: Option<f64>,
+    /// Convex polygon vertices [mm] (polygon only).
+    pub vertices_mm: Option<Vec<[f64; 2]>>,
+    /// Mass [g].
+    pub mass_g: f64,
+    /// Coulomb friction coefficient μ [-].
+    pub mu: f64,
+}
+
+/// `[plate]`: the plate's extent in Σm.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlateSection {
+    /// [mm]
+    pub x_min_mm: f64,
+    /// [mm]
+    pub x_max_mm: f64,
+    /// [mm]
+    pub y_min_mm: f64,
+    /// [mm]
+    pub y_max_mm: f64,
+}
+
+/// `[limits]`: actuator limits of X and Θ.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LimitsSection {
+    /// |X| [mm]
+    pub x_stroke_mm: f64,
+    /// |Ẋ| [m/s]
+    pub x_speed_m_s: f64,
+    /// |Ẍ| [m/s²]
+    pub x_accel_m_s2: f64,
+    /// |Θ| [deg]
+    pub theta_stroke_deg: f64,
+    /// |Θ̇| [rad/s]
+    pub theta_speed_rad_s: f64,
+    /// |Θ̈| [rad/s²]
+    pub theta_accel_rad_s2: f64,
+}
+
+/// `[sensor]`: the vision model.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SensorSection {
+    /// Frame rate [Hz].
+    pub rate_hz: f64,
+    /// Latency [ms].
+    pub latency_ms: f64,
+    /// Position noise σ [mm].
+    pub noise_xy_mm: f64,
+    /// Heading noise σ [deg].
+    pub noise_theta_deg: f64,
+    /// Probability that a frame is lost [-].
+    pub dropout: f64,
+    /// Seed of the noise and dropouts.
+    pub seed: u64,
+}
+
+/// `[start]`: the object's start pose.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PoseSection {
+    /// [mm]
+    pub x_mm: f64,
+    /// [mm]
+    pub y_mm: f64,
+    /// [deg]
+    pub theta_deg: f64,
+}
+
+/// `[goal]`: the goal pose and the tolerance that counts as reached.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GoalSection {
+    /// [mm]
+    pub x_mm: f64,
+    /// [mm]
+    pub y_mm: f64,
+    /// [deg]
+    pub theta_deg: f64,
+    /// Position tolerance [mm].
+    pub tolerance_mm: f64,
+    /// Heading tolerance [deg].
+    pub tolerance_deg: f64,
+}
+
+/// `[timing]`: how long the run may last and how the loop treats its plant.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TimingSection {
+    /// Longest run [s] (simulated time; `--duration-s` overrides it).
+    pub duration_s: f64,
+    /// The run ends once the goal has been held this long [s].
+    pub hold_s: f64,
+    /// A plant that has not replied for this long puts the controller in its
+    /// fault state [ms].
+    pub plant_timeout_ms: f64,
+    /// How long a tick waits for the external plant's reply before holding
+    /// the last measurement (real-time mode) [µs].
+    pub reply_wait_us: f64,
+    /// Capacity of the log queue between the tick and the writer thread
+    /// [records].
+    pub log_queue: u64,
+}
+
+/// `[model]`: the built-in plant (optional section).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModelSection {
+    /// Gravity [m/s²] (default 9.80665).
+    #[serde(default = "default_gravity")]
+    pub gravity_m_s2: f64,
+    /// Contact patch cells across the object (default: plate-core's default).
+    pub cells_across: Option<u32>,
+}
+
+fn default_gravity() -> f64 {
+    9.80665
+}
+
+impl Default for ModelSection {
+    fn default() -> Self {
+        Self {
+            gravity_m_s2: default_gravity(),
+            cells_across: None,
+        }
+    }
+}
+
+/// The object's shape in SI.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ShapeSpec {
+    /// Radius [m].
+    Disk(f64),
+    /// Length, width [m].
+    Rectangle(f64, f64),
+    /// Vertices [m].
+    Polygon(Vec<[f64; 2]>),
+}
+
+/// The configuration in SI units, range checked.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunConfig {
+    /// Shape.
+    pub shape: ShapeSpec,
+    /// Mass [kg].
+    pub mass: f64,
+    /// μ [-].
+    pub mu: f64,
+    /// Plate x_min, x_max, y_min, y_max [m].
+    pub plate: [f64; 4],
+    /// X stroke [m], speed [m/s], accel [m/s²].
+    pub x_limits: [f64; 3],
+    /// Θ stroke [rad], speed [rad/s], accel [rad/s²].
+    pub theta_limits: [f64; 3],
+    /// Vision rate [Hz].
+    pub sensor_rate_hz: f64,
+    /// Vision latency [s].
+    pub sensor_latency: f64,
+    /// Position noise σ [m].
+    pub noise_xy: f64,
+    /// Heading noise σ [rad].
+    pub noise_theta: f64,
+    /// Dropout probability.
+    pub dropout: f64,
+    /// Sensor seed.
+    pub seed: u64,
+    /// Start pose x, y [m], θ [rad].
+    pub start: [f64; 3],
+    /// Goal pose x, y [m], θ [rad].
+    pub goal: [f64; 3],
+    /// Position tolerance [m].
+    pub tol_position: f64,
+    /// Heading tolerance [rad].
+    pub tol_angle: f64,
+    /// Longest run [s].
+    pub duration: f64,
+    /// Hold time [s].
+    pub hold: f64,
+    /// Plant timeout [s].
+    pub plant_timeout: f64,
+    /// Reply wait [s].
+    pub reply_wait: f64,
+    /// Log queue capacity.
+    pub log_queue: usize,
+    /// Gravity [m/s²].
+    pub gravity: f64,
+    /// Patch resolution, if set.
+    pub cells_across: Option<u32>,
+}
+
+struct Checker;
+
+impl Checker {
+    fn range(key: &str, v: f64, lo: f64, hi: f64, allowed: &str) -> Result<f64, ConfigError> {
+        if v.is_finite() && v >= lo && v <= hi {
+            Ok(v)
+        } else {
+            Err(ConfigError::Value {
+                key: key.into(),
+                value: format!("{v}"),
+                allowed: allowed.into(),
+            })
+        }
+    }
+
+    /// lo < v <= hi
+    fn pos(key: &str, v: f64, hi: f64, unit: &str) -> Result<f64, ConfigError> {
+        if v.is_finite() && v > 0.0 && v <= hi {
+            Ok(v)
+        } else {
+            Err(ConfigError::Value {
+                key: key.into(),
+                value: format!("{v}"),
+                allowed: format!("greater than 0 and at most {hi} {unit}"),
+            })
+        }
+    }
+}
+
+fn value_err(key: &str, value: impl std::fmt::Display, allowed: impl Into<String>) -> ConfigError {
+    ConfigError::Value {
+        key: key.into(),
+        value: value.to_string(),
+        allowed: allowed.into(),
+    }
+}
+
+impl Config {
+    /// Reads and parses a config file (no range checks yet: see [`Config::to_run`]).
+    pub fn load(path: &Path) -> Result<Config, ConfigError> {
+        let text = std::fs::read_to_string(path).map_err(|source| ConfigError::Read {
+            path: path.display().to_string(),
+            source,
+        })?;
+        Config::parse(&text, &path.display().to_string())
+    }
+
+    /// Parses config text; `origin` names it in messages.
+    pub fn parse(text: &str, origin: &str) -> Result<Config, ConfigError> {
+        toml::from_str(text).map_err(|e| ConfigError::Parse {
+            path: origin.into(),
+            message: e.to_string().trim_end().to_string(),
+        })
+    }
+
+    /// Range checks every value and converts to SI.
+    pub fn to_run(&self) -> Result<RunConfig, ConfigError> {
+        let o = &self.object;
+        let mm = 1e-3;
+        let shape = match o.shape.as_str() {
+            "disk" => {
+                forbid(
+                    "object",
+                    "disk",
+                    &[
+                        ("length_mm", o.length_mm.is_some()),
+                        ("width_mm", o.width_mm.is_some()),
+                        ("vertices_mm", o.vertices_mm.is_some()),
+                    ],
+                )?;
+                let r = o.radius_mm.ok_or_else(|| {
+                    value_err(
+                        "object.radius_mm",
+                        "missing",
+                        "a radius in mm (greater than 0 and at most 100) for shape = \"disk\"",
+                    )
+                })?;
+                ShapeSpec::Disk(Checker::pos("object.radius_mm", r, 100.0, "mm")? * mm)
+            }
+            "rectangle" => {
+                forbid(
+                    "object",
+                    "rectangle",
+                    &[
+                        ("radius_mm", o.radius_mm.is_some()),
+                        ("vertices_mm", o.vertices_mm.is_some()),
+                    ],
+                )?;
+                let l = o.length_mm.ok_or_else(|| {
+                    value_err(
+                        "object.length_mm",
+                        "missing",
+                        "a length in mm for shape = \"rectangle\"",
+                    )
+                })?;
+                let w = o.width_mm.ok_or_else(|| {
+                    value_err(
+                        "object.width_mm",
+                        "missing",
+                        "a width in mm for shape = \"rectangle\"",
+                    )
+                })?;
+                ShapeSpec::Rectangle(
+                    Checker::pos("object.length_mm", l, 200.0, "mm")? * mm,
+                    Checker::pos("object.width_mm", w, 200.0, "mm")? * mm,
+                )
+            }
+            "polygon" => {
+                forbid(
+                    "object",
+                    "polygon",
+                    &[
+                        ("radius_mm", o.radius_mm.is_some()),
+                        ("length_mm", o.length_mm.is_some()),
+                        ("width_mm", o.width_mm.is_some()),
+                    ],
+                )?;
+                let v = o.vertices_mm.as_ref().ok_or_else(|| {
+                    value_err(
+                        "object.vertices_mm",
+                        "missing",
+                        "at least 3 [x, y] vertices in mm for shape = \"polygon\"",
+                    )
+                })?;
+                if v.len() < 3 || v.len() > 256 {
+                    return Err(value_err(
+                        "object.vertices_mm",
+                        format!("{} vertices", v.len()),
+                        "3 to 256 vertices of a convex polygon",
+                    ));
+                }
+                for (i, p) in v.iter().enumerate() {
+                    for (j, c) in p.iter().enumerate() {
+                        Checker::range(
+                            &format!("object.vertices_mm[{i}][{j}]"),
+                            *c,
+                            -200.0,
+                            200.0,
+                            "a finite coordinate between -200 and 200 mm",
+                        )?;
+                    }
+                }
+                ShapeSpec::Polygon(v.iter().map(|p| [p[0] * mm, p[1] * mm]).collect())
+            }
+            other => {
+                return Err(value_err(
+                    "object.shape",
+                    format!("\"{other}\""),
+                    "\"disk\", \"rectangle\" or \"polygon\"",
+                ));
+            }
+        };
+        let mass = Checker::pos("object.mass_g", o.mass_g, 10_000.0, "g")? * 1e-3;
+        let mu = Checker::range("object.mu", o.mu, 0.01, 2.0, "between 0.01 and 2")?;
+
+        let p = &self.plate;
+        for (k, v) in [
+            ("plate.x_min_mm", p.x_min_mm),
+            ("plate.x_max_mm", p.x_max_mm),
+            ("plate.y_min_mm", p.y_min_mm),
+            ("plate.y_max_mm", p.y_max_mm),
+        ] {
+            Checker::range(
+                k,
+                v,
+                -1000.0,
+                1000.0,
+                "a finite value between -1000 and 1000 mm",
+            )?;
+        }
+        if p.x_max_mm - p.x_min_mm < 1.0 {
+            return Err(value_err(
+                "plate.x_max_mm",
+                p.x_max_mm,
+                format!("at least 1 mm more than plate.x_min_mm = {}", p.x_min_mm),
+            ));
+        }
+        if p.y_max_mm - p.y_min_mm < 1.0 {
+            return Err(value_err(
+                "plate.y_max_mm",
+                p.y_max_mm,
+                format!("at least 1 mm more than plate.y_min_mm = {}", p.y_min_mm),
+            ));
+        }
+        let plate = [
+            p.x_min_mm * mm,
+            p.x_max_mm * mm,
+            p.y_min_mm * mm,
+            p.y_max_mm * mm,
+        ];
+
+        let l = &self.limits;
+        let x_limits = [
+            Checker::pos("limits.x_stroke_mm", l.x_stroke_mm, 500.0, "mm")? * mm,
+            Checker::pos("limits.x_speed_m_s", l.x_speed_m_s, 10.0, "m/s")?,
+            Checker::pos("limits.x_accel_m_s2", l.x_accel_m_s2, 1000.0, "m/s²")?,
+        ];
+        let theta_limits = [
+            Checker::pos("limits.theta_stroke_deg", l.theta_stroke_deg, 80.0, "deg")?.to_radians(),
+            Checker::pos(
+                "limits.theta_speed_rad_s",
+                l.theta_speed_rad_s,
+                100.0,
+                "rad/s",
+            )?,
+            Checker::pos(
+                "limits.theta_accel_rad_s2",
+                l.theta_accel_rad_s2,
+                1.0e4,
+                "rad/s²",
+            )?,
+        ];
+
+        let s = &self.sensor;
+        let sensor_rate_hz = Checker::range(
+            "sensor.rate_hz",
+            s.rate_hz,
+            1.0,
+            1000.0,
+            "between 1 and 1000 Hz (at most one frame per 1 ms tick)",
+        )?;
+        let sensor_latency = Checker::range(
+            "sensor.latency_ms",
+            s.latency_ms,
+            0.0,
+            100.0,
+            "between 0 and 100 ms",
+        )? * 1e-3;
+        let noise_xy = Checker::range(
+            "sensor.noise_xy_mm",
+            s.noise_xy_mm,
+            0.0,
+            10.0,
+            "between 0 and 10 mm",
+        )? * mm;
+        let noise_theta = Checker::range(
+            "sensor.noise_theta_deg",
+            s.noise_theta_deg,
+            0.0,
+            30.0,
+            "between 0 and 30 deg",
+        )?
+        .to_radians();
+        let dropout = Checker::range(
+            "sensor.dropout",
+            s.dropout,
+            0.0,
+            0.9,
+            "a probability between 0 and 0.9",
+        )?;
+
+        let inside = |key: &str, v: f64, lo: f64, hi: f64| {
+            if v.is_finite() && v > lo && v < hi {
+                Ok(v)
+            } else {
+                Err(value_err(
+                    key,
+                    v,
+                    format!("strictly inside the plate, between {lo} and {hi} mm"),
+                ))
+            }
+        };
+        let start = [
+            inside("start.x_mm", self.start.x_mm, p.x_min_mm, p.x_max_mm)? * mm,
+            inside("start.y_mm", self.start.y_mm, p.y_min_mm, p.y_max_mm)? * mm,
+            Checker::range(
+                "start.theta_deg",
+                self.start.theta_deg,
+                -3600.0,
+                3600.0,
+                "a finite angle between -3600 and 3600 deg",
+            )?
+            .to_radians(),
+        ];
+        let g = &self.goal;
+        let goal = [
+            inside("goal.x_mm", g.x_mm, p.x_min_mm, p.x_max_mm)? * mm,
+            inside("goal.y_mm", g.y_mm, p.y_min_mm, p.y_max_mm)? * mm,
+            Checker::range(
+                "goal.theta_deg",
+                g.theta_deg,
+                -3600.0,
+                3600.0,
+                "a finite angle between -3600 and 3600 deg",
+            )?
+            .to_radians(),
+        ];
+        let tol_position = Checker::pos("goal.tolerance_mm", g.tolerance_mm, 20.0, "mm")? * mm;
+        let tol_angle =
+            Checker::pos("goal.tolerance_deg", g.tolerance_deg, 45.0, "deg")?.to_radians();
+
+        let t = &self.timing;
+        let duration = Checker::pos("timing.duration_s", t.duration_s, 3600.0, "s")?;
+        let hold = Checker::range("timing.hold_s", t.hold_s, 0.0, 60.0, "between 0 and 60 s")?;
+        let plant_timeout = Checker::range(
+            "timing.plant_timeout_ms",
+            t.plant_timeout_ms,
+            2.0,
+            1000.0,
+            "between 2 and 1000 ms",
+        )? * 1e-3;
+        let reply_wait = Checker::range(
+            "timing.reply_wait_us",
+            t.reply_wait_us,
+            10.0,
+            900.0,
+            "between 10 and 900 µs (a tick is 1000 µs)",
+        )? * 1e-6;
+        if t.log_queue < 16 || t.log_queue > 1_000_000 {
+            return Err(value_err(
+                "timing.log_queue",
+                t.log_queue,
+                "between 16 and 1000000 records",
+            ));
+        }
+        let gravity = Checker::range(
+            "model.gravity_m_s2",
+            self.model.gravity_m_s2,
+            0.1,
+            100.0,
+            "between 0.1 and 100 m/s²",
+        )?;
+        if let Some(c) = self.model.cells_across
+            && !(2..=200).contains(&c)
+        {
+            return Err(value_err("model.cells_across", c, "between 2 and 200"));
+        }
+        Ok(RunConfig {
+            shape,
+            mass,
+            mu,
+            plate,
+            x_limits,
+            theta_limits,
+            sensor_rate_hz,
+            sensor_latency,
+            noise_xy,
+            noise_theta,
+            dropout,
+            seed: s.seed,
+            start,
+            goal,
+            tol_position,
+            tol_angle,
+            duration,
+            hold,
+            plant_timeout,
+            reply_wait,
+            log_queue: t.log_queue as usize,
+            gravity,
+            cells_across: self.model.cells_across,
+        })
+    }
+}
+
+fn forbid(section: &str, shape: &str, keys: &[(&str, bool)]) -> Result<(), ConfigError> {
+    for (k, present) in keys {
+        if *present {
+            return Err(value_err(
+                &format!("{section}.{k}"),
+                "present",
+                format!("absent for shape = \"{shape}\" (it belongs to another shape)"),
+            ));
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const PAPER: &str = include_str!("../../../configs/paper.toml");
+
+    #[test]
+    fn paper_config_parses() {
+        let c = Config::parse(PAPER, "paper.toml")
+            .unwrap()
+            .to_run()
+            .unwrap();
+        assert_eq!(c.shape, ShapeSpec::Disk(0.034));
+        assert_eq!(c.mass, 0.048);
+        assert_eq!(c.mu, 0.6);
+        assert_eq!(c.goal[0], 0.07);
+    }
+
+    fn with(from: &str, to: &str) -> Result<RunConfig, ConfigError> {
+        assert!(PAPER.contains(from), "{from}");
+        Config::parse(&PAPER.replacen(from, to, 1), "t.toml")?.to_run()
+    }
+
+    #[test]
+    fn bad_values_name_key_value_and_range() {
+        let e = with("mass_g = 48.0", "mass_g = -3.0")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("object.mass_g") && e.contains("-3") && e.contains("greater than 0"),
+            "{e}"
+        );
+        let e = with("shape = \"disk\"", "shape = \"blob\"")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("object.shape") && e.contains("blob") && e.contains("rectangle"),
+            "{e}"
+        );
+        let e = with("mu = 0.6", "mu = 0.6\nfriction = 1")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("unknown field `friction`") && e.contains("mass_g"),
+            "{e}"
+        );
+        let e = with("x_mm = 70.0", "x_mm = 170.0").unwrap_err().to_string();
+        assert!(e.contains("goal.x_mm") && e.contains("170"), "{e}");
+        let e = with("mu = 0.6", "mu = \"high\"").unwrap_err().to_string();
+        assert!(e.contains("mu") && e.contains("invalid type"), "{e}");
+    }
+}

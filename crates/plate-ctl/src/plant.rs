@@ -1,0 +1,377 @@
+//! Plants the loop can drive: the built-in plate-core model, and an external
+//! plant over UDP speaking the `plate-wire` protocol (the rapier scene of
+//! plate-sim, or a hardware bridge).
+//!
+//! Both are stepped in lockstep: one [`Plant::apply`] per executed tick, one
+//! 1 ms step per set-point. A stall of the control thread therefore pauses
+//! simulated time instead of changing it, which keeps results independent
+//! of timing (bit-identical between `--fast` and real time).
+
+use std::net::{SocketAddr, UdpSocket};
+use std::time::Duration;
+
+use plate_core::{ContactStatus, Model, ModelParams, ObjectState, PlateState};
+use plate_wire::{Command, MAX_DATAGRAM_LEN, Reply};
+
+use crate::rt::now_ns;
+
+/// The loop's step [s]: one tick.
+pub const DT: f64 = 1e-3;
+
+/// The contact status code logged in `/object/true` (`contact`).
+pub fn contact_code(c: Option<ContactStatus>) -> u64 {
+    match c {
+        Some(ContactStatus::Stick) => 0,
+        Some(ContactStatus::Slip) => 1,
+        Some(ContactStatus::LiftOff) => 2,
+        Some(ContactStatus::Fell) => 3,
+        None => 4,
+    }
+}
+
+/// What the plant knows about the object (simulation: the truth).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ObjectTruth {
+    /// Pose and velocity relative to the plate (external plants: velocity by
+    /// finite differences of the reported pose).
+    pub state: ObjectState,
+    /// Contact status, when the plant reports it.
+    pub contact: Option<ContactStatus>,
+    /// Total normal force [N] (0 when unknown).
+    pub normal_force: f64,
+    /// The object's centre of mass has left the plate.
+    pub fell: bool,
+}
+
+/// One measurement of the plant at the end of a step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Measurement {
+    /// The plate state (encoders).
+    pub plate: PlateState,
+    /// The object, when the plant knows it.
+    pub object: Option<ObjectTruth>,
+}
+
+/// Why a plant failed.
+#[derive(Debug, thiserror::Error)]
+pub enum PlantError {
+    /// The built-in model rejected its parameters or a step.
+    #[error("built-in model: {0}")]
+    Model(#[from] plate_core::PlateError),
+    /// A socket operation failed.
+    #[error("plant socket {addr}: {source}")]
+    Socket {
+        /// The plant's address.
+        addr: String,
+        /// The error.
+        source: std::io::Error,
+    },
+    /// The plant did not answer a reset.
+    #[error("plant at udp://{addr} did not answer Reset within {waited_ms} ms; is it running?")]
+    NoAnswer {
+        /// The plant's address.
+        addr: String,
+        /// How long we waited.
+        waited_ms: u64,
+    },
+    /// A message could not be encoded (non-finite value).
+    #[error("cannot encode a command: {0}")]
+    Wire(plate_wire::WireError),
+    /// A `--plant` argument that is not understood.
+    #[error("--plant {0}: expected `builtin` or `udp://HOST:PORT` (e.g. udp://127.0.0.1:47800)")]
+    BadSpec(String),
+}
+
+/// A plant in lockstep with the loop.
+pub trait Plant {
+    /// Puts the object at rest at `start` (x, y [m], θ [rad]) and the plate
+    /// level at rest; returns the first measurement.
+    fn reset(&mut self, start: [f64; 3]) -> Result<Measurement, PlantError>;
+    /// Sends the set-point for the end of tick `tick` and returns the
+    /// measurement at the end of the step, or `None` when the plant did not
+    /// answer within `wait` (the loop then holds the last measurement).
+    fn apply(
+        &mut self,
+        tick: u64,
+        setpoint: &PlateState,
+        wait: Duration,
+    ) -> Result<Option<Measurement>, PlantError>;
+    /// A one-line description for logs.
+    fn describe(&self) -> String;
+    /// Datagrams that were malformed or answered an older command (external plants).
+    fn rejected(&self) -> u64 {
+        0
+    }
+}
+
+/// The plate-core model as the plant. The actuators are ideal: the plate
+/// follows each set-point exactly, and the encoders read it back exactly.
+#[derive(Debug, Clone)]
+pub struct BuiltinPlant {
+    model: Model,
+    state: ObjectState,
+}
+
+impl BuiltinPlant {
+    /// A plant from model parameters (validated by plate-core).
+    pub fn new(params: ModelParams) -> Result<Self, PlantError> {
+        Ok(Self {
+            model: Model::new(params)?,
+            state: ObjectState::default(),
+        })
+    }
+}
+
+impl Plant for BuiltinPlant {
+    fn reset(&mut self, start: [f64; 3]) -> Result<Measurement, PlantError> {
+        self.model.reset();
+        self.state = ObjectState::at_rest(start[0], start[1], start[2]);
+        Ok(Measurement {
+            plate: PlateState::default(),
+            object: Some(ObjectTruth {
+                state: self.state,
+                contact: Some(ContactStatus::Stick),
+                normal_force: 0.0,
+                fell: false,
+            }),
+        })
+    }
+
+    fn apply(
+        &mut self,
+        _tick: u64,
+        setpoint: &PlateState,
+        _wait: Duration,
+    ) -> Result<Option<Measurement>, PlantError> {
+        let report = self.model.step(&mut self.state, setpoint, DT)?;
+        Ok(Some(Measurement {
+            plate: *setpoint,
+            object: Some(ObjectTruth {
+                state: self.state,
+                contact: Some(report.status),
+                normal_force: report.normal_force,
+                fell: report.status == ContactStatus::Fell,
+            }),
+        }))
+    }
+
+    fn describe(&self) -> String {
+        "builtin (plate-core model, ideal actuators)".into()
+    }
+}
+
+/// An external plant over UDP (plate-wire protocol). Binds an ephemeral
+/// port on the loopback interface unless the plant's address is elsewhere.
+#[derive(Debug)]
+pub struct UdpPlant {
+    sock: UdpSocket,
+    addr: SocketAddr,
+    seq: u64,
+    last_pose: Option<(u64, [f64; 3])>,
+    rejected: u64,
+    buf: [u8; MAX_DATAGRAM_LEN + 1],
+}
+
+impl UdpPlant {
+    /// Connects to `udp://HOST:PORT`.
+    pub fn connect(spec: &str) -> Result<Self, PlantError> {
+        let rest = spec
+            .strip_prefix("udp://")
+            .ok_or_else(|| PlantError::BadSpec(spec.into()))?;
+        let addr: SocketAddr = rest.parse().map_err(|_| PlantError::BadSpec(spec.into()))?;
+        let local = if addr.ip().is_loopback() {
+            if addr.is_ipv4() {
+                "127.0.0.1:0"
+            } else {
+                "[::1]:0"
+            }
+        } else if addr.is_ipv4() {
+            "0.0.0.0:0"
+        } else {
+            "[::]:0"
+        };
+        let err = |source| PlantError::Socket {
+            addr: addr.to_string(),
+            source,
+        };
+        let sock = UdpSocket::bind(local).map_err(err)?;
+        sock.connect(addr).map_err(err)?;
+        Ok(Self {
+            sock,
+            addr,
+            seq: 0,
+            last_pose: None,
+            rejected: 0,
+            buf: [0; MAX_DATAGRAM_LEN + 1],
+        })
+    }
+
+    fn send(&mut self, cmd: &Command) -> Result<(), PlantError> {
+        let bytes = cmd.encode().map_err(PlantError::Wire)?;
+        match self.sock.send(&bytes) {
+            Ok(_) => Ok(()),
+            // A plant that is not (yet) listening gives ECONNREFUSED on a
+            // connected UDP socket: that is "no answer", not a failure.
+            Err(e) if e.kind() == std::io::ErrorKind::ConnectionRefused => Ok(()),
+            Err(source) => Err(PlantError::Socket {
+                addr: self.addr.to_string(),
+                source,
+            }),
+        }
+    }
+
+    /// Waits up to `wait` for the reply to `seq`; older replies and
+    /// malformed datagrams are counted and skipped.
+    fn recv(&mut self, seq: u64, wait: Duration) -> Result<Option<Reply>, PlantError> {
+        let end = now_ns() + wait.as_nanos() as u64;
+        loop {
+            let now = now_ns();
+            if now >= end {
+                return Ok(None);
+            }
+            let left = Duration::from_nanos((end - now).max(1_000));
+            self.sock
+                .set_read_timeout(Some(left))
+                .map_err(|source| PlantError::Socket {
+                    addr: self.addr.to_string(),
+                    source,
+                })?;
+            match self.sock.recv(&mut self.buf) {
+                Ok(n) => match Reply::decode(&self.buf[..n]) {
+                    Ok(r) if r.seq == seq => return Ok(Some(r)),
+                    _ => self.rejected += 1,
+                },
+                Err(e)
+                    if matches!(
+                        e.kind(),
+                        std::io::ErrorKind::WouldBlock
+                            | std::io::ErrorKind::TimedOut
+                            | std::io::ErrorKind::ConnectionRefused
+                            | std::io::ErrorKind::Interrupted
+                    ) =>
+                {
+                    if e.kind() == std::io::ErrorKind::ConnectionRefused {
+                        // Nobody listening: wait out the time without spinning.
+                        std::thread::sleep(left.min(Duration::from_millis(1)));
+                    }
+                }
+                Err(source) => {
+                    return Err(PlantError::Socket {
+                        addr: self.addr.to_string(),
+                        source,
+                    });
+                }
+            }
+        }
+    }
+
+    fn measurement(&mut self, tick: u64, r: &Reply) -> Measurement {
+        let p = r.plate;
+        let plate = PlateState {
+            x: p.x_m,
+            x_dot: p.x_dot_m_s,
+            x_ddot: p.x_ddot_m_s2,
+            theta: p.theta_rad,
+            theta_dot: p.theta_dot_rad_s,
+            theta_ddot: p.theta_ddot_rad_s2,
+        };
+        let object = if r.object_pose_valid {
+            let pose = [r.object.x_m, r.object.y_m, r.object.theta_rad];
+            let (vx, vy, omega) = match self.last_pose {
+                Some((t, q)) if tick > t => {
+                    let h = (tick - t) as f64 * DT;
+                    (
+                        (pose[0] - q[0]) / h,
+                        (pose[1] - q[1]) / h,
+                        (pose[2] - q[2]) / h,
+                    )
+                }
+                _ => (0.0, 0.0, 0.0),
+            };
+            self.last_pose = Some((tick, pose));
+            Some(ObjectTruth {
+                state: ObjectState {
+                    x: pose[0],
+                    y: pose[1],
+                    theta: pose[2],
+                    vx,
+                    vy,
+                    omega,
+                },
+                contact: if r.fell {
+                    Some(ContactStatus::Fell)
+                } else if r.lift_off {
+                    Some(ContactStatus::LiftOff)
+                } else {
+                    None
+                },
+                normal_force: 0.0,
+                fell: r.fell,
+            })
+        } else {
+            None
+        };
+        Measurement { plate, object }
+    }
+}
+
+impl Plant for UdpPlant {
+    fn reset(&mut self, start: [f64; 3]) -> Result<Measurement, PlantError> {
+        // Up to 10 tries, 100 ms apart: the plant may still be starting.
+        for _ in 0..10 {
+            self.seq += 1;
+            let seq = self.seq;
+            self.send(&Command::Reset {
+                seq,
+                object: plate_wire::ObjectPose {
+                    x_m: start[0],
+                    y_m: start[1],
+                    theta_rad: start[2],
+                },
+                plate_x_m: 0.0,
+                plate_theta_rad: 0.0,
+            })?;
+            if let Some(r) = self.recv(seq, Duration::from_millis(100))? {
+                self.last_pose = None;
+                return Ok(self.measurement(0, &r));
+            }
+        }
+        Err(PlantError::NoAnswer {
+            addr: self.addr.to_string(),
+            waited_ms: 1000,
+        })
+    }
+
+    fn apply(
+        &mut self,
+        tick: u64,
+        sp: &PlateState,
+        wait: Duration,
+    ) -> Result<Option<Measurement>, PlantError> {
+        self.seq += 1;
+        let seq = self.seq;
+        self.send(&Command::SetPoint {
+            seq,
+            tick,
+            plate: plate_wire::PlateSample {
+                x_m: sp.x,
+                x_dot_m_s: sp.x_dot,
+                x_ddot_m_s2: sp.x_ddot,
+                theta_rad: sp.theta,
+                theta_dot_rad_s: sp.theta_dot,
+                theta_ddot_rad_s2: sp.theta_ddot,
+            },
+        })?;
+        Ok(self
+            .recv(seq, wait)?
+            .map(|r| self.measurement(tick + 1, &r)))
+    }
+
+    fn describe(&self) -> String {
+        format!("udp://{} (plate-wire v{})", self.addr, plate_wire::VERSION)
+    }
+
+    fn rejected(&self) -> u64 {
+        self.rejected
+    }
+}
