@@ -6,7 +6,10 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
 
-use plate_core::control::{ActuatorLimits, Sensor, SensorParams, limits::AxisLimits};
+use plate_core::control::{
+    ActuatorLimits, Controller, ControllerParams, Goal, Sensor, SensorParams, Tolerance,
+    limits::AxisLimits,
+};
 use plate_core::{ModelParams, ObjectParams, PatchResolution, PlateGeometry, Shape};
 use plate_log::{LogWriter, ObjectPose, SceneSpec, SummaryMsg, WriterOptions};
 
@@ -68,6 +71,7 @@ impl AppError {
             | AppError::Usage(_)
             | AppError::Model(_)
             | AppError::Control(_) => exit::USAGE,
+            AppError::Plant(PlantError::BadSpec(_)) => exit::USAGE,
             AppError::Plant(_) => exit::PLANT,
             AppError::Log(_) => exit::LOG,
             AppError::Internal(_) => exit::FAULT,
@@ -207,9 +211,28 @@ pub fn setup(path: &Path) -> Result<Setup, AppError> {
     })
 }
 
-/// Builds the controller for a setup.
-pub fn controller(_s: &Setup) -> Result<Box<dyn ControlLaw>, AppError> {
-    Ok(Box::new(crate::control::StandIn))
+/// Builds the controller for a setup and gives it the goal.
+pub fn controller(s: &Setup) -> Result<Box<dyn ControlLaw>, AppError> {
+    let mut p = ControllerParams::for_model(&s.model);
+    p.limits = s.limits;
+    p.tolerance = Tolerance {
+        position: s.run.ctl_tol_position,
+        angle: s.run.ctl_tol_angle,
+    };
+    let mut c = Controller::new(p)?;
+    let [x, y, theta] = s.run.goal;
+    c.set_goal(Goal { x, y, theta })
+        .map_err(|e| ConfigError::Value {
+            key: "goal".into(),
+            value: format!(
+                "(x_mm = {}, y_mm = {}, theta_deg = {})",
+                x * 1e3,
+                y * 1e3,
+                theta.to_degrees()
+            ),
+            allowed: format!("a goal the controller accepts: {e}"),
+        })?;
+    Ok(Box::new(c))
 }
 
 /// `plate-ctl run`.

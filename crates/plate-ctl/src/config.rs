@@ -163,6 +163,22 @@ pub struct GoalSection {
     pub tolerance_mm: f64,
     /// Heading tolerance [deg].
     pub tolerance_deg: f64,
+    /// The controller's own tolerance: it stops moving the object once its
+    /// pose estimate is this close [mm] (default 1; must not exceed
+    /// `tolerance_mm`, so noise does not leave the run just outside it).
+    #[serde(default = "default_ctl_tol_mm")]
+    pub controller_tolerance_mm: f64,
+    /// The controller's heading tolerance [deg] (default 2).
+    #[serde(default = "default_ctl_tol_deg")]
+    pub controller_tolerance_deg: f64,
+}
+
+fn default_ctl_tol_mm() -> f64 {
+    1.0
+}
+
+fn default_ctl_tol_deg() -> f64 {
+    2.0
 }
 
 /// `[timing]`: how long the run may last and how the loop treats its plant.
@@ -254,6 +270,10 @@ pub struct RunConfig {
     pub tol_position: f64,
     /// Heading tolerance [rad].
     pub tol_angle: f64,
+    /// Controller position tolerance [m].
+    pub ctl_tol_position: f64,
+    /// Controller heading tolerance [rad].
+    pub ctl_tol_angle: f64,
     /// Longest run [s].
     pub duration: f64,
     /// Hold time [s].
@@ -560,6 +580,27 @@ impl Config {
         let tol_position = Checker::pos("goal.tolerance_mm", g.tolerance_mm, 20.0, "mm")? * mm;
         let tol_angle =
             Checker::pos("goal.tolerance_deg", g.tolerance_deg, 45.0, "deg")?.to_radians();
+        let ctl_tol_position = Checker::range(
+            "goal.controller_tolerance_mm",
+            g.controller_tolerance_mm,
+            0.001,
+            g.tolerance_mm,
+            &format!(
+                "between 0.001 mm and goal.tolerance_mm = {} mm",
+                g.tolerance_mm
+            ),
+        )? * mm;
+        let ctl_tol_angle = Checker::range(
+            "goal.controller_tolerance_deg",
+            g.controller_tolerance_deg,
+            0.001,
+            g.tolerance_deg,
+            &format!(
+                "between 0.001 deg and goal.tolerance_deg = {} deg",
+                g.tolerance_deg
+            ),
+        )?
+        .to_radians();
 
         let t = &self.timing;
         let duration = Checker::pos("timing.duration_s", t.duration_s, 3600.0, "s")?;
@@ -614,6 +655,8 @@ impl Config {
             goal,
             tol_position,
             tol_angle,
+            ctl_tol_position,
+            ctl_tol_angle,
             duration,
             hold,
             plant_timeout,

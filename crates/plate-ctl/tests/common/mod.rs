@@ -1,0 +1,45 @@
+//! Helpers shared by the end-to-end tests: the binary, the paper config, temp dirs.
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+/// The binary under test.
+pub const BIN: &str = env!("CARGO_BIN_EXE_plate-ctl");
+
+/// The shipped paper config.
+pub fn paper_config() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/paper.toml")
+}
+
+/// The paper config's text.
+pub fn paper_text() -> String {
+    std::fs::read_to_string(paper_config()).unwrap()
+}
+
+/// Writes a config (the paper's with `from` replaced by `to`) into `dir`.
+pub fn config_with(dir: &Path, name: &str, from: &str, to: &str) -> PathBuf {
+    let text = paper_text();
+    assert!(text.contains(from), "paper.toml has no `{from}`");
+    let p = dir.join(name);
+    std::fs::write(&p, text.replacen(from, to, 1)).unwrap();
+    p
+}
+
+/// Runs the binary with `args` and waits.
+pub fn run(args: &[&str]) -> Output {
+    Command::new(BIN).args(args).output().unwrap()
+}
+
+/// stdout and stderr as text.
+pub fn texts(o: &Output) -> (String, String) {
+    (
+        String::from_utf8_lossy(&o.stdout).into_owned(),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
+}
+
+/// A path as &str.
+pub fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
