@@ -46,13 +46,17 @@ pub struct Tuning {
     /// Lift-off margin: |Θ̈| · (distance of the object's far edge from the
     /// bar axis) is kept below this fraction of g cos Θ (default 0.5, range (0, 1)).
     pub liftoff_margin: f64,
+    /// The same margin for the rotation bursts, whose Θ̈ is symmetric and
+    /// whose slide is along x (default 0.7, range (0, 1)).
+    pub rot_liftoff_margin: f64,
     /// A y cycle is refused if the predicted normal specific force anywhere
     /// on the object drops below this fraction of g (default 0.2, range [0, 1)).
     pub liftoff_min_normal: f64,
     /// Rotation: frequency of the X and Θ sinusoids \[Hz\] (default 5, as the
     /// paper's 10π rad/s; range (0, 50]).
     pub rot_frequency: f64,
-    /// Rotation: X amplitude \[m\] (default 0.008, as the paper; range (0, stroke]).
+    /// Rotation: X amplitude \[m\] (default 0.012; the paper used 0.008, which
+    /// turns the disk about 3 times slower on the model; range (0, stroke]).
     pub rot_x_amplitude: f64,
     /// Rotation: the window's ramps, in periods (default 1, range [0.5, 10]).
     pub rot_ramp_periods: f64,
@@ -63,8 +67,20 @@ pub struct Tuning {
     /// Rotation: smallest Θ amplitude \[rad\] (default 0.5°, range [0, rot_theta_max]).
     pub rot_theta_min: f64,
     /// Rotation: phase of Θ relative to the anti-phase (CCW) sinusoid \[rad\]
-    /// (default 0, the paper's pure anti-phase; range [−π, π]).
+    /// (default −0.4; 0 is the paper's pure anti-phase; range [−π, π]). The
+    /// object's slip lags the plate's acceleration, and the moment of eq. (6)
+    /// follows the slip: on the model a small lag turns the disk ~10 % faster
+    /// than pure anti-phase (swept over −0.8..0.8 at 4-6 Hz, 8-12 mm).
     pub rot_phase: f64,
+    /// Rotation: where rotations are done, \[x, y\] in Σm \[m\] (default None:
+    /// the plate's centre). Away from the bar axis the Θ̈ y term of the
+    /// pressure (eq. 3) both caps |Θ̈| (lift-off) and, correlated with Ẍ,
+    /// makes the object creep along x during the burst, so before a rotation
+    /// the object is first translated into this spot.
+    pub rot_spot: Option<[f64; 2]>,
+    /// Rotation: half-size of the spot \[x, y\] \[m\] (default \[10 mm, 4 mm\];
+    /// set it large to rotate wherever the object is, as the paper does).
+    pub rot_spot_half_size: [f64; 2],
     /// Rotation: extra rest ticks after a rotation burst (default 30).
     pub rot_extra_settle_ticks: u64,
     /// Rest ticks after every cycle's motion before frames are averaged (default 10).
@@ -104,14 +120,17 @@ impl Default for Tuning {
             y_tilt_max_fraction: 0.9,
             y_hold_max: 0.3,
             liftoff_margin: 0.5,
+            rot_liftoff_margin: 0.7,
             liftoff_min_normal: 0.2,
             rot_frequency: 5.0,
-            rot_x_amplitude: 0.008,
+            rot_x_amplitude: 0.012,
             rot_ramp_periods: 1.0,
             rot_max_flat_periods: 4,
             rot_theta_max: 12.0_f64.to_radians(),
             rot_theta_min: 0.5_f64.to_radians(),
-            rot_phase: 0.0,
+            rot_phase: -0.4,
+            rot_spot: None,
+            rot_spot_half_size: [0.010, 0.004],
             rot_extra_settle_ticks: 30,
             settle_ticks: 10,
             measure_frames: 15,
@@ -749,6 +768,22 @@ impl Controller {
             limits: &p.limits,
             tuning: &p.tuning,
         };
+        // a rotation is done in the rotation spot: translate there first
+        let (mut step, mut err) = (step, err);
+        if step == Step::Rotate {
+            let pl = &p.plate;
+            let spot = t
+                .rot_spot
+                .unwrap_or([0.5 * (pl.x_min + pl.x_max), 0.5 * (pl.y_min + pl.y_max)]);
+            let off = [spot[0] - est[0], spot[1] - est[1]];
+            if abs(off[1]) > t.rot_spot_half_size[1] {
+                step = Step::TranslateY;
+                err[2] = off[1];
+            } else if abs(off[0]) > t.rot_spot_half_size[0] {
+                step = Step::TranslateX;
+                err[1] = off[0];
+            }
+        }
         let cyc = match step {
             Step::Rotate => {
                 let e = err[0];

@@ -417,7 +417,7 @@ pub(crate) fn design_rotation(
             0.9 * ctx.limits.theta.stroke,
             0.9 * ctx.limits.theta.speed / k1,
             0.9 * ctx.limits.theta.accel / k2,
-            t.liftoff_margin * ctx.g * cos(t.rot_theta_max) / (extent * k2),
+            t.rot_liftoff_margin * ctx.g * cos(t.rot_theta_max) / (extent * k2),
         ];
         for c in caps {
             if c < b_max {
