@@ -95,16 +95,58 @@ pub fn sliding_wrench(cells: &FrictionCells<'_>, z: [f64; 3]) -> [f64; 3] {
     w
 }
 
+/// Cells are visited in groups of this many, each lane with its own
+/// accumulators, so that the loops vectorise while the order of every
+/// floating-point sum stays fixed (bit-identical results on any machine).
+const LANES: usize = 4;
+
+/// Calls `f(x, y, c)` for each group of [`LANES`] cells; the last group is
+/// padded with cells of zero limit, which contribute nothing.
+#[inline(always)]
+fn for_each_group(
+    cells: &FrictionCells<'_>,
+    mut f: impl FnMut(&[f64; LANES], &[f64; LANES], &[f64; LANES]),
+) {
+    let n = cells.limit.len().min(cells.x.len()).min(cells.y.len());
+    let (xs, ys, cs) = (&cells.x[..n], &cells.y[..n], &cells.limit[..n]);
+    let mut xc = xs.chunks_exact(LANES);
+    let mut yc = ys.chunks_exact(LANES);
+    let mut cc = cs.chunks_exact(LANES);
+    for ((x, y), c) in (&mut xc).zip(&mut yc).zip(&mut cc) {
+        let (mut x4, mut y4, mut c4) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
+        x4.copy_from_slice(x);
+        y4.copy_from_slice(y);
+        c4.copy_from_slice(c);
+        f(&x4, &y4, &c4);
+    }
+    let rest = cc.remainder().len();
+    if rest > 0 {
+        let (mut x4, mut y4, mut c4) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
+        x4[..rest].copy_from_slice(xc.remainder());
+        y4[..rest].copy_from_slice(yc.remainder());
+        c4[..rest].copy_from_slice(cc.remainder());
+        f(&x4, &y4, &c4);
+    }
+}
+
+/// Sums the lanes in a fixed order.
+#[inline(always)]
+fn lane_sum(a: [f64; LANES]) -> f64 {
+    (a[0] + a[1]) + (a[2] + a[3])
+}
+
 /// g(z) = Σ cᵢ |uᵢ(z)|: the friction power per unit time, a norm of z.
 #[inline]
 fn dissipation(cells: &FrictionCells<'_>, z: [f64; 3]) -> f64 {
-    let mut g = 0.0;
-    for i in 0..cells.limit.len() {
-        let ux = z[0] - z[2] * cells.y[i];
-        let uy = z[1] + z[2] * cells.x[i];
-        g += cells.limit[i] * math::sqrt(ux * ux + uy * uy);
-    }
-    g
+    let mut g = [0.0; LANES];
+    for_each_group(cells, |x, y, c| {
+        for l in 0..LANES {
+            let ux = z[0] - z[2] * y[l];
+            let uy = z[1] + z[2] * x[l];
+            g[l] += c[l] * math::sqrt(ux * ux + uy * uy);
+        }
+    });
+    lane_sum(g)
 }
 
 /// Solves a symmetric positive definite 3×3 system `a x = b` (upper triangle
@@ -188,7 +230,7 @@ impl FrictionSolver {
             mass[2] * z_free[2],
         ];
         let mut iterations = 0;
-        let start = match self.slip_direction(cells, mass, w, h, total, &mut iterations) {
+        let start = match self.slip_direction(cells, w, h, total, &mut iterations) {
             None => {
                 self.last_slip = [0.0; 3];
                 return FrictionStep {
@@ -198,7 +240,7 @@ impl FrictionSolver {
                     iterations,
                 };
             }
-            Some(d) => ray_minimiser(cells, mass, w, h, d),
+            Some((d, gd)) => ray_minimiser(mass, w, h, d, gd),
         };
         let (z, converged, it) = self.newton(cells, mass, z_free, h, start);
         self.last_slip = z;
@@ -211,28 +253,29 @@ impl FrictionSolver {
     }
 
     /// None if the wrench `w` (times 1/h) lies inside the limit surface
-    /// (stick); otherwise a direction d with `w·d > h g(d)` (descent from 0).
+    /// (stick); otherwise a direction d with `w·d > h g(d)` (descent from
+    /// 0), with g(d).
     fn slip_direction(
         &mut self,
         cells: &FrictionCells<'_>,
-        mass: [f64; 3],
         w: [f64; 3],
         h: f64,
         total: f64,
         iterations: &mut u32,
-    ) -> Option<[f64; 3]> {
-        // Cheap tries first: keep sliding the way we slid, or move the way the
-        // free motion goes.
-        let z_free = [w[0] / mass[0], w[1] / mass[1], w[2] / mass[2]];
-        for d in [self.last_slip, z_free] {
-            if d != [0.0; 3] && dot(w, d) > h * dissipation(cells, d) {
-                return Some(d);
+    ) -> Option<([f64; 3], f64)> {
+        // Cheap try first, while sliding: keep sliding the way we slid. (From
+        // stick, the test below finds a slip as fast.)
+        let d = self.last_slip;
+        if d != [0.0; 3] {
+            let gd = dissipation(cells, d);
+            if dot(w, d) > h * gd {
+                return Some((d, gd));
             }
         }
         // Pure translation.
         let wt = math::hypot(w[0], w[1]);
         if wt > h * total {
-            return Some([w[0], w[1], 0.0]);
+            return Some(([w[0], w[1], 0.0], total * wt));
         }
         // Rotation about a centre q: only the sign of the moment about the
         // pressure centroid can fail (Jensen bound, module docs).
@@ -253,43 +296,54 @@ impl FrictionSolver {
         if !(q[0].is_finite() && q[1].is_finite()) || q == [0.0, 0.0] {
             q = [cx, cy];
         }
+        let n_cells = cells.limit.len();
+        let (xs, ys, cs) = (
+            &cells.x[..n_cells],
+            &cells.y[..n_cells],
+            &cells.limit[..n_cells],
+        );
         let phi = |q: [f64; 2]| -> (f64, [f64; 2], [f64; 3], usize, f64) {
             // Φ, ∇Φ (a subgradient: a cell exactly at q is left out), the
-            // Hessian (h00, h01, h11), and the nearest cell with its distance,
-            // in one pass.
-            let mut g = 0.0;
-            let mut grad = [0.0; 2];
-            let mut hess = [0.0; 3];
-            let (mut nearest, mut nearest_r) = (0, f64::INFINITY);
-            for i in 0..cells.limit.len() {
-                let dx = q[0] - cells.x[i];
-                let dy = q[1] - cells.y[i];
-                let r = math::sqrt(dx * dx + dy * dy);
-                let c = cells.limit[i];
-                g += c * r;
-                if r < nearest_r && c > 0.0 {
-                    nearest = i;
-                    nearest_r = r;
+            // Hessian (h00, h01, h11), and the nearest loaded cell with its
+            // distance, in one branch-free (vectorised) pass.
+            let mut g = [0.0; LANES];
+            let (mut g0, mut g1) = ([0.0; LANES], [0.0; LANES]);
+            let (mut h0, mut h1, mut h2) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
+            let mut near = [f64::INFINITY; LANES];
+            for_each_group(cells, |x, y, c| {
+                for l in 0..LANES {
+                    let dx = q[0] - x[l];
+                    let dy = q[1] - y[l];
+                    let r = math::sqrt(dx * dx + dy * dy);
+                    g[l] += c[l] * r;
+                    near[l] = near[l].min(if c[l] > 0.0 { r } else { f64::INFINITY });
+                    let inv = if r > 1e-15 { 1.0 / r } else { 0.0 };
+                    let k = c[l] * inv;
+                    g0[l] += k * dx;
+                    g1[l] += k * dy;
+                    let k3 = k * inv * inv;
+                    h0[l] += k3 * dy * dy;
+                    h1[l] -= k3 * dx * dy;
+                    h2[l] += k3 * dx * dx;
                 }
-                if r > 1e-15 {
-                    let k = c / r;
-                    let (ex, ey) = (dx / r, dy / r);
-                    grad[0] += k * dx;
-                    grad[1] += k * dy;
-                    hess[0] += k * ey * ey;
-                    hess[1] -= k * ex * ey;
-                    hess[2] += k * ex * ex;
+            });
+            let (g, g0, g1) = (lane_sum(g), lane_sum(g0), lane_sum(g1));
+            let (h0, h1, h2) = (lane_sum(h0), lane_sum(h1), lane_sum(h2));
+            let nearest_r = near[0].min(near[1]).min(near[2]).min(near[3]);
+            // Which cell is nearest, only when it matters (rare).
+            let mut nearest = 0;
+            if nearest_r < 1e-3 {
+                for i in 0..n_cells {
+                    let r = math::hypot(q[0] - xs[i], q[1] - ys[i]);
+                    if cs[i] > 0.0 && r == nearest_r {
+                        nearest = i;
+                        break;
+                    }
                 }
             }
             let value = h * g - s * (w[2] + w[0] * q[1] - w[1] * q[0]);
-            let grad = [h * grad[0] - s * (-w[1]), h * grad[1] - s * w[0]];
-            (
-                value,
-                grad,
-                [h * hess[0], h * hess[1], h * hess[2]],
-                nearest,
-                nearest_r,
-            )
+            let grad = [h * g0 + s * w[1], h * g1 - s * w[0]];
+            (value, grad, [h * h0, h * h1, h * h2], nearest, nearest_r)
         };
         let (mut val, mut grad, mut hess, mut near, mut near_r) = phi(q);
         *iterations += 1;
@@ -357,7 +411,9 @@ impl FrictionSolver {
         }
         self.last_centre[slot] = q;
         if val < 0.0 {
-            Some([s * q[1], -s * q[0], s])
+            // g(d) = |d₃| Σ cᵢ|ρᵢ − q| = (Φ + s(...)) / h.
+            let gd = (val + s * (w[2] + w[0] * q[1] - w[1] * q[0])) / h;
+            Some(([s * q[1], -s * q[0], s], gd))
         } else {
             None
         }
@@ -372,44 +428,63 @@ impl FrictionSolver {
         h: f64,
         z0: [f64; 3],
     ) -> ([f64; 3], bool, u32) {
-        let objective = |z: [f64; 3]| -> f64 {
+        let quadratic = |z: [f64; 3]| -> f64 {
             let d = [z[0] - z_free[0], z[1] - z_free[1], z[2] - z_free[2]];
             0.5 * (mass[0] * d[0] * d[0] + mass[1] * d[1] * d[1] + mass[2] * d[2] * d[2])
-                + h * dissipation(cells, z)
+        };
+        // The objective, its gradient and Hessian (upper triangle) in one
+        // branch-free pass; a cell sliding at exactly zero speed (a kink)
+        // contributes nothing to the derivatives.
+        let eval = |z: [f64; 3]| -> (f64, [f64; 3], [f64; 6]) {
+            let mut g = [0.0; LANES];
+            let (mut g0, mut g1, mut g2) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
+            let mut hh = [[0.0; LANES]; 6];
+            for_each_group(cells, |x, y, c| {
+                for l in 0..LANES {
+                    let (rx, ry) = (x[l], y[l]);
+                    let ux = z[0] - z[2] * ry;
+                    let uy = z[1] + z[2] * rx;
+                    let n = math::sqrt(ux * ux + uy * uy);
+                    g[l] += c[l] * n;
+                    let inv = if n > 1e-300 { 1.0 / n } else { 0.0 };
+                    let (nx, ny) = (ux * inv, uy * inv);
+                    g0[l] += c[l] * nx;
+                    g1[l] += c[l] * ny;
+                    g2[l] += c[l] * (rx * ny - ry * nx);
+                    // Curvature across the sliding direction t = (−ny, nx).
+                    let k = c[l] * inv;
+                    let a2 = rx * nx + ry * ny;
+                    hh[0][l] += k * ny * ny;
+                    hh[1][l] -= k * ny * nx;
+                    hh[2][l] -= k * ny * a2;
+                    hh[3][l] += k * nx * nx;
+                    hh[4][l] += k * nx * a2;
+                    hh[5][l] += k * a2 * a2;
+                }
+            });
+            let (g, g0, g1, g2) = (lane_sum(g), lane_sum(g0), lane_sum(g1), lane_sum(g2));
+            let [h0, h1, h2, h3, h4, h5] = hh.map(lane_sum);
+            let f = quadratic(z) + h * g;
+            let grad = [
+                mass[0] * (z[0] - z_free[0]) + h * g0,
+                mass[1] * (z[1] - z_free[1]) + h * g1,
+                mass[2] * (z[2] - z_free[2]) + h * g2,
+            ];
+            let hess = [
+                mass[0] + h * h0,
+                h * h1,
+                h * h2,
+                mass[1] + h * h3,
+                h * h4,
+                mass[2] + h * h5,
+            ];
+            (f, grad, hess)
         };
         let mut z = z0;
-        let mut f = objective(z);
+        let (mut f, mut grad, mut hess) = eval(z);
         let mut iterations = 0;
         for _ in 0..self.params.max_iterations {
             iterations += 1;
-            let mut grad = [
-                mass[0] * (z[0] - z_free[0]),
-                mass[1] * (z[1] - z_free[1]),
-                mass[2] * (z[2] - z_free[2]),
-            ];
-            let mut hess = [mass[0], 0.0, 0.0, mass[1], 0.0, mass[2]];
-            for i in 0..cells.limit.len() {
-                let (rx, ry, c) = (cells.x[i], cells.y[i], cells.limit[i]);
-                let ux = z[0] - z[2] * ry;
-                let uy = z[1] + z[2] * rx;
-                let n = math::sqrt(ux * ux + uy * uy);
-                if n > 1e-300 && c > 0.0 {
-                    let (nx, ny) = (ux / n, uy / n);
-                    let hc = h * c;
-                    grad[0] += hc * nx;
-                    grad[1] += hc * ny;
-                    grad[2] += hc * (rx * ny - ry * nx);
-                    // Curvature across the sliding direction t = (−ny, nx).
-                    let k = hc / n;
-                    let a = [-ny, nx, rx * nx + ry * ny];
-                    hess[0] += k * a[0] * a[0];
-                    hess[1] += k * a[0] * a[1];
-                    hess[2] += k * a[0] * a[2];
-                    hess[3] += k * a[1] * a[1];
-                    hess[4] += k * a[1] * a[2];
-                    hess[5] += k * a[2] * a[2];
-                }
-            }
             let Some(step) = solve_spd3(hess, [-grad[0], -grad[1], -grad[2]]) else {
                 return (z, false, iterations);
             };
@@ -428,7 +503,15 @@ impl FrictionSolver {
                     iterations,
                 );
             }
-            let mut alpha = 1.0;
+            // The full step, judged with the pass that also prepares the next
+            // iteration; halve it (objective-only passes) if it fails Armijo.
+            let full = [z[0] + step[0], z[1] + step[1], z[2] + step[2]];
+            let (ft, gt, ht) = eval(full);
+            if ft <= f + 1e-4 * slope {
+                (z, f, grad, hess) = (full, ft, gt, ht);
+                continue;
+            }
+            let mut alpha = 0.5;
             let mut accepted = false;
             for _ in 0..50 {
                 let trial = [
@@ -439,10 +522,9 @@ impl FrictionSolver {
                 if trial == z {
                     break;
                 }
-                let ft = objective(trial);
-                if ft <= f + 1e-4 * alpha * slope {
+                if quadratic(trial) + h * dissipation(cells, trial) <= f + 1e-4 * alpha * slope {
                     z = trial;
-                    f = ft;
+                    (f, grad, hess) = eval(z);
                     accepted = true;
                     break;
                 }
@@ -464,16 +546,10 @@ fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
 }
 
 /// The minimiser of the objective along the ray t·d, t ≥ 0, for a descent
-/// direction d: t* = (w·d − h g(d)) / dᵀMd.
-fn ray_minimiser(
-    cells: &FrictionCells<'_>,
-    mass: [f64; 3],
-    w: [f64; 3],
-    h: f64,
-    d: [f64; 3],
-) -> [f64; 3] {
+/// direction d with g(d) = `gd`: t* = (w·d − h g(d)) / dᵀMd.
+fn ray_minimiser(mass: [f64; 3], w: [f64; 3], h: f64, d: [f64; 3], gd: f64) -> [f64; 3] {
     let dmd = mass[0] * d[0] * d[0] + mass[1] * d[1] * d[1] + mass[2] * d[2] * d[2];
-    let t = ((dot(w, d) - h * dissipation(cells, d)) / dmd).max(0.0);
+    let t = ((dot(w, d) - h * gd) / dmd).max(0.0);
     [t * d[0], t * d[1], t * d[2]]
 }
 

@@ -5,10 +5,19 @@
 //! and across platforms, which the determinism contract needs (the platform
 //! `libm` behind `f64::sin` differs between C libraries).
 
-/// Square root (correctly rounded, as IEEE 754 requires).
+/// Square root. IEEE 754 requires it correctly rounded, so the hardware
+/// instruction (with `std`) and `libm`'s (without) give the same bits; the
+/// hardware one inlines and lets the friction loops vectorise.
 #[inline]
 pub fn sqrt(x: f64) -> f64 {
-    libm::sqrt(x)
+    #[cfg(feature = "std")]
+    {
+        x.sqrt()
+    }
+    #[cfg(not(feature = "std"))]
+    {
+        libm::sqrt(x)
+    }
 }
 
 /// Sine of `x` \[rad\].

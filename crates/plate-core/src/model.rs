@@ -331,6 +331,14 @@ impl Model {
         };
         let r = self.solver.solve(&cells, mass, z_free, h);
         let z = r.z;
+        if !(z[0].is_finite() && z[1].is_finite() && z[2].is_finite()) {
+            // Never hand a non-finite state on (only reachable with absurd,
+            // overflowing inputs); the state is left as it was.
+            return Err(PlateError::SolverDiverged {
+                iterations: r.iterations,
+                residual: f64::NAN,
+            });
+        }
         let report = StepReport {
             status: if summary.lift_off {
                 ContactStatus::LiftOff

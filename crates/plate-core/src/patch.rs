@@ -19,14 +19,15 @@ use crate::shape::{Shape, area_centroid};
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct PatchResolution {
     /// Cells across the shape's largest extent (a disk's diameter: half as
-    /// many rings). Range 2..=200; default 16, where the paper's rotation
-    /// experiment has converged to better than 2 % (see the crate tests).
+    /// many rings). Range 2..=200; default 12 (113 cells for a disk), where
+    /// the paper's rotation experiment has converged to better than 1 %
+    /// (see `tests/physics_rotation.rs`).
     pub cells_across: u32,
 }
 
 impl Default for PatchResolution {
     fn default() -> Self {
-        Self { cells_across: 16 }
+        Self { cells_across: 12 }
     }
 }
 
@@ -101,10 +102,13 @@ impl ContactPatch {
             let n = (math::round(2.0 * PI * (k as f64 + 0.5)) as u32).max(3);
             let dphi = 2.0 * PI / n as f64;
             let area = 0.5 * (r2 * r2 - r1 * r1) * dphi;
-            // Centroid radius of an annular sector.
-            let rc = (2.0 / 3.0) * (r2 * r2 * r2 - r1 * r1 * r1) / (r2 * r2 - r1 * r1)
-                * math::sin(0.5 * dphi)
-                / (0.5 * dphi);
+            // The cell's point sits at the ring's RMS radius, so that the
+            // ring's ∫r² dA is exact; with n ≥ 3 equally spaced angles
+            // Σ sin²φ = Σ cos²φ = n/2 and Σ sin φ cos φ = 0, so the patch
+            // reproduces I_z, I_x(θ) and I_xy(θ) of the disk exactly at any
+            // resolution (moment-matching quadrature), and its first moment
+            // vanishes by symmetry.
+            let rc = math::sqrt(0.5 * (r2 * r2 + r1 * r1));
             // Stagger alternate rings by half a sector.
             let offset = if k % 2 == 0 { 0.5 * dphi } else { 0.0 };
             for j in 0..n {
@@ -249,9 +253,12 @@ mod tests {
     }
 
     #[test]
-    fn default_disk_patch_is_within_one_percent() {
-        let (_, _, eiz, eix) = patch_errors(&Shape::disk(0.034).unwrap(), 16);
-        assert!(eiz < 0.01 && eix < 0.01, "I_z {eiz}, I_x {eix}");
+    fn disk_patch_second_moments_are_exact_at_every_resolution() {
+        for n in [2, 4, 7, 12, 30] {
+            let (_, _, eiz, eix) = patch_errors(&Shape::disk(0.034).unwrap(), n);
+            // Exact up to rounding (moment-matching radii).
+            assert!(eiz < 1e-12 && eix < 1e-12, "n {n}: I_z {eiz}, I_x {eix}");
+        }
     }
 
     #[test]

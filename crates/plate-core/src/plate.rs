@@ -10,7 +10,7 @@ use crate::math;
 /// The plate's state at one instant: translation X along the bar (x_m) and
 /// roll Θ about it, with their first two derivatives (SI: m, m/s, m/s²,
 /// rad, rad/s, rad/s²). Θ = 0 is level; Θ > 0 is a right-hand rotation
-/// about x_m (it lowers the +y edge, so gravity pulls the object towards −y).
+/// about x_m (it raises the +y edge, so gravity pulls the object towards −y).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct PlateState {
     /// X \[m\].
