@@ -720,7 +720,7 @@ mod tests {
             e.contains("object.shape") && e.contains("blob") && e.contains("rectangle"),
             "{e}"
         );
-        let e = with("mu = 0.6", "mu = 0.6\nfriction = 1")
+        let e = with("mu = 0.6 ", "mu = 0.6\nfriction = 1 ")
             .unwrap_err()
             .to_string();
         assert!(
@@ -729,7 +729,7 @@ mod tests {
         );
         let e = with("x_mm = 70.0", "x_mm = 170.0").unwrap_err().to_string();
         assert!(e.contains("goal.x_mm") && e.contains("170"), "{e}");
-        let e = with("mu = 0.6", "mu = \"high\"").unwrap_err().to_string();
+        let e = with("mu = 0.6 ", "mu = \"high\" ").unwrap_err().to_string();
         assert!(e.contains("mu") && e.contains("invalid type"), "{e}");
     }
 }

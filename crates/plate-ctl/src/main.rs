@@ -43,7 +43,7 @@ enum Cmd {
         #[arg(long, default_value = "builtin")]
         plant: String,
         /// Longest run [s] of simulated time (overrides timing.duration_s).
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         duration_s: Option<f64>,
         /// Do not print the progress line.
         #[arg(long)]
