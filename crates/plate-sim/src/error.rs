@@ -1,0 +1,30 @@
+//! The crate's one error enum.
+
+use thiserror::Error;
+
+/// What went wrong in plate-sim.
+#[derive(Debug, Error)]
+pub enum SimError {
+    /// A parameter or input is out of its allowed range.
+    #[error("invalid {name} = {value}: allowed {allowed}")]
+    InvalidParameter {
+        /// Which parameter.
+        name: &'static str,
+        /// The value given.
+        value: f64,
+        /// What is allowed.
+        allowed: &'static str,
+    },
+    /// plate-core rejected an input (the message is plate-core's).
+    #[error("plate-core: {0}")]
+    Core(#[from] plate_core::PlateError),
+    /// Writing the validation report failed.
+    #[error("writing {path}: {source}")]
+    Io {
+        /// The file being written.
+        path: String,
+        /// The I/O error.
+        #[source]
+        source: std::io::Error,
+    },
+}

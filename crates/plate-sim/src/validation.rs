@@ -1,0 +1,782 @@
+//! The validation scenarios: each runs plate-core and the rapier scene from
+//! the same inputs (object, start pose, plate trajectory) and returns a
+//! [`Row`] of the comparison table: plate-core's figure, rapier's figure,
+//! the paper's closed form where one exists, and the tolerance.
+
+use core::f64::consts::PI;
+
+use plate_core::simulate::rollout;
+use plate_core::{
+    ContactStatus, Model, ModelParams, ObjectParams, ObjectState, PlateGeometry, PlateState,
+    PlateTrajectory, Shape, Sinusoid,
+};
+
+use crate::error::SimError;
+use crate::layout::{self, ContactLayout, DEFAULT_BALL_RADIUS, DEFAULT_BALLS};
+use crate::scene::{PlateRect, Scene, SceneParams, SolverParams};
+use crate::traj::{AsymmetricPush, ConstantAcceleration, TiltPulse};
+
+/// The controller's and plate-core's step \[s\]; rapier substeps within it.
+pub const STEP: f64 = 1e-3;
+
+/// How the rapier scene represents the object (the choice the issue asks
+/// to show the results' dependence on).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Representation {
+    /// Number of contact balls (about; exact for a disk).
+    pub balls: usize,
+    /// Ball radius \[m\].
+    pub ball_radius: f64,
+    /// rapier settings (step, iterations, clustering, recycling, friction model).
+    pub solver: SolverParams,
+}
+
+impl Default for Representation {
+    fn default() -> Self {
+        Self {
+            balls: DEFAULT_BALLS,
+            ball_radius: DEFAULT_BALL_RADIUS,
+            solver: SolverParams::default(),
+        }
+    }
+}
+
+impl Representation {
+    /// A short label, e.g. `150 balls, dt 125 us`.
+    pub fn label(&self) -> String {
+        let mut s = format!(
+            "{} balls, dt {:.1} us",
+            self.balls,
+            self.solver.max_dt * 1e6
+        );
+        if self.solver.contact_clustering {
+            s.push_str(", clustering on");
+        }
+        if self.solver.contact_recycling {
+            s.push_str(", recycling on");
+        }
+        if !self.solver.coulomb_friction {
+            s.push_str(", Simplified friction");
+        }
+        s
+    }
+}
+
+/// One object on the plate, and where it starts.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Case {
+    /// The object (plate-core's type: both simulators read the same one).
+    pub object: ObjectParams,
+    /// Start pose (x, y, θ) in Σm \[m, m, rad\].
+    pub start: [f64; 3],
+    /// Start velocity (ẋ, ẏ, ω) relative to the plate \[m/s, m/s, rad/s\].
+    pub velocity: [f64; 3],
+}
+
+impl Case {
+    /// The paper's disk (48 g, r = 34 mm, μ = 0.6) at `start`.
+    pub fn paper_disk(start: [f64; 3]) -> Case {
+        Case {
+            object: ModelParams::paper_disk().object,
+            start,
+            velocity: [0.0; 3],
+        }
+    }
+
+    /// plate-core's model of the case (default plate, gravity, resolution).
+    ///
+    /// # Errors
+    /// plate-core's validation error.
+    pub fn model(&self) -> Result<Model, SimError> {
+        Ok(Model::new(ModelParams::with_object(self.object.clone()))?)
+    }
+
+    /// The rapier scene of the case with the plate at `plate`.
+    ///
+    /// # Errors
+    /// [`SimError::InvalidParameter`] for a bad representation.
+    pub fn scene(&self, rep: &Representation, plate: PlateState) -> Result<Scene, SimError> {
+        let mut scene = Scene::new(scene_params(&self.object, rep)?, self.start, plate)?;
+        scene.reset_moving(self.start, self.velocity, plate)?;
+        Ok(scene)
+    }
+}
+
+/// The rapier scene parameters for `object` on plate-core's default plate
+/// under standard gravity.
+///
+/// # Errors
+/// [`SimError::InvalidParameter`] for a bad ball count or radius.
+pub fn scene_params(object: &ObjectParams, rep: &Representation) -> Result<SceneParams, SimError> {
+    let g = PlateGeometry::default();
+    Ok(SceneParams {
+        mass: object.mass,
+        mu: object.mu,
+        second_moments: layout::second_moments(&object.shape),
+        layout: ContactLayout::for_shape(&object.shape, rep.balls, rep.ball_radius)?,
+        plate: PlateRect {
+            x_min: g.x_min,
+            x_max: g.x_max,
+            y_min: g.y_min,
+            y_max: g.y_max,
+        },
+        gravity: plate_core::STANDARD_GRAVITY,
+        solver: rep.solver,
+    })
+}
+
+/// A pose history sampled every [`STEP`], the initial pose first.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Trace {
+    /// Time \[s\].
+    pub t: Vec<f64>,
+    /// x \[m\].
+    pub x: Vec<f64>,
+    /// y \[m\].
+    pub y: Vec<f64>,
+    /// θ \[rad\] (unwrapped).
+    pub theta: Vec<f64>,
+    /// ω relative to the plate \[rad/s\].
+    pub omega: Vec<f64>,
+    /// Samples at which the object had lifted off / was tipping (rapier:
+    /// height or tilt beyond the thresholds; plate-core: `LiftOff`).
+    pub lifted: usize,
+    /// Whether the object fell off the plate.
+    pub fell: bool,
+}
+
+impl Trace {
+    fn push(&mut self, t: f64, x: f64, y: f64, theta: f64, omega: f64) {
+        self.omega.push(omega);
+        self.t.push(t);
+        self.x.push(x);
+        self.y.push(y);
+        self.theta.push(theta);
+    }
+
+    fn index(&self, t: f64) -> usize {
+        ((t / STEP).round() as usize).min(self.t.len() - 1)
+    }
+
+    /// Least-squares slope of θ(t) over [t0, t1] \[rad/s\].
+    pub fn rate(&self, t0: f64, t1: f64) -> f64 {
+        self.slope(&self.theta, t0, t1)
+    }
+
+    /// Least-squares slope of ω(t) over [t0, t1] \[rad/s²\].
+    pub fn angular_acceleration(&self, t0: f64, t1: f64) -> f64 {
+        self.slope(&self.omega, t0, t1)
+    }
+
+    fn slope(&self, v: &[f64], t0: f64, t1: f64) -> f64 {
+        let (i0, i1) = (self.index(t0), self.index(t1));
+        let n = (i1 - i0 + 1) as f64;
+        let tm = self.t[i0..=i1].iter().sum::<f64>() / n;
+        let ym = v[i0..=i1].iter().sum::<f64>() / n;
+        let (mut sxy, mut sxx) = (0.0, 0.0);
+        for i in i0..=i1 {
+            sxy += (self.t[i] - tm) * (v[i] - ym);
+            sxx += (self.t[i] - tm) * (self.t[i] - tm);
+        }
+        sxy / sxx
+    }
+
+    /// x(t1) − x(t0) \[m\].
+    pub fn dx(&self, t0: f64, t1: f64) -> f64 {
+        self.x[self.index(t1)] - self.x[self.index(t0)]
+    }
+
+    /// y(t1) − y(t0) \[m\].
+    pub fn dy(&self, t0: f64, t1: f64) -> f64 {
+        self.y[self.index(t1)] - self.y[self.index(t0)]
+    }
+}
+
+/// Runs plate-core along `traj` for `duration` with steps of [`STEP`].
+///
+/// # Errors
+/// plate-core's errors.
+pub fn run_core(case: &Case, traj: &dyn PlateTrajectory, duration: f64) -> Result<Trace, SimError> {
+    let mut model = case.model()?;
+    let [x, y, th] = case.start;
+    let steps = (duration / STEP).round() as usize;
+    let [vx, vy, omega] = case.velocity;
+    let initial = ObjectState {
+        vx,
+        vy,
+        omega,
+        ..ObjectState::at_rest(x, y, th)
+    };
+    let r = rollout(&mut model, traj, initial, STEP, steps)?;
+    let mut tr = Trace::default();
+    for (k, o) in r.object.iter().enumerate() {
+        tr.push(r.t[k], o.x, o.y, o.theta, o.omega);
+    }
+    tr.lifted = r
+        .status
+        .iter()
+        .filter(|s| matches!(s, ContactStatus::LiftOff))
+        .count();
+    tr.fell = r.status.iter().any(|s| matches!(s, ContactStatus::Fell));
+    Ok(tr)
+}
+
+/// Runs the rapier scene along `traj` for `duration`, every rapier substep
+/// ending on the trajectory's exact pose.
+///
+/// # Errors
+/// [`SimError::InvalidParameter`] for a bad representation or trajectory.
+pub fn run_rapier(
+    case: &Case,
+    rep: &Representation,
+    traj: &dyn PlateTrajectory,
+    duration: f64,
+) -> Result<Trace, SimError> {
+    let mut scene = case.scene(rep, traj.state_at(0.0))?;
+    let steps = (duration / STEP).round() as usize;
+    let mut tr = Trace::default();
+    let m = scene.measure();
+    tr.push(0.0, m.x, m.y, m.theta, m.omega);
+    for k in 0..steps {
+        let t = k as f64 * STEP;
+        let m = scene.step_exact(traj, t, STEP)?;
+        tr.push((k + 1) as f64 * STEP, m.x, m.y, m.theta, m.omega);
+        if Scene::lifted(&m) {
+            tr.lifted += 1;
+        }
+        if scene.fell(&m) {
+            tr.fell = true;
+            break;
+        }
+    }
+    Ok(tr)
+}
+
+/// How a row's two figures must agree.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Tolerance {
+    /// |rapier − core| ≤ fraction · |core|.
+    Relative(f64),
+    /// Same sign and |rapier − core| ≤ fraction · |core|.
+    SameSignRelative(f64),
+    /// |rapier − core| ≤ this, in the row's unit.
+    Absolute(f64),
+    /// Shown for information only (a study of the representation).
+    Info,
+}
+
+impl core::fmt::Display for Tolerance {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            Tolerance::Relative(r) => write!(f, "±{:.0} %", r * 100.0),
+            Tolerance::SameSignRelative(r) => write!(f, "same sign, ±{:.0} %", r * 100.0),
+            Tolerance::Absolute(a) => write!(f, "±{a}"),
+            Tolerance::Info => write!(f, "info"),
+        }
+    }
+}
+
+/// One line of the validation table.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Row {
+    /// Scenario name.
+    pub scenario: String,
+    /// What is compared, with its unit.
+    pub quantity: &'static str,
+    /// The paper's closed form or reported figure, where there is one.
+    pub paper: Option<f64>,
+    /// plate-core's figure.
+    pub core: f64,
+    /// rapier's figure.
+    pub rapier: f64,
+    /// The agreement required.
+    pub tolerance: Tolerance,
+    /// Why that tolerance, and anything the reader must know.
+    pub note: String,
+}
+
+impl Row {
+    /// rapier − plate-core.
+    pub fn difference(&self) -> f64 {
+        self.rapier - self.core
+    }
+
+    /// (rapier − plate-core) / |plate-core|, if plate-core's figure is not 0.
+    pub fn relative_difference(&self) -> Option<f64> {
+        (self.core != 0.0).then(|| self.difference() / self.core.abs())
+    }
+
+    /// Whether the two figures agree within the tolerance (always true for
+    /// [`Tolerance::Info`] rows).
+    pub fn pass(&self) -> bool {
+        let d = self.difference().abs();
+        match self.tolerance {
+            Tolerance::Relative(r) => d <= r * self.core.abs(),
+            Tolerance::SameSignRelative(r) => {
+                self.core.signum() == self.rapier.signum() && d <= r * self.core.abs()
+            }
+            Tolerance::Absolute(a) => d <= a,
+            Tolerance::Info => true,
+        }
+    }
+}
+
+fn bisect(
+    mut lo: f64,
+    mut hi: f64,
+    iterations: usize,
+    mut slides: impl FnMut(f64) -> Result<bool, SimError>,
+) -> Result<f64, SimError> {
+    for _ in 0..iterations {
+        let mid = 0.5 * (lo + hi);
+        if slides(mid)? {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    Ok(0.5 * (lo + hi))
+}
+
+/// Settling time excluded from threshold measurements \[s\]: rapier's soft
+/// contacts load up over the first few ms after the object is placed.
+const SETTLE: f64 = 0.01;
+
+/// Eq. (1): the smallest constant plate acceleration |Ẍ| that makes the
+/// disk slide, by bisection over runs of 60 ms (slide = more than 20 µm of
+/// relative travel between 10 ms and 60 ms; at 0.3 % above the threshold a
+/// sliding object travels ≥ 20 µm in 50 ms, while rapier's elastic creep
+/// while sticking stays below ~1 µm).
+///
+/// # Errors
+/// Either simulator's error.
+pub fn x_threshold(rep: &Representation) -> Result<Row, SimError> {
+    let case = Case::paper_disk([0.05, 0.0, 0.0]);
+    let mu_g = case.object.mu * plate_core::STANDARD_GRAVITY;
+    let (duration, travel) = (0.06, 2e-5);
+    let core = bisect(0.7 * mu_g, 1.3 * mu_g, 12, |a| {
+        let tr = run_core(
+            &case,
+            &ConstantAcceleration {
+                x_ddot: a,
+                theta: 0.0,
+            },
+            duration,
+        )?;
+        Ok(tr.dx(SETTLE, duration).abs() > travel)
+    })?;
+    let rapier = bisect(0.7 * mu_g, 1.3 * mu_g, 12, |a| {
+        let tr = run_rapier(
+            &case,
+            rep,
+            &ConstantAcceleration {
+                x_ddot: a,
+                theta: 0.0,
+            },
+            duration,
+        )?;
+        Ok(tr.dx(SETTLE, duration).abs() > travel)
+    })?;
+    Ok(Row {
+        scenario: "x-slide threshold, eq. (1)".into(),
+        quantity: "|Ẍ| at slip onset [m/s²]",
+        paper: Some(mu_g),
+        core,
+        rapier,
+        tolerance: Tolerance::Relative(0.05),
+        note: "bisection on constant Ẍ, 60 ms runs; 5 %: the issue's threshold tolerance".into(),
+    })
+}
+
+/// Eq. (2): the smallest constant tilt |Θ| at which the disk slides down,
+/// by bisection over runs of 110 ms (slide = more than 50 µm between 10 ms
+/// and 110 ms; 0.2° above atan μ a sliding disk travels ~0.2 mm).
+///
+/// # Errors
+/// Either simulator's error.
+pub fn tilt_threshold(rep: &Representation) -> Result<Row, SimError> {
+    let case = Case::paper_disk([0.05, 0.0, 0.0]);
+    let (duration, travel) = (0.11, 5e-5);
+    let (lo, hi) = (25f64.to_radians(), 37f64.to_radians());
+    let core = bisect(lo, hi, 11, |th| {
+        let tr = run_core(
+            &case,
+            &ConstantAcceleration {
+                x_ddot: 0.0,
+                theta: th,
+            },
+            duration,
+        )?;
+        Ok(tr.dy(SETTLE, duration).abs() > travel)
+    })?;
+    let rapier = bisect(lo, hi, 11, |th| {
+        let tr = run_rapier(
+            &case,
+            rep,
+            &ConstantAcceleration {
+                x_ddot: 0.0,
+                theta: th,
+            },
+            duration,
+        )?;
+        Ok(tr.dy(SETTLE, duration).abs() > travel)
+    })?;
+    Ok(Row {
+        scenario: "tilt threshold, eq. (2)".into(),
+        quantity: "|Θ| at slip onset [deg]",
+        paper: Some(case.object.mu.atan().to_degrees()),
+        core: core.to_degrees(),
+        rapier: rapier.to_degrees(),
+        tolerance: Tolerance::Relative(0.05),
+        note: "bisection on a held tilt, 110 ms runs; 5 %: the issue's threshold tolerance".into(),
+    })
+}
+
+/// The asymmetric push of [`AsymmetricPush`] used by [`x_creep`].
+pub const CREEP_PUSH: AsymmetricPush = AsymmetricPush {
+    a1: 0.005,
+    a2: 0.0006,
+    frequency: 5.0,
+};
+
+/// x-creep: the disk's net travel along x under [`CREEP_PUSH`] (positive
+/// Ẍ peaks 7.3 m/s² > μg, negative ones below μg) over 0.6 s (3 periods).
+///
+/// # Errors
+/// Either simulator's error.
+pub fn x_creep(rep: &Representation) -> Result<Row, SimError> {
+    let case = Case::paper_disk([0.05, 0.0, 0.0]);
+    let d = 0.6;
+    let core = run_core(&case, &CREEP_PUSH, d)?.dx(0.0, d);
+    let rapier = run_rapier(&case, rep, &CREEP_PUSH, d)?.dx(0.0, d);
+    Ok(Row {
+        scenario: "x-creep, asymmetric X (A1 5 mm, A2 0.6 mm, 5 Hz), 0.6 s".into(),
+        quantity: "Δx [mm]",
+        paper: None,
+        core: core * 1e3,
+        rapier: rapier * 1e3,
+        tolerance: Tolerance::Relative(0.2),
+        note: "20 %: the issue's slide-distance tolerance".into(),
+    })
+}
+
+/// The tilt pulse used by [`y_slide`]: Θ = −40° sin²(πt/0.3 s).
+pub const SLIDE_PULSE: TiltPulse = TiltPulse {
+    peak: -40.0 * PI / 180.0,
+    duration: 0.3,
+};
+
+/// y-sliding by tilt: the disk's travel along y under [`SLIDE_PULSE`]
+/// (|Θ| > atan μ for about 0.1 s), from y = −20 mm, over 0.4 s.
+///
+/// # Errors
+/// Either simulator's error.
+pub fn y_slide(rep: &Representation) -> Result<Row, SimError> {
+    let case = Case::paper_disk([0.05, -0.02, 0.0]);
+    let d = 0.4;
+    let core = run_core(&case, &SLIDE_PULSE, d)?.dy(0.0, d);
+    let rapier = run_rapier(&case, rep, &SLIDE_PULSE, d)?.dy(0.0, d);
+    Ok(Row {
+        scenario: "y-slide, tilt pulse −40° sin²(πt/0.3 s), 0.4 s".into(),
+        quantity: "Δy [mm]",
+        paper: None,
+        core: core * 1e3,
+        rapier: rapier * 1e3,
+        tolerance: Tolerance::Relative(0.2),
+        note: "20 %: the issue's slide-distance tolerance".into(),
+    })
+}
+
+/// The paper's rotation experiment: X = 8 sin 10πt mm, Θ = −12 sin 10πt deg.
+pub fn paper_rotation() -> Sinusoid {
+    Sinusoid {
+        x_amplitude: 0.008,
+        theta_amplitude: -12f64.to_radians(),
+        frequency: 5.0,
+        x_phase: 0.0,
+        theta_phase: 0.0,
+    }
+}
+
+/// Duration of the rotation runs \[s\], and the start of the window over
+/// which the rate is fitted (the first 0.2 s are the start-up transient).
+pub const ROTATION_RUN: (f64, f64) = (1.0, 0.2);
+
+fn rotation_row(
+    scenario: &str,
+    case: &Case,
+    rep: &Representation,
+    paper: Option<f64>,
+    tolerance: Tolerance,
+    note: &str,
+) -> Result<Row, SimError> {
+    let traj = paper_rotation();
+    let (d, t0) = ROTATION_RUN;
+    let core = run_core(case, &traj, d)?.rate(t0, d);
+    let rapier = run_rapier(case, rep, &traj, d)?.rate(t0, d);
+    Ok(Row {
+        scenario: scenario.into(),
+        quantity: "rotation rate [deg/s], CCW > 0",
+        paper,
+        core: core.to_degrees(),
+        rapier: rapier.to_degrees(),
+        tolerance,
+        note: note.into(),
+    })
+}
+
+/// The paper's rotation experiment with the paper's disk from (50, 0) mm:
+/// rate fitted over 0.2–1.0 s. The paper reports about 27 deg/s CCW.
+///
+/// # Errors
+/// Either simulator's error.
+pub fn rotation_disk(rep: &Representation) -> Result<Row, SimError> {
+    rotation_row(
+        "rotation, paper disk, X = 8 sin 10πt mm, Θ = −12 sin 10πt deg",
+        &Case::paper_disk([0.05, 0.0, 0.0]),
+        rep,
+        Some(27.0),
+        Tolerance::SameSignRelative(0.3),
+        "30 % and the same direction: the issue's rotation tolerance",
+    )
+}
+
+/// The rotation experiment with a 60 × 30 mm rectangle (48 g, μ 0.6),
+/// long side along x_m at the start.
+///
+/// # Errors
+/// Either simulator's error.
+pub fn rotation_rectangle(rep: &Representation) -> Result<Row, SimError> {
+    let object = ObjectParams::new(Shape::rectangle(0.06, 0.03)?, 0.048, 0.6)?;
+    rotation_row(
+        "rotation, rectangle 60 × 30 mm, same plate motion",
+        &Case {
+            object,
+            start: [0.05, 0.0, 0.0],
+            velocity: [0.0; 3],
+        },
+        rep,
+        None,
+        Tolerance::SameSignRelative(0.3),
+        "30 % and the same direction: the issue's rotation tolerance",
+    )
+}
+
+/// The paper's footnote: a thin stick (80 × 2 mm, 20 g) along x_m has
+/// I_x ≈ 0 and hardly turns. Both figures must stay within 2 deg/s of each
+/// other (the disk turns at ~30 deg/s).
+///
+/// # Errors
+/// Either simulator's error.
+pub fn rotation_stick(rep: &Representation) -> Result<Row, SimError> {
+    let object = ObjectParams::new(Shape::rectangle(0.08, 0.002)?, 0.02, 0.6)?;
+    rotation_row(
+        "rotation, thin stick 80 × 2 mm along x_m (paper footnote 1)",
+        &Case {
+            object,
+            start: [0.05, 0.0, 0.0],
+            velocity: [0.0; 3],
+        },
+        rep,
+        Some(0.0),
+        Tolerance::Absolute(2.0),
+        "absolute 2 deg/s: both near 0 (I_x ≈ 0), vs ~30 deg/s for the disk",
+    )
+}
+
+/// Eq. (6) directly: the disk slides at ẋ = −0.3 m/s relative to the plate
+/// (X held at 0) while the plate rolls with constant Θ̈ = 200 rad/s² from
+/// rest; the friction moment n_ccw = sgn(ẋ) μ I_x Θ̈ turns it at
+/// ω̇ = n / I_z = −μ (I_x / I_z) Θ̈ = −60 rad/s² (disk: I_x / I_z = ½).
+/// ω̇ is fitted over 3–13 ms (after rapier's contacts load up, before the
+/// turning itself, ωr ≈ 0.03 m/s against 0.3 m/s of sliding, matters).
+///
+/// # Errors
+/// Either simulator's error.
+pub fn moment_eq6(rep: &Representation) -> Result<Row, SimError> {
+    let mut case = Case::paper_disk([0.06, 0.0, 0.0]);
+    case.velocity = [-0.3, 0.0, 0.0];
+    let alpha = 200.0;
+    let traj = crate::traj::RollRamp { theta_ddot: alpha };
+    let d = 0.013;
+    let core = run_core(&case, &traj, d)?.angular_acceleration(0.003, d);
+    let rapier = run_rapier(&case, rep, &traj, d)?.angular_acceleration(0.003, d);
+    let mp = case.object.mass_properties();
+    let closed = -case.object.mu * mp.i_x(0.0) / mp.i_z * alpha;
+    Ok(Row {
+        scenario: "friction moment, eq. (6): ẋ = −0.3 m/s, Θ̈ = 200 rad/s²".into(),
+        quantity: "ω̇ [rad/s²], CCW > 0",
+        paper: Some(closed),
+        core,
+        rapier,
+        tolerance: Tolerance::SameSignRelative(0.1),
+        note: "10 %: the closed form holds exactly at the start of the slide".into(),
+    })
+}
+
+/// The pressure field of eq. (3) in rapier: at t = 50 ms of the rotation
+/// experiment (Θ̈ = +206.7 rad/s², Θ̇ = 0) the balls' normal forces,
+/// regressed on their y in Σm, give ∂p/∂y; eq. (3) says m Θ̈ / A. The row
+/// compares the ratio (fitted / eq. 3), averaged over the 8 substeps of
+/// that millisecond; plate-core uses eq. (3) by construction (its figure
+/// is 1).
+///
+/// # Errors
+/// The scene's error.
+pub fn pressure_slope(rep: &Representation) -> Result<Row, SimError> {
+    let case = Case::paper_disk([0.05, 0.0, 0.0]);
+    let traj = paper_rotation();
+    let mut scene = case.scene(rep, traj.state_at(0.0))?;
+    let t_probe = 0.05;
+    let steps = (t_probe / STEP).round() as usize;
+    for k in 0..steps - 1 {
+        scene.step_exact(&traj, k as f64 * STEP, STEP)?;
+    }
+    // Step the last millisecond one substep at a time, fitting each.
+    let n_sub = (STEP / rep.solver.max_dt).ceil() as usize;
+    let h = STEP / n_sub as f64;
+    let layout = scene.params().layout.points.clone();
+    let area = case.object.shape.area();
+    let mut sum = 0.0;
+    for j in 0..n_sub {
+        let t = (steps - 1) as f64 * STEP + j as f64 * h;
+        let m = scene.step_exact(&traj, t, h)?;
+        let f = scene.ball_normal_forces();
+        let (s, c) = m.theta.sin_cos();
+        let ys: Vec<f64> = layout.iter().map(|p| m.y + s * p[0] + c * p[1]).collect();
+        let n = ys.len() as f64;
+        let (ym, fm) = (ys.iter().sum::<f64>() / n, f.iter().sum::<f64>() / n);
+        let (mut sxy, mut sxx) = (0.0, 0.0);
+        for (y, fi) in ys.iter().zip(&f) {
+            sxy += (y - ym) * (fi - fm);
+            sxx += (y - ym) * (y - ym);
+        }
+        // per-ball force slope × (balls per unit area) = ∂p/∂y
+        let dp_dy = sxy / sxx * n / area;
+        let expected = case.object.mass * traj.state_at(t + h).theta_ddot / area;
+        sum += dp_dy / expected;
+    }
+    Ok(Row {
+        scenario: "pressure gradient, eq. (3), rotation run at t = 50 ms".into(),
+        quantity: "fitted ∂p/∂y ÷ m Θ̈ / A",
+        paper: Some(1.0),
+        core: 1.0,
+        rapier: sum / n_sub as f64,
+        tolerance: Tolerance::Relative(0.1),
+        note: "10 %: the ball loads must carry eq. (3)'s slope for eq. (6) to arise".into(),
+    })
+}
+
+/// The representation study: the rotation rate of [`rotation_disk`] in
+/// rapier for each of `reps`, against plate-core's.
+///
+/// # Errors
+/// Either simulator's error.
+pub fn representation_study(reps: &[Representation]) -> Result<Vec<Row>, SimError> {
+    let case = Case::paper_disk([0.05, 0.0, 0.0]);
+    let traj = paper_rotation();
+    let (d, t0) = ROTATION_RUN;
+    let core = run_core(&case, &traj, d)?.rate(t0, d).to_degrees();
+    reps.iter()
+        .map(|rep| {
+            let rapier = run_rapier(&case, rep, &traj, d)?.rate(t0, d).to_degrees();
+            Ok(Row {
+                scenario: format!("rotation, paper disk: {}", rep.label()),
+                quantity: "rotation rate [deg/s], CCW > 0",
+                paper: Some(27.0),
+                core,
+                rapier,
+                tolerance: Tolerance::Info,
+                note: "representation study".into(),
+            })
+        })
+        .collect()
+}
+
+/// The representations of the study: ball count and step size, and the
+/// rapier defaults STACK.md warns about.
+pub fn study_representations() -> Vec<Representation> {
+    let base = Representation::default();
+    let with_dt = |dt: f64| Representation {
+        solver: SolverParams {
+            max_dt: dt,
+            ..base.solver
+        },
+        ..base
+    };
+    vec![
+        Representation { balls: 50, ..base },
+        Representation { balls: 300, ..base },
+        with_dt(5e-4),
+        with_dt(2.5e-4),
+        with_dt(6.25e-5),
+        Representation {
+            solver: SolverParams {
+                contact_clustering: true,
+                ..base.solver
+            },
+            ..base
+        },
+        Representation {
+            solver: SolverParams {
+                coulomb_friction: false,
+                ..base.solver
+            },
+            ..base
+        },
+    ]
+}
+
+/// Renders rows as a markdown table.
+pub fn markdown(rows: &[Row]) -> String {
+    let mut s = String::from(
+        "| scenario | quantity | paper | plate-core | rapier | difference | tolerance | pass |\n\
+         |---|---|---|---|---|---|---|---|\n",
+    );
+    for r in rows {
+        let rel = r
+            .relative_difference()
+            .map_or(String::new(), |d| format!(" ({:+.1} %)", 100.0 * d));
+        s.push_str(&format!(
+            "| {} | {} | {} | {:.4} | {:.4} | {:+.4}{} | {} | {} |\n",
+            r.scenario,
+            r.quantity,
+            r.paper.map_or("–".into(), |p| format!("{p:.3}")),
+            r.core,
+            r.rapier,
+            r.difference(),
+            rel,
+            r.tolerance,
+            if matches!(r.tolerance, Tolerance::Info) {
+                "–"
+            } else if r.pass() {
+                "yes"
+            } else {
+                "**NO**"
+            }
+        ));
+    }
+    s
+}
+
+/// Renders rows as CSV (RFC 4180 quoting).
+pub fn csv(rows: &[Row]) -> String {
+    let q = |s: &str| format!("\"{}\"", s.replace('"', "\"\""));
+    let mut s =
+        String::from("scenario,quantity,paper,plate_core,rapier,difference,tolerance,pass,note\n");
+    for r in rows {
+        s.push_str(&format!(
+            "{},{},{},{},{},{},{},{},{}\n",
+            q(&r.scenario),
+            q(r.quantity),
+            r.paper.map_or(String::new(), |p| p.to_string()),
+            r.core,
+            r.rapier,
+            r.difference(),
+            q(&r.tolerance.to_string()),
+            r.pass(),
+            q(&r.note)
+        ));
+    }
+    s
+}
