@@ -9,6 +9,8 @@ manipulation"). This package is the Python face of the Rust core:
   :class:`Object`, :class:`Plate`, :class:`Model`, :class:`ObjectState`;
 - open loop: :class:`Sinusoid`, :class:`SampledTrajectory`,
   :class:`ConstantPlate`, :func:`simulate`, :func:`simulate_batch`;
+- closed loop: :class:`Goal`, :class:`Limits`, :class:`SensorModel`,
+  :class:`Tolerance`, :func:`run`, :func:`plan`, :func:`run_batch`;
 - logs: :func:`read_log` (the control binary's MCAP logs into numpy);
 - errors: :class:`PlateError` and its subclasses;
 - figures: :mod:`hyperplate.plot`.
@@ -20,6 +22,11 @@ from __future__ import annotations
 
 from ._errors import (
     ControlError,
+    ControlParamError,
+    GoalNotFiniteError,
+    GoalUnreachableError,
+    InitialStateOffPlateError,
+    LimitsTooLowError,
     InvalidPolygonError,
     InvalidTrajectoryError,
     LogError,
@@ -31,6 +38,7 @@ from ._errors import (
     PlateValueError,
     SolverDivergedError,
 )
+from .control import FAULT_NAMES, TICK_S, BatchRun, Goal, Limits, Mode, Run, RunEvents, SensorModel, Tolerance, plan, run, run_batch
 from .log import Channel, LogData, read_log
 from .model import STANDARD_GRAVITY, Disk, Model, Object, ObjectState, Plate, Polygon, Rectangle, Shape
 from .simulate import (
@@ -76,10 +84,28 @@ __all__ = [
     "InvalidPolygonError",
     "InvalidTrajectoryError",
     "ControlError",
+    "ControlParamError",
+    "LimitsTooLowError",
+    "GoalNotFiniteError",
+    "GoalUnreachableError",
+    "InitialStateOffPlateError",
     "PlateTypeError",
     "SolverDivergedError",
     "LogError",
     "LogNotFoundError",
+    "TICK_S",
+    "FAULT_NAMES",
+    "Mode",
+    "Limits",
+    "SensorModel",
+    "Tolerance",
+    "Goal",
+    "Run",
+    "RunEvents",
+    "BatchRun",
+    "run",
+    "plan",
+    "run_batch",
     "read_log",
     "LogData",
     "Channel",

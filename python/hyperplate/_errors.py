@@ -21,7 +21,12 @@ module raises these very classes (see ``crates/plate-py/src/errors.rs``).
     │   ├── NonFiniteError           name, value
     │   ├── InvalidPolygonError      index, reason
     │   ├── InvalidTrajectoryError   reason
-    │   └── ControlError             (controller, planner, sensor model)
+    │   └── ControlError             (controller, planner, sensor model, closed loop)
+    │       ├── ControlParamError          (also OutOfRangeError) name, value, min, max
+    │       ├── LimitsTooLowError          primitive, quantity, needed, limit
+    │       ├── GoalNotFiniteError         (also NonFiniteError) x, y, theta
+    │       ├── GoalUnreachableError       x, y, x_min, x_max, y_min, y_max
+    │       └── InitialStateOffPlateError  x, y
     ├── PlateTypeError (TypeError)
     ├── SolverDivergedError (RuntimeError)  iterations, residual
     └── LogError (OSError)
@@ -38,6 +43,11 @@ __all__ = [
     "InvalidPolygonError",
     "InvalidTrajectoryError",
     "ControlError",
+    "ControlParamError",
+    "LimitsTooLowError",
+    "GoalNotFiniteError",
+    "GoalUnreachableError",
+    "InitialStateOffPlateError",
     "PlateTypeError",
     "SolverDivergedError",
     "LogError",
@@ -94,6 +104,54 @@ class InvalidTrajectoryError(PlateValueError):
 class ControlError(PlateValueError):
     """The controller, planner or sensor model rejected its inputs (a goal
     off the plate, inconsistent limits, a bad tolerance, ...)."""
+
+
+class ControlParamError(ControlError, OutOfRangeError):
+    """A controller, limit, tolerance or sensor parameter is non-finite or
+    out of range. Attributes: ``name``, ``value``, ``min``, ``max``, ``expected``."""
+
+    min: float
+    max: float
+
+
+class LimitsTooLowError(ControlError):
+    """The actuator limits cannot produce a primitive the scheme needs (e.g.
+    the X acceleration limit is below μg, so eq. (1) can never hold).
+    Attributes: ``primitive``, ``quantity``, ``needed``, ``limit``."""
+
+    primitive: str
+    quantity: str
+    needed: float
+    limit: float
+
+
+class GoalNotFiniteError(ControlError, NonFiniteError):
+    """The goal has a NaN or infinite coordinate. Attributes: ``x``, ``y``, ``theta``."""
+
+    x: float
+    y: float
+    theta: float
+
+
+class GoalUnreachableError(ControlError):
+    """The goal's centre is off the plate or outside the reachable region
+    (the plate shrunk by the controller's goal margin). Attributes: ``x``,
+    ``y``, ``x_min``, ``x_max``, ``y_min``, ``y_max``."""
+
+    x: float
+    y: float
+    x_min: float
+    x_max: float
+    y_min: float
+    y_max: float
+
+
+class InitialStateOffPlateError(ControlError):
+    """The initial object centre of a closed-loop run is not on the plate
+    (or not finite). Attributes: ``x``, ``y``."""
+
+    x: float
+    y: float
 
 
 class PlateTypeError(PlateError, TypeError):

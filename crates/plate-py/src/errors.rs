@@ -8,6 +8,7 @@
 use std::any::Any;
 
 use plate_core::PlateError;
+use plate_core::control::ControlError;
 use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
 
@@ -148,11 +149,93 @@ impl Panicked {
     }
 }
 
+/// The Python exception for a control error (controller, sensor, closed
+/// loop), with `prefix` in front of the core's message. A wrapped plant
+/// error maps to its own class.
+pub fn control_error_of(py: Python<'_>, err: &ControlError, prefix: &str) -> PyErr {
+    let msg = format!("{prefix}{err}");
+    let s = |v: &str| v.into_pyobject(py).map(|o| o.into_any());
+    let f = |v: f64| v.into_pyobject(py).map(|o| o.into_any());
+    let built: PyResult<PyErr> = (|| {
+        Ok(match *err {
+            ControlError::ParamOutOfRange {
+                name,
+                value,
+                min,
+                max,
+            } => raise(
+                py,
+                "ControlParamError",
+                msg.clone(),
+                &[
+                    ("name", s(name)?),
+                    ("value", f(value)?),
+                    ("min", f(min)?),
+                    ("max", f(max)?),
+                    ("expected", s(&format!("{min} ..= {max}"))?),
+                ],
+            ),
+            ControlError::LimitsTooLow {
+                primitive,
+                quantity,
+                needed,
+                limit,
+            } => raise(
+                py,
+                "LimitsTooLowError",
+                msg.clone(),
+                &[
+                    ("primitive", s(primitive)?),
+                    ("quantity", s(quantity)?),
+                    ("needed", f(needed)?),
+                    ("limit", f(limit)?),
+                ],
+            ),
+            ControlError::GoalNotFinite { x, y, theta } => raise(
+                py,
+                "GoalNotFiniteError",
+                msg.clone(),
+                &[("x", f(x)?), ("y", f(y)?), ("theta", f(theta)?)],
+            ),
+            ControlError::GoalUnreachable {
+                x,
+                y,
+                x_min,
+                x_max,
+                y_min,
+                y_max,
+            } => raise(
+                py,
+                "GoalUnreachableError",
+                msg.clone(),
+                &[
+                    ("x", f(x)?),
+                    ("y", f(y)?),
+                    ("x_min", f(x_min)?),
+                    ("x_max", f(x_max)?),
+                    ("y_min", f(y_min)?),
+                    ("y_max", f(y_max)?),
+                ],
+            ),
+            ControlError::InitialStateOffPlate { x, y } => raise(
+                py,
+                "InitialStateOffPlateError",
+                msg.clone(),
+                &[("x", f(x)?), ("y", f(y)?)],
+            ),
+            ControlError::Model(ref e) => plate_error_with(py, e, prefix),
+        })
+    })();
+    built.unwrap_or_else(|e| e)
+}
+
 /// A core failure or a caught panic, carried out of a GIL-free section.
 #[derive(Debug, Clone)]
 pub enum CoreFailure {
     /// A typed core error.
     Plate(PlateError),
+    /// A typed control error.
+    Control(ControlError),
     /// A panic (bug).
     Panic(Panicked),
 }
@@ -162,6 +245,7 @@ impl CoreFailure {
     pub fn to_py(&self, py: Python<'_>, prefix: &str) -> PyErr {
         match self {
             CoreFailure::Plate(e) => plate_error_with(py, e, prefix),
+            CoreFailure::Control(e) => control_error_of(py, e, prefix),
             CoreFailure::Panic(p) => p.to_py(py),
         }
     }

@@ -11,6 +11,7 @@
 //! signatures here are typed in `python/hyperplate/_native.pyi`.
 
 mod batch;
+mod control;
 mod conv;
 mod errors;
 mod log;
@@ -187,5 +188,12 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sim::simulate_batch, m)?)?;
     m.add_function(wrap_pyfunction!(sim::trajectory_states, m)?)?;
     m.add_function(wrap_pyfunction!(log::read_log, m)?)?;
+    m.add("MODE_NAMES", control::MODE_NAMES.to_vec())?;
+    m.add("FAULT_NAMES", control::FAULT_NAMES.to_vec())?;
+    m.add_function(wrap_pyfunction!(control::run, m)?)?;
+    m.add_function(wrap_pyfunction!(control::run_batch, m)?)?;
+    m.add_function(wrap_pyfunction!(control::control_defaults, m)?)?;
+    m.add_function(wrap_pyfunction!(control::check_limits, m)?)?;
+    m.add_function(wrap_pyfunction!(control::check_sensor, m)?)?;
     Ok(())
 }

@@ -1,0 +1,489 @@
+//! Closed-loop bindings: `run` and `run_batch` over
+//! `plate_core::control::run_closed_loop` (plant + vision sensor model +
+//! the 1 kHz controller), converted to numpy arrays.
+
+use numpy::ndarray::{Array1, Array2};
+use numpy::{IntoPyArray, PyReadonlyArray1, PyReadonlyArray2};
+use plate_core::control::{
+    ActuatorLimits, Axes, Controller, ControllerParams, EventKind, FaultReason, Goal, Mode,
+    RunOptions, RunResult, Sensor, SensorParams, Tolerance, run_closed_loop,
+};
+use plate_core::{Model, ModelParams};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+
+use crate::batch::map_indexed;
+use crate::conv::{self, attr_f64, type_name};
+use crate::errors::{CoreFailure, guarded, type_error};
+use crate::sim::{MAX_THREADS, count, status_code};
+
+/// Mode names in code order (`hyperplate.Mode`).
+pub const MODE_NAMES: [&str; 7] = [
+    "idle",
+    "rotate",
+    "translate_x",
+    "translate_y",
+    "hold",
+    "done",
+    "fault",
+];
+
+/// Fault names in code order; code 0 is "no fault".
+pub const FAULT_NAMES: [&str; 8] = [
+    "",
+    "non_finite_observation",
+    "non_finite_plate",
+    "plate_tracking",
+    "object_off_plate",
+    "observation_jump",
+    "bad_timing",
+    "vision_lost",
+];
+
+fn mode_code(m: Mode) -> u8 {
+    match m {
+        Mode::Idle => 0,
+        Mode::Rotate => 1,
+        Mode::TranslateX => 2,
+        Mode::TranslateY => 3,
+        Mode::Hold => 4,
+        Mode::Done => 5,
+        Mode::Fault(_) => 6,
+    }
+}
+
+fn fault_code(r: FaultReason) -> u8 {
+    match r {
+        FaultReason::NonFiniteObservation => 1,
+        FaultReason::NonFinitePlate => 2,
+        FaultReason::PlateTracking => 3,
+        FaultReason::ObjectOffPlate => 4,
+        FaultReason::ObservationJump => 5,
+        FaultReason::BadTiming => 6,
+        FaultReason::VisionLost => 7,
+    }
+}
+
+fn mode_fault(m: Mode) -> u8 {
+    match m {
+        Mode::Fault(r) => fault_code(r),
+        _ => 0,
+    }
+}
+
+/// (kind, detail) names of an event.
+fn event_names(k: EventKind) -> (&'static str, &'static str) {
+    match k {
+        EventKind::Reached => ("reached", ""),
+        EventKind::Left => ("left", ""),
+        EventKind::Fell => ("fell", ""),
+        EventKind::LiftOff => ("lift_off", ""),
+        EventKind::Fault(r) => ("fault", FAULT_NAMES[fault_code(r) as usize]),
+        EventKind::ModeChange(m) => ("mode", MODE_NAMES[mode_code(m) as usize]),
+    }
+}
+
+/// Everything a closed-loop run needs besides the initial state, seed and
+/// plant μ (which vary across a batch).
+#[derive(Debug, Clone)]
+struct Setup {
+    model: ModelParams,
+    controller: ControllerParams,
+    sensor: SensorParams,
+    goal: Goal,
+    options: RunOptions,
+}
+
+/// A `hyperplate.Limits`.
+fn limits(obj: &Bound<'_, PyAny>) -> PyResult<ActuatorLimits> {
+    let mut l = ActuatorLimits::default();
+    l.x.stroke = attr_f64(obj, "Limits", "x_stroke")?;
+    l.x.speed = attr_f64(obj, "Limits", "x_speed")?;
+    l.x.accel = attr_f64(obj, "Limits", "x_accel")?;
+    l.theta.stroke = attr_f64(obj, "Limits", "theta_stroke")?;
+    l.theta.speed = attr_f64(obj, "Limits", "theta_speed")?;
+    l.theta.accel = attr_f64(obj, "Limits", "theta_accel")?;
+    Ok(l)
+}
+
+/// A `hyperplate.SensorModel` (the seed is set per rollout).
+fn sensor(obj: &Bound<'_, PyAny>) -> PyResult<SensorParams> {
+    let py = obj.py();
+    let seed_obj = obj.getattr("seed")?;
+    let seed: u64 = seed_obj.extract().map_err(|_| {
+        type_error(
+            py,
+            format!(
+                "SensorModel.seed: expected an integer in 0..2**64, got {}",
+                type_name(&seed_obj)
+            ),
+        )
+    })?;
+    Ok(SensorParams {
+        rate_hz: attr_f64(obj, "SensorModel", "rate_hz")?,
+        latency: attr_f64(obj, "SensorModel", "latency")?,
+        sigma_position: attr_f64(obj, "SensorModel", "sigma_position")?,
+        sigma_angle: attr_f64(obj, "SensorModel", "sigma_angle")?,
+        dropout_probability: attr_f64(obj, "SensorModel", "dropout_probability")?,
+        seed,
+        ..SensorParams::default()
+    })
+}
+
+fn axes(py: Python<'_>, name: &str) -> PyResult<Axes> {
+    match name {
+        "all" => Ok(Axes::ALL),
+        "x" => Ok(Axes::X_ONLY),
+        "y" => Ok(Axes::Y_ONLY),
+        "theta" => Ok(Axes {
+            theta: true,
+            x: false,
+            y: false,
+        }),
+        other => Err(type_error(
+            py,
+            format!("axes: expected 'all', 'x', 'y' or 'theta', got {other:?}"),
+        )),
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn setup(
+    py: Python<'_>,
+    model: &Bound<'_, PyAny>,
+    lim: &Bound<'_, PyAny>,
+    tolerance: [f64; 2],
+    axes_name: &str,
+    sens: &Bound<'_, PyAny>,
+    goal: [f64; 3],
+    max_ticks: i64,
+    stop_after_done_ticks: i64,
+    record: bool,
+) -> PyResult<Setup> {
+    let model = conv::model(model)?;
+    let mut controller = ControllerParams::for_model(&model);
+    controller.limits = limits(lim)?;
+    controller.tolerance = Tolerance {
+        position: tolerance[0],
+        angle: tolerance[1],
+    };
+    controller.axes = axes(py, axes_name)?;
+    let sensor = sensor(sens)?;
+    let max_ticks = count(py, "max_ticks", max_ticks, 0, crate::sim::MAX_STEPS)? as u64;
+    let stop = if stop_after_done_ticks < 0 {
+        None
+    } else {
+        Some(count(
+            py,
+            "stop_after_done_ticks",
+            stop_after_done_ticks,
+            0,
+            crate::sim::MAX_STEPS,
+        )? as u64)
+    };
+    let s = Setup {
+        model,
+        controller,
+        sensor,
+        goal: Goal {
+            x: goal[0],
+            y: goal[1],
+            theta: goal[2],
+        },
+        options: RunOptions {
+            max_ticks,
+            stop_after_done_ticks: stop,
+            record,
+        },
+    };
+    // Validate the shared parts once, with the GIL held, so a bad
+    // configuration raises before any thread starts.
+    s.controller
+        .validate()
+        .map_err(|e| crate::errors::control_error_of(py, &e, ""))?;
+    s.sensor
+        .validate()
+        .map_err(|e| crate::errors::control_error_of(py, &e, ""))?;
+    let mut probe =
+        Controller::new(s.controller).map_err(|e| crate::errors::control_error_of(py, &e, ""))?;
+    probe
+        .set_goal(s.goal)
+        .map_err(|e| crate::errors::control_error_of(py, &e, ""))?;
+    Ok(s)
+}
+
+/// One run: `plant_mu` is the plant's μ, `controller_mu` the μ the
+/// controller assumes; `seed` the sensor's seed.
+fn one_run(
+    s: &Setup,
+    initial: [f64; 6],
+    plant_mu: f64,
+    controller_mu: f64,
+    seed: u64,
+) -> Result<(RunResult, u32), CoreFailure> {
+    let mut mp = s.model.clone();
+    mp.object.mu = plant_mu;
+    let mut model = Model::new(mp)?;
+    let mut cp = s.controller;
+    cp.mu = controller_mu;
+    let mut ctrl = Controller::new(cp).map_err(CoreFailure::Control)?;
+    ctrl.set_goal(s.goal).map_err(CoreFailure::Control)?;
+    let mut sensor =
+        Sensor::new(SensorParams { seed, ..s.sensor }).map_err(CoreFailure::Control)?;
+    let r = run_closed_loop(
+        &mut model,
+        &mut ctrl,
+        &mut sensor,
+        conv::object_state(initial),
+        &s.options,
+    )
+    .map_err(CoreFailure::Control)?;
+    Ok((r, ctrl.progress().cycles))
+}
+
+fn run_dict<'py>(
+    py: Python<'py>,
+    r: &RunResult,
+    cycles: u32,
+    dt: f64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let n = r.records.len();
+    let d = PyDict::new(py);
+    let tick: Vec<u64> = r.records.iter().map(|k| k.tick).collect();
+    let t: Vec<f64> = tick.iter().map(|&k| (k + 1) as f64 * dt).collect();
+    let mut plate = Array2::<f64>::zeros((n, 6));
+    let mut object = Array2::<f64>::zeros((n, 6));
+    for (i, rec) in r.records.iter().enumerate() {
+        for (c, v) in conv::plate_row(&rec.plate).into_iter().enumerate() {
+            plate[[i, c]] = v;
+        }
+        for (c, v) in conv::object_row(&rec.object).into_iter().enumerate() {
+            object[[i, c]] = v;
+        }
+    }
+    let mode: Vec<u8> = r.records.iter().map(|k| mode_code(k.mode)).collect();
+    let fault: Vec<u8> = r.records.iter().map(|k| mode_fault(k.mode)).collect();
+    let status: Vec<u8> = r.records.iter().map(|k| status_code(k.status)).collect();
+    let frames: Vec<_> = r
+        .records
+        .iter()
+        .filter_map(|k| k.observation.map(|o| (k.tick, o)))
+        .collect();
+    let mut obs = Array2::<f64>::zeros((frames.len(), 3));
+    for (i, (_, o)) in frames.iter().enumerate() {
+        obs[[i, 0]] = o.x;
+        obs[[i, 1]] = o.y;
+        obs[[i, 2]] = o.theta;
+    }
+    let obs_tick: Vec<u64> = frames.iter().map(|(k, _)| *k).collect();
+    let obs_capture: Vec<u64> = frames.iter().map(|(_, o)| o.capture_tick).collect();
+    d.set_item("tick", Array1::from(tick).into_pyarray(py))?;
+    d.set_item("t", Array1::from(t).into_pyarray(py))?;
+    d.set_item("plate", plate.into_pyarray(py))?;
+    d.set_item("object", object.into_pyarray(py))?;
+    d.set_item("mode", Array1::from(mode).into_pyarray(py))?;
+    d.set_item("fault", Array1::from(fault).into_pyarray(py))?;
+    d.set_item("status", Array1::from(status).into_pyarray(py))?;
+    d.set_item("obs_tick", Array1::from(obs_tick).into_pyarray(py))?;
+    d.set_item(
+        "obs_capture_tick",
+        Array1::from(obs_capture).into_pyarray(py),
+    )?;
+    d.set_item("obs", obs.into_pyarray(py))?;
+    let ev_tick: Vec<u64> = r.events.iter().map(|e| e.tick).collect();
+    let (kinds, details): (Vec<&str>, Vec<&str>) =
+        r.events.iter().map(|e| event_names(e.kind)).unzip();
+    d.set_item("event_tick", Array1::from(ev_tick).into_pyarray(py))?;
+    d.set_item("event_kind", PyList::new(py, kinds)?)?;
+    d.set_item("event_detail", PyList::new(py, details)?)?;
+    d.set_item("ticks", r.ticks)?;
+    d.set_item("settled_tick", r.settled_tick)?;
+    d.set_item("final", conv::object_row(&r.final_object).to_vec())?;
+    d.set_item("cycles", cycles)?;
+    Ok(d)
+}
+
+/// One closed-loop run from `initial` towards `goal`.
+#[pyfunction]
+#[allow(clippy::too_many_arguments)]
+pub fn run<'py>(
+    py: Python<'py>,
+    model: &Bound<'py, PyAny>,
+    limits: &Bound<'py, PyAny>,
+    tolerance: [f64; 2],
+    axes: &str,
+    sensor: &Bound<'py, PyAny>,
+    goal: [f64; 3],
+    initial: [f64; 6],
+    max_ticks: i64,
+    stop_after_done_ticks: i64,
+    controller_mu: Option<f64>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let s = setup(
+        py,
+        model,
+        limits,
+        tolerance,
+        axes,
+        sensor,
+        goal,
+        max_ticks,
+        stop_after_done_ticks,
+        true,
+    )?;
+    let cmu = controller_mu.unwrap_or(s.model.object.mu);
+    let (r, cycles) = py
+        .detach(|| guarded(|| one_run(&s, initial, s.model.object.mu, cmu, s.sensor.seed)))
+        .map_err(|e| e.to_py(py, ""))?;
+    run_dict(py, &r, cycles, s.controller.dt)
+}
+
+/// Many closed-loop runs towards one goal, run `i` from `initial[i]` with
+/// plant friction `mu[i]` and sensor seed `seed[i]`, in parallel with the
+/// GIL released. Returns per-run summaries, and the full runs when `record`.
+#[pyfunction]
+#[allow(clippy::too_many_arguments)]
+pub fn run_batch<'py>(
+    py: Python<'py>,
+    model: &Bound<'py, PyAny>,
+    limits: &Bound<'py, PyAny>,
+    tolerance: [f64; 2],
+    axes: &str,
+    sensor: &Bound<'py, PyAny>,
+    goal: [f64; 3],
+    initial: PyReadonlyArray2<'py, f64>,
+    mu: PyReadonlyArray1<'py, f64>,
+    seed: PyReadonlyArray1<'py, u64>,
+    max_ticks: i64,
+    stop_after_done_ticks: i64,
+    controller_mu: Option<f64>,
+    threads: i64,
+    record: bool,
+) -> PyResult<Bound<'py, PyDict>> {
+    let s = setup(
+        py,
+        model,
+        limits,
+        tolerance,
+        axes,
+        sensor,
+        goal,
+        max_ticks,
+        stop_after_done_ticks,
+        record,
+    )?;
+    let threads = count(py, "threads", threads, 1, MAX_THREADS)?;
+    let init = initial.as_array();
+    let (mu, seed) = (mu.as_array(), seed.as_array());
+    let n = init.nrows();
+    if init.ncols() != 6 || mu.len() != n || seed.len() != n {
+        return Err(type_error(
+            py,
+            format!(
+                "initial must have shape (N, 6), mu and seed shape (N,); got {:?}, {:?}, {:?}",
+                init.shape(),
+                mu.shape(),
+                seed.shape()
+            ),
+        ));
+    }
+    let starts: Vec<[f64; 6]> = init
+        .rows()
+        .into_iter()
+        .map(|r| [r[0], r[1], r[2], r[3], r[4], r[5]])
+        .collect();
+    let mus: Vec<f64> = mu.iter().copied().collect();
+    let seeds: Vec<u64> = seed.iter().copied().collect();
+    for (i, &m) in mus.iter().enumerate() {
+        let mut p = s.model.clone();
+        p.object.mu = m;
+        p.validate()
+            .map_err(|e| CoreFailure::from(e).to_py(py, &format!("run {i}: ")))?;
+    }
+    let cmu = controller_mu.unwrap_or(s.model.object.mu);
+    let results = py
+        .detach(|| {
+            map_indexed(n, threads, |i| {
+                one_run(&s, starts[i], mus[i], cmu, seeds[i])
+            })
+        })
+        .map_err(|(i, e)| e.to_py(py, &format!("run {i}: ")))?;
+    let dt = s.controller.dt;
+    let d = PyDict::new(py);
+    let settled: Vec<i64> = results
+        .iter()
+        .map(|(r, _)| r.settled_tick.map_or(-1, |k| k as i64))
+        .collect();
+    let ticks: Vec<u64> = results.iter().map(|(r, _)| r.ticks).collect();
+    let fell: Vec<bool> = results
+        .iter()
+        .map(|(r, _)| r.has(EventKind::Fell))
+        .collect();
+    let faulted: Vec<bool> = results
+        .iter()
+        .map(|(r, _)| r.has(EventKind::Fault(FaultReason::BadTiming)))
+        .collect();
+    let cycles: Vec<u32> = results.iter().map(|(_, c)| *c).collect();
+    let mut fin = Array2::<f64>::zeros((n, 6));
+    for (i, (r, _)) in results.iter().enumerate() {
+        for (c, v) in conv::object_row(&r.final_object).into_iter().enumerate() {
+            fin[[i, c]] = v;
+        }
+    }
+    d.set_item("settled_tick", Array1::from(settled).into_pyarray(py))?;
+    d.set_item("ticks", Array1::from(ticks).into_pyarray(py))?;
+    d.set_item("fell", Array1::from(fell).into_pyarray(py))?;
+    d.set_item("faulted", Array1::from(faulted).into_pyarray(py))?;
+    d.set_item("cycles", Array1::from(cycles).into_pyarray(py))?;
+    d.set_item("final", fin.into_pyarray(py))?;
+    if record {
+        let runs = PyList::empty(py);
+        for (r, c) in &results {
+            runs.append(run_dict(py, r, *c, dt)?)?;
+        }
+        d.set_item("runs", runs)?;
+    }
+    Ok(d)
+}
+
+/// The core's default actuator limits, tolerance and sensor model (SI), so
+/// that the Python classes' defaults are the core's.
+#[pyfunction]
+pub fn control_defaults(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
+    let l = ActuatorLimits::default();
+    let t = Tolerance::default();
+    let s = SensorParams::default();
+    let d = PyDict::new(py);
+    d.set_item("x_stroke", l.x.stroke)?;
+    d.set_item("x_speed", l.x.speed)?;
+    d.set_item("x_accel", l.x.accel)?;
+    d.set_item("theta_stroke", l.theta.stroke)?;
+    d.set_item("theta_speed", l.theta.speed)?;
+    d.set_item("theta_accel", l.theta.accel)?;
+    d.set_item("tolerance_position", t.position)?;
+    d.set_item("tolerance_angle", t.angle)?;
+    d.set_item("rate_hz", s.rate_hz)?;
+    d.set_item("latency", s.latency)?;
+    d.set_item("sigma_position", s.sigma_position)?;
+    d.set_item("sigma_angle", s.sigma_angle)?;
+    d.set_item("dropout_probability", s.dropout_probability)?;
+    d.set_item("seed", s.seed)?;
+    d.set_item("dt", s.dt)?;
+    Ok(d)
+}
+
+/// Validates a `hyperplate.Limits` with the core's rules.
+#[pyfunction]
+pub fn check_limits(py: Python<'_>, limits_obj: &Bound<'_, PyAny>) -> PyResult<()> {
+    limits(limits_obj)?
+        .validate()
+        .map_err(|e| crate::errors::control_error_of(py, &e, ""))
+}
+
+/// Validates a `hyperplate.SensorModel` with the core's rules.
+#[pyfunction]
+pub fn check_sensor(py: Python<'_>, sensor_obj: &Bound<'_, PyAny>) -> PyResult<()> {
+    sensor(sensor_obj)?
+        .validate()
+        .map_err(|e| crate::errors::control_error_of(py, &e, ""))
+}

@@ -1,0 +1,592 @@
+"""Closed loop: the paper's goal-set scheme (Fig. 9: rotate, then x, then y,
+with feedback and re-entry) run by the core's deterministic 1 kHz controller
+against the plant model and a vision sensor model.
+
+- :func:`run`: one closed-loop run towards a goal → :class:`Run` (the
+  trajectory, the controller's mode per tick, whether and when the goal was
+  reached, the frames the controller saw, the events);
+- :func:`plan`: the same with an ideal sensor by default, for planning: the
+  commanded plate motion is :meth:`Run.plate_trajectory`, a
+  :class:`~hyperplate.SampledTrajectory` that :func:`~hyperplate.simulate`
+  can replay;
+- :func:`run_batch`: many runs (a Monte Carlo over the plant's μ, the start
+  and the sensor's noise seed) in parallel in Rust → :class:`BatchRun`.
+
+Everything is SI (m, rad, s). Each controller tick is 1 ms; sample ``k`` of a
+run is the state at the *end* of tick ``k`` (time ``(k + 1) · 1 ms``).
+"""
+
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass, field
+from typing import Any, Literal, Sequence
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from . import _native
+from ._conv import float_array, fmt, integer, real
+from ._errors import PlateTypeError
+from .model import Model, ObjectState
+from .simulate import ContactStatus, _Columns, _initial_batch, _mu_batch, default_threads
+from .trajectory import SampledTrajectory
+
+__all__ = [
+    "Mode",
+    "Limits",
+    "SensorModel",
+    "Tolerance",
+    "Goal",
+    "Axes",
+    "RunEvents",
+    "Run",
+    "BatchRun",
+    "run",
+    "plan",
+    "run_batch",
+]
+
+_D = _native.control_defaults()
+TICK_S: float = float(_D["dt"])
+"""The controller's tick [s] (1 ms)."""
+
+Axes = Literal["all", "x", "y", "theta"]
+"""Which axes a goal drives: ``"all"`` (the Fig. 9 scheme), or one alone
+(``"x"``: the Fig. 13 experiment, ``"y"``: Fig. 15, ``"theta"``)."""
+
+
+class Mode(enum.IntEnum):
+    """The controller's mode (the codes in :attr:`Run.mode`)."""
+
+    IDLE = 0
+    """No goal: the plate is held level at rest."""
+    ROTATE = 1
+    """Fig. 9 step 1: a rotation cycle (eq. 15)."""
+    TRANSLATE_X = 2
+    """Fig. 9 step 2: an x-translation cycle (eq. 13)."""
+    TRANSLATE_Y = 3
+    """Fig. 9 step 3: a y-translation cycle (eq. 14)."""
+    HOLD = 4
+    """Between cycles: plate level at rest while the pose estimate settles."""
+    DONE = 5
+    """The estimate is inside the goal tolerance; the pose is watched."""
+    FAULT = 6
+    """Latched fault: the plate returns to level and rest (see :attr:`Run.fault`)."""
+
+
+assert tuple(m.name.lower() for m in Mode) == tuple(_native.MODE_NAMES)
+FAULT_NAMES: tuple[str, ...] = tuple(_native.FAULT_NAMES)
+"""Fault reason names by code (:attr:`Run.fault`); code 0 is no fault."""
+
+
+def _check_fields(obj: Any, names: Sequence[str]) -> None:
+    cls = type(obj).__name__
+    for n in names:
+        object.__setattr__(obj, n, real(f"{cls}.{n}", getattr(obj, n)))
+
+
+@dataclass(frozen=True, repr=False)
+class Limits:
+    """Actuator limits of the plate's two axes (magnitudes, SI). The
+    controller never commands beyond them. Defaults are the core's (an
+    assumption of paper-like hardware: the paper gives none).
+
+    Args:
+        x_stroke: largest |X| [m]. x_speed: largest |Ẋ| [m/s].
+        x_accel: largest |Ẍ| [m/s²] (must exceed μg for x-sliding, eq. 1).
+        theta_stroke: largest |Θ| [rad] (must exceed atan μ for y-sliding, eq. 2).
+        theta_speed: largest |Θ̇| [rad/s]. theta_accel: largest |Θ̈| [rad/s²].
+    """
+
+    x_stroke: float = float(_D["x_stroke"])
+    x_speed: float = float(_D["x_speed"])
+    x_accel: float = float(_D["x_accel"])
+    theta_stroke: float = float(_D["theta_stroke"])
+    theta_speed: float = float(_D["theta_speed"])
+    theta_accel: float = float(_D["theta_accel"])
+
+    _FIELDS = ("x_stroke", "x_speed", "x_accel", "theta_stroke", "theta_speed", "theta_accel")
+
+    def __post_init__(self) -> None:
+        _check_fields(self, self._FIELDS)
+        _native.check_limits(self)
+
+    def __repr__(self) -> str:
+        return "Limits(" + ", ".join(f"{n}={fmt(getattr(self, n))}" for n in self._FIELDS) + ")"
+
+
+@dataclass(frozen=True, repr=False)
+class SensorModel:
+    """The vision sensor: pose frames at a rate, with latency, Gaussian
+    noise and dropouts, drawn from an explicit seed (bit-identical runs).
+
+    Args:
+        rate_hz: frame rate [Hz] (≤ 1000, the tick rate).
+        latency: capture-to-delivery delay [s] (rounded to whole ticks).
+        sigma_position: standard deviation of the x, y noise [m].
+        sigma_angle: standard deviation of the heading noise [rad].
+        dropout_probability: probability that a frame is lost, in [0, 1).
+        seed: seed of the noise and dropout generator (0 ≤ seed < 2⁶⁴).
+    """
+
+    rate_hz: float = float(_D["rate_hz"])
+    latency: float = float(_D["latency"])
+    sigma_position: float = float(_D["sigma_position"])
+    sigma_angle: float = float(_D["sigma_angle"])
+    dropout_probability: float = float(_D["dropout_probability"])
+    seed: int = int(_D["seed"])
+
+    _FIELDS = ("rate_hz", "latency", "sigma_position", "sigma_angle", "dropout_probability")
+
+    def __post_init__(self) -> None:
+        _check_fields(self, self._FIELDS)
+        seed = integer("SensorModel.seed", self.seed)
+        if not 0 <= seed < 2**64:
+            from ._errors import ControlParamError
+
+            err = ControlParamError(f"sensor seed = {seed} is out of range: allowed 0 ..= 2**64 - 1")
+            err.name, err.value, err.min, err.max = "sensor seed", float(seed), 0.0, float(2**64 - 1)
+            err.expected = "0 ..= 2**64 - 1"
+            raise err
+        object.__setattr__(self, "seed", seed)
+        _native.check_sensor(self)
+
+    @classmethod
+    def ideal(cls, seed: int = int(_D["seed"])) -> "SensorModel":
+        """A perfect sensor: a frame every tick, no latency, no noise, no dropouts."""
+        return cls(rate_hz=1.0 / TICK_S, latency=0.0, sigma_position=0.0, sigma_angle=0.0, seed=seed)
+
+    def __repr__(self) -> str:
+        return "SensorModel(" + ", ".join(f"{n}={fmt(getattr(self, n))}" for n in self._FIELDS) + f", seed={self.seed})"
+
+
+@dataclass(frozen=True, repr=False)
+class Tolerance:
+    """Goal tolerance: the goal counts as reached when |x − x_G|, |y − y_G|
+    ≤ ``position`` [m] and |θ − θ_G| ≤ ``angle`` [rad] on every driven axis."""
+
+    position: float = float(_D["tolerance_position"])
+    angle: float = float(_D["tolerance_angle"])
+
+    def __post_init__(self) -> None:
+        _check_fields(self, ("position", "angle"))
+
+    def __repr__(self) -> str:
+        return f"Tolerance(position={fmt(self.position)}, angle={fmt(self.angle)})"
+
+
+@dataclass(frozen=True, repr=False)
+class Goal:
+    """A goal pose: centre of mass (x, y) [m] and heading θ [rad] in Σm
+    (θ is compared modulo 2π)."""
+
+    x: float
+    y: float
+    theta: float = 0.0
+
+    def __post_init__(self) -> None:
+        _check_fields(self, ("x", "y", "theta"))
+
+    @classmethod
+    def from_mm_deg(cls, x_mm: float, y_mm: float, theta_deg: float = 0.0) -> "Goal":
+        """A goal in the paper's units, e.g. ``Goal.from_mm_deg(70, 20, 120)``."""
+        return cls(real("x_mm", x_mm) * 1e-3, real("y_mm", y_mm) * 1e-3, np.deg2rad(real("theta_deg", theta_deg)))
+
+    def __repr__(self) -> str:
+        return f"Goal(x={fmt(self.x)}, y={fmt(self.y)}, theta={fmt(self.theta)})"
+
+
+@dataclass(frozen=True)
+class RunEvents:
+    """Events of a run, in tick order (arrays of equal length).
+
+    Attributes:
+        tick: tick index at whose end the event was seen.
+        t: the time [s] (``(tick + 1) · 1 ms``).
+        kind: ``"reached"``, ``"left"``, ``"fell"``, ``"lift_off"``,
+            ``"fault"`` or ``"mode"``.
+        detail: the new mode's name for ``"mode"``, the fault reason for
+            ``"fault"``, else empty.
+    """
+
+    tick: NDArray[np.uint64]
+    t: NDArray[np.float64]
+    kind: NDArray[np.str_]
+    detail: NDArray[np.str_]
+
+    def __len__(self) -> int:
+        return len(self.tick)
+
+    def of(self, kind: str) -> NDArray[np.float64]:
+        """Times [s] of the events of one kind."""
+        t: NDArray[np.float64] = self.t[self.kind == kind]
+        return t
+
+
+def _str_array(v: list[str]) -> NDArray[np.str_]:
+    return np.asarray(v, dtype=str) if len(v) else np.zeros(0, dtype="<U1")
+
+
+@dataclass(frozen=True, repr=False, eq=False)
+class Run(_Columns):
+    """One closed-loop run.
+
+    Attributes:
+        goal: the goal; initial: the initial object state.
+        tick: tick index of each sample, shape ``(n,)``.
+        t: time at the end of each tick [s].
+        plate: plate state the plant used (= the set-point: ideal actuators),
+            shape ``(n, 6)``, columns :data:`~hyperplate.PLATE_FIELDS`.
+        object: true object state at the end of each tick, ``(n, 6)``.
+        mode: :class:`Mode` code per tick; fault: fault code per tick
+            (index into :data:`FAULT_NAMES`, 0 = none).
+        status: :class:`~hyperplate.ContactStatus` code per tick.
+        frames_tick, frames_capture_tick, frames: the vision frames the
+            controller received: delivery tick, capture tick, and (x, y, θ),
+            shape ``(f, 3)``.
+        events: :class:`RunEvents`.
+        ticks: ticks run; settled_tick: first tick from which the true state
+            stayed inside the tolerance to the end, or ``None``.
+        final: final true object state ``(6,)``; cycles: primitive cycles started.
+    """
+
+    goal: Goal
+    initial: ObjectState
+    tick: NDArray[np.uint64]
+    t: NDArray[np.float64]
+    plate: NDArray[np.float64]
+    object: NDArray[np.float64]
+    mode: NDArray[np.uint8]
+    fault: NDArray[np.uint8]
+    status: NDArray[np.uint8]
+    frames_tick: NDArray[np.uint64]
+    frames_capture_tick: NDArray[np.uint64]
+    frames: NDArray[np.float64]
+    events: RunEvents
+    ticks: int
+    settled_tick: int | None
+    final: NDArray[np.float64]
+    cycles: int
+
+    @property
+    def reached(self) -> bool:
+        """Whether the true state ended inside the goal tolerance (and stayed from :attr:`settled_time`)."""
+        return self.settled_tick is not None
+
+    @property
+    def settled_time(self) -> float | None:
+        """Time [s] from which the true state stayed inside the tolerance, or ``None``."""
+        return None if self.settled_tick is None else (self.settled_tick + 1) * TICK_S
+
+    @property
+    def duration(self) -> float:
+        """Simulated time run [s]."""
+        return self.ticks * TICK_S
+
+    @property
+    def fell(self) -> bool:
+        """Whether the object fell off the plate."""
+        return bool(np.any(self.status == ContactStatus.FELL))
+
+    @property
+    def mode_names(self) -> NDArray[np.str_]:
+        """The mode per tick as names (``"rotate"``, ``"translate_x"``, ...)."""
+        names: NDArray[np.str_] = np.asarray(_native.MODE_NAMES)[self.mode]
+        return names
+
+    def phases(self) -> list[tuple[float, float, str]]:
+        """Contiguous spans of one mode: ``(t_start, t_end, mode name)``."""
+        if len(self.t) == 0:
+            return []
+        cut = np.flatnonzero(self.mode[1:] != self.mode[:-1]) + 1
+        starts = np.concatenate([[0], cut])
+        ends = np.concatenate([cut, [len(self.mode)]]) - 1
+        names = _native.MODE_NAMES
+        return [(float(self.t[a]) - TICK_S, float(self.t[b]), names[self.mode[a]]) for a, b in zip(starts, ends)]
+
+    def series(self) -> Any:
+        """The :class:`hyperplate.plot.Series` of this run (mode names included)."""
+        from .plot import Series
+
+        return Series(
+            t=self.t, plate_x=self.plate_x, plate_theta=self.plate_theta, x=self.x, y=self.y, theta=self.theta,
+            mode=self.mode_names,
+        )
+
+    def plate_trajectory(self) -> SampledTrajectory:
+        """The commanded plate motion from t = 0 (plate at rest) as a
+        :class:`~hyperplate.SampledTrajectory` with dt = 1 ms, for replaying
+        the plan with :func:`~hyperplate.simulate`."""
+        x = np.concatenate([[0.0], self.plate_x])
+        th = np.concatenate([[0.0], self.plate_theta])
+        if len(x) < 3:
+            x, th = np.pad(x, (0, 3 - len(x)), mode="edge"), np.pad(th, (0, 3 - len(th)), mode="edge")
+        return SampledTrajectory(x=x, theta=th, dt=TICK_S)
+
+    def __repr__(self) -> str:
+        x, y, th = self.final[:3]
+        reached = f"reached at {self.settled_time:.3f} s" if self.reached else "not reached"
+        return (
+            f"Run(goal={self.goal!r}, {reached}, {self.ticks} ticks, cycles={self.cycles}, final x={x * 1e3:.2f} mm, "
+            f"y={y * 1e3:.2f} mm, theta={np.rad2deg(th):.2f} deg)"
+        )
+
+
+def _run_from(d: dict[str, Any], goal: Goal, initial: ObjectState) -> Run:
+    ev_tick = d["event_tick"]
+    return Run(
+        goal=goal,
+        initial=initial,
+        tick=d["tick"],
+        t=d["t"],
+        plate=d["plate"],
+        object=d["object"],
+        mode=d["mode"],
+        fault=d["fault"],
+        status=d["status"],
+        frames_tick=d["obs_tick"],
+        frames_capture_tick=d["obs_capture_tick"],
+        frames=d["obs"],
+        events=RunEvents(
+            tick=ev_tick,
+            t=(ev_tick.astype(np.float64) + 1.0) * TICK_S,
+            kind=_str_array(d["event_kind"]),
+            detail=_str_array(d["event_detail"]),
+        ),
+        ticks=int(d["ticks"]),
+        settled_tick=None if d["settled_tick"] is None else int(d["settled_tick"]),
+        final=np.asarray(d["final"], dtype=np.float64),
+        cycles=int(d["cycles"]),
+    )
+
+
+@dataclass(frozen=True)
+class _Common:
+    limits: Limits
+    tolerance: Tolerance
+    axes: str
+    sensor: SensorModel
+    goal: Goal
+    max_ticks: int
+    stop_after: int
+    controller_mu: float | None
+
+
+def _common(
+    model: Any,
+    goal: Any,
+    limits: Limits | None,
+    tolerance: Tolerance | None,
+    axes: Any,
+    sensor: SensorModel | None,
+    duration: float,
+    stop_after_done: float | None,
+    controller_mu: float | None,
+) -> _Common:
+    if not isinstance(model, Model):
+        raise PlateTypeError(f"model: expected hyperplate.Model, got {type(model).__name__}")
+    if isinstance(goal, Goal):
+        g = goal
+    else:
+        arr = float_array("goal", goal, ndim=1)
+        if arr.shape != (3,):
+            raise PlateTypeError(f"goal: expected a hyperplate.Goal or (x, y, theta), got shape {arr.shape}")
+        g = Goal(*(float(v) for v in arr))
+    lim = Limits() if limits is None else limits
+    tol = Tolerance() if tolerance is None else tolerance
+    sen = SensorModel() if sensor is None else sensor
+    for name, val, cls in (("limits", lim, Limits), ("tolerance", tol, Tolerance), ("sensor", sen, SensorModel)):
+        if not isinstance(val, cls):
+            raise PlateTypeError(f"{name}: expected hyperplate.{cls.__name__}, got {type(val).__name__}")
+    if not isinstance(axes, str):
+        raise PlateTypeError(f"axes: expected 'all', 'x', 'y' or 'theta', got {type(axes).__name__}")
+    d = real("duration", duration)
+    max_ticks = int(round(d / TICK_S)) if np.isfinite(d) and d >= 0 else -1
+    stop = -1 if stop_after_done is None else int(round(real("stop_after_done", stop_after_done) / TICK_S))
+    cmu = None if controller_mu is None else real("controller_mu", controller_mu)
+    return _Common(lim, tol, axes, sen, g, max_ticks, stop, cmu)
+
+
+def run(
+    model: Model,
+    goal: Goal | Sequence[float],
+    initial: ObjectState | Sequence[float] | ArrayLike,
+    *,
+    limits: Limits | None = None,
+    tolerance: Tolerance | None = None,
+    axes: Axes = "all",
+    sensor: SensorModel | None = None,
+    duration: float = 20.0,
+    stop_after_done: float | None = 0.5,
+    controller_mu: float | None = None,
+) -> Run:
+    """Run the closed loop (plant + sensor + 1 kHz controller) towards a goal.
+
+    Args:
+        model: the plant; its μ is also what the controller assumes unless
+            ``controller_mu`` is given.
+        goal: a :class:`Goal` or ``(x, y, θ)`` [m, m, rad].
+        initial: the object's initial state (3 or 6 floats or an :class:`~hyperplate.ObjectState`).
+        limits, tolerance, sensor: defaults :class:`Limits`, :class:`Tolerance`, :class:`SensorModel`.
+        axes: which axes to drive (:data:`Axes`).
+        duration: longest run [s].
+        stop_after_done: stop once the true state has been inside the
+            tolerance and the controller done for this long [s]; ``None``
+            runs the whole ``duration``.
+        controller_mu: the μ the controller assumes (default: the model's).
+
+    Returns:
+        A :class:`Run`.
+
+    Raises:
+        PlateTypeError: wrong types or shapes.
+        ControlError subclasses: bad limits/sensor/tolerance, limits too low
+            for a needed primitive, a goal off the reachable region, an
+            initial state off the plate.
+        PlateValueError subclasses: the plant rejected its parameters.
+    """
+    c = _common(model, goal, limits, tolerance, axes, sensor, duration, stop_after_done, controller_mu)
+    init = ObjectState.coerce(initial)
+    d = _native.run(
+        model, c.limits, [c.tolerance.position, c.tolerance.angle], c.axes, c.sensor,
+        [c.goal.x, c.goal.y, c.goal.theta], init.as_array(), c.max_ticks, c.stop_after, c.controller_mu,
+    )
+    return _run_from(d, c.goal, init)
+
+
+def plan(
+    model: Model,
+    goal: Goal | Sequence[float],
+    initial: ObjectState | Sequence[float] | ArrayLike,
+    *,
+    limits: Limits | None = None,
+    tolerance: Tolerance | None = None,
+    axes: Axes = "all",
+    sensor: SensorModel | None = None,
+    duration: float = 20.0,
+    stop_after_done: float | None = 0.5,
+) -> Run:
+    """Plan a goal set: :func:`run` with an ideal sensor unless one is given.
+
+    The plan is the plate motion the controller commanded,
+    :meth:`Run.plate_trajectory`; the run shows what the plant model
+    predicts it does."""
+    return run(
+        model, goal, initial, limits=limits, tolerance=tolerance, axes=axes,
+        sensor=SensorModel.ideal() if sensor is None else sensor, duration=duration, stop_after_done=stop_after_done,
+    )
+
+
+@dataclass(frozen=True, repr=False, eq=False)
+class BatchRun:
+    """Many closed-loop runs towards one goal.
+
+    Attributes:
+        goal: the goal.
+        mu: the plant's μ per run ``(N,)``; seed: the sensor seed per run.
+        settled_tick: first tick from which run ``i`` stayed inside the
+            tolerance, ``-1`` if it did not end inside it, ``int64 (N,)``.
+        ticks: ticks run ``(N,)``; fell, faulted: ``bool (N,)``.
+        cycles: primitive cycles started ``(N,)``.
+        final: final true object states ``(N, 6)``.
+        runs: the full :class:`Run` of each, when ``record=True``.
+    """
+
+    goal: Goal
+    mu: NDArray[np.float64]
+    seed: NDArray[np.uint64]
+    settled_tick: NDArray[np.int64]
+    ticks: NDArray[np.uint64]
+    fell: NDArray[np.bool_]
+    faulted: NDArray[np.bool_]
+    cycles: NDArray[np.uint32]
+    final: NDArray[np.float64]
+    runs: list[Run] | None = field(default=None)
+
+    def __len__(self) -> int:
+        return len(self.mu)
+
+    @property
+    def reached(self) -> NDArray[np.bool_]:
+        """Whether each run ended inside the tolerance."""
+        r: NDArray[np.bool_] = self.settled_tick >= 0
+        return r
+
+    @property
+    def settled_time(self) -> NDArray[np.float64]:
+        """Settling time [s] of each run; NaN for a run that did not reach the goal."""
+        return np.where(self.reached, (self.settled_tick + 1) * TICK_S, np.nan)
+
+    @property
+    def success_rate(self) -> float:
+        """Fraction of runs that reached the goal."""
+        return float(np.mean(self.reached)) if len(self) else float("nan")
+
+    def __repr__(self) -> str:
+        return f"BatchRun(N={len(self)}, reached={int(np.sum(self.reached))}, fell={int(np.sum(self.fell))})"
+
+
+def run_batch(
+    model: Model,
+    goal: Goal | Sequence[float],
+    initial: ArrayLike,
+    *,
+    mu: ArrayLike | None = None,
+    seed: ArrayLike | None = None,
+    limits: Limits | None = None,
+    tolerance: Tolerance | None = None,
+    axes: Axes = "all",
+    sensor: SensorModel | None = None,
+    duration: float = 20.0,
+    stop_after_done: float | None = 0.5,
+    controller_mu: float | None = None,
+    threads: int | None = None,
+    record: bool = False,
+) -> BatchRun:
+    """Many closed-loop runs in parallel in Rust, with the GIL released.
+
+    Run ``i`` starts from ``initial[i]`` with plant friction ``mu[i]`` and
+    sensor seed ``seed[i]``; the controller assumes ``controller_mu``
+    (default: the model's μ, i.e. the nominal value: a Monte Carlo over
+    ``mu`` perturbs the plant, not the controller's knowledge). Each run is
+    bit-identical to :func:`run` with the same inputs, whatever ``threads``.
+
+    Args:
+        initial: initial states ``(N, 3)`` or ``(N, 6)``.
+        mu: plant μ per run ``(N,)`` (default: the model's).
+        seed: sensor seed per run ``(N,)`` (default ``sensor.seed + i``).
+        threads: worker threads (default :func:`~hyperplate.default_threads`).
+        record: also return every full :class:`Run` (memory: ~200 bytes per tick and run).
+        The others: as for :func:`run`.
+    """
+    c = _common(model, goal, limits, tolerance, axes, sensor, duration, stop_after_done, controller_mu)
+    init = _initial_batch(initial)
+    n = len(init)
+    mus = _mu_batch(mu, model, n)
+    if seed is None:
+        seeds = (np.uint64(c.sensor.seed) + np.arange(n, dtype=np.uint64)).astype(np.uint64)
+    else:
+        if isinstance(seed, (str, bytes)):
+            raise PlateTypeError("seed: expected an array of non-negative integers")
+        s = np.asarray(seed)
+        if s.ndim != 1 or len(s) != n or not np.issubdtype(s.dtype, np.integer):
+            raise PlateTypeError(f"seed: expected {n} non-negative integers (one per run), got {s.dtype} {s.shape}")
+        if np.any(s < 0):
+            raise PlateTypeError("seed: expected non-negative integers")
+        seeds = s.astype(np.uint64)
+    th = default_threads() if threads is None else integer("threads", threads)
+    if not isinstance(record, (bool, np.bool_)):
+        raise PlateTypeError(f"record: expected a bool, got {type(record).__name__}")
+    d = _native.run_batch(
+        model, c.limits, [c.tolerance.position, c.tolerance.angle], c.axes, c.sensor,
+        [c.goal.x, c.goal.y, c.goal.theta], init, mus, np.ascontiguousarray(seeds), c.max_ticks, c.stop_after,
+        c.controller_mu, th, bool(record),
+    )
+    runs = None
+    if record:
+        runs = [_run_from(r, c.goal, ObjectState(*(float(v) for v in init[i]))) for i, r in enumerate(d["runs"])]
+    return BatchRun(
+        goal=c.goal, mu=mus, seed=seeds, settled_tick=d["settled_tick"], ticks=d["ticks"], fell=d["fell"],
+        faulted=d["faulted"], cycles=d["cycles"], final=d["final"], runs=runs,
+    )
