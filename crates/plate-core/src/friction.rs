@@ -153,20 +153,20 @@ fn dissipation(cells: &FrictionCells<'_>, z: [f64; 3]) -> f64 {
 /// `a = [a00, a01, a02, a11, a12, a22]`) by Cholesky. None if not SPD.
 fn solve_spd3(a: [f64; 6], b: [f64; 3]) -> Option<[f64; 3]> {
     let l00 = a[0];
-    if !(l00 > 0.0) {
+    if !math::is_positive(l00) {
         return None;
     }
     let l00 = math::sqrt(l00);
     let l10 = a[1] / l00;
     let l20 = a[2] / l00;
     let d1 = a[3] - l10 * l10;
-    if !(d1 > 0.0) {
+    if !math::is_positive(d1) {
         return None;
     }
     let l11 = math::sqrt(d1);
     let l21 = (a[4] - l20 * l10) / l11;
     let d2 = a[5] - l20 * l20 - l21 * l21;
-    if !(d2 > 0.0) {
+    if !math::is_positive(d2) {
         return None;
     }
     let l22 = math::sqrt(d2);
@@ -215,7 +215,7 @@ impl FrictionSolver {
         h: f64,
     ) -> FrictionStep {
         let total: f64 = cells.limit.iter().sum();
-        if !(total > 0.0) {
+        if !math::is_positive(total) {
             self.last_slip = z_free;
             return FrictionStep {
                 z: z_free,

@@ -80,6 +80,13 @@ pub fn floor(x: f64) -> f64 {
     libm::floor(x)
 }
 
+/// Whether `x > 0` (false for NaN): the guard for values that must be
+/// strictly positive.
+#[inline]
+pub fn is_positive(x: f64) -> bool {
+    x > 0.0
+}
+
 /// Wraps an angle into (-π, π].
 #[inline]
 pub fn wrap_angle(a: f64) -> f64 {

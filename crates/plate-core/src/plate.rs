@@ -270,7 +270,7 @@ impl SampledTrajectory {
 impl PlateTrajectory for SampledTrajectory {
     fn state_at(&self, t: f64) -> PlateState {
         let n = self.samples.len();
-        if !(t > 0.0) {
+        if !math::is_positive(t) {
             return self.samples[0];
         }
         let u = t / self.dt;

@@ -13,6 +13,8 @@
 //! pressure anywhere is a lift-off (tipping) event, reported to the caller:
 //! the friction then uses the positive part, and the report says so.
 
+use crate::math;
+
 /// The affine normal specific force `a_n(ρ) = alpha + beta_x ρx + beta_y ρy` \[m/s²\].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NormalField {
@@ -111,7 +113,7 @@ pub fn friction_limits(
             limit[i] = 0.0;
         }
     }
-    if !(normal_force > 0.0) {
+    if !math::is_positive(normal_force) {
         for l in limit.iter_mut() {
             *l = 0.0;
         }
@@ -120,7 +122,7 @@ pub fn friction_limits(
         normal_force,
         min_pressure: min_p,
         supported_cells: supported,
-        lift_off: !(normal_force > 0.0) || min_p < 0.0,
+        lift_off: !math::is_positive(normal_force) || min_p < 0.0,
     }
 }
 
@@ -133,7 +135,7 @@ fn solve3(a: [[f64; 3]; 3], b: [f64; 3]) -> Option<[f64; 3]> {
     };
     let d = det(a);
     let scale = a[0][0] * a[1][1] * a[2][2];
-    if !(d.abs() > 1e-9 * scale.abs()) || !d.is_finite() {
+    if !math::is_positive(d.abs() - 1e-9 * scale.abs()) || !d.is_finite() {
         return None;
     }
     let mut x = [0.0; 3];

@@ -233,12 +233,12 @@ impl Shape {
     pub fn area_second_moments(&self) -> (f64, f64, f64) {
         match self {
             Shape::Disk { radius } => {
-                let j = PI * radius.powi(4) / 4.0;
+                let j = PI * (radius * radius * radius * radius) / 4.0;
                 (j, j, 0.0)
             }
             Shape::Rectangle { length, width } => (
-                width * length.powi(3) / 12.0,
-                length * width.powi(3) / 12.0,
+                width * (length * length * length) / 12.0,
+                length * (width * width * width) / 12.0,
                 0.0,
             ),
             Shape::Polygon(p) => polygon_second_moments(p.vertices()),
