@@ -1,1 +1,14 @@
-//! Six-DOF plate motion and the computed Table I (issue 7; being written).
+//! Six-DOF plate motions and the computed Table I (issue 7): which two
+//! active DOFs (ADOFs) of a plate can manipulate a flat object on it.
+//!
+//! - [`motion`]: the plate's six DOFs (X, Y, Z, Θ_X, Θ_Y, Θ_Z), their
+//!   conventions (translations along the fixed axes, intrinsic rotations
+//!   about a pivot fixed in the plate) and the exact map onto
+//!   [`crate::PlateKinematics`], which the model steps with
+//!   [`crate::Model::step_kinematics`].
+
+pub mod motion;
+
+pub use motion::{
+    Dof, DofMotion, FromXTheta, Harmonic2, PlateMount, PlateState6, PlateTrajectory6,
+};
