@@ -148,3 +148,67 @@ fn solve3(a: [[f64; 3]; 3], b: [f64; 3]) -> Option<[f64; 3]> {
     }
     Some(x)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::patch::{ContactPatch, PatchResolution};
+    use crate::shape::Shape;
+    use alloc::vec::Vec;
+
+    #[test]
+    fn overhang_field_carries_the_force_and_both_moments() {
+        // The paper's disk with its centre 20 mm from an edge at ρx = +20 mm:
+        // cells beyond it are off the plate. The fitted field must carry the
+        // same normal force and moments as the full field (to rounding).
+        let patch = ContactPatch::new(
+            &Shape::disk(0.034).unwrap(),
+            PatchResolution { cells_across: 24 },
+        )
+        .unwrap();
+        let (m, area, mu) = (0.048, core::f64::consts::PI * 0.034 * 0.034, 0.6);
+        let field = NormalField {
+            alpha: 9.8,
+            beta_x: 0.0,
+            beta_y: 60.0,
+        };
+        let on: Vec<bool> = patch.x.iter().map(|&x| x <= 0.02).collect();
+        let mut limit = alloc::vec![0.0; patch.len()];
+        let s = friction_limits(
+            field,
+            m,
+            area,
+            mu,
+            &patch.x,
+            &patch.y,
+            &patch.area,
+            &on,
+            &mut limit,
+        );
+        assert!(!s.lift_off && s.supported_cells < patch.len());
+        let (mut f, mut mx, mut my) = (0.0, 0.0, 0.0);
+        let (mut f0, mut mx0, mut my0) = (0.0, 0.0, 0.0);
+        for i in 0..patch.len() {
+            let p = limit[i] / mu; // = p A on supported cells
+            f += p;
+            mx += p * patch.x[i];
+            my += p * patch.y[i];
+            let full = m / area * (field.alpha + field.beta_y * patch.y[i]) * patch.area[i];
+            f0 += full;
+            mx0 += full * patch.x[i];
+            my0 += full * patch.y[i];
+            if !on[i] {
+                assert_eq!(limit[i], 0.0);
+            }
+        }
+        assert!((f - f0).abs() < 1e-12 * f0, "force {f} vs {f0}");
+        assert!(
+            (mx - mx0).abs() < 1e-12 * f0 * 0.034,
+            "moment x {mx} vs {mx0}"
+        );
+        assert!(
+            (my - my0).abs() < 1e-12 * f0 * 0.034,
+            "moment y {my} vs {my0}"
+        );
+    }
+}

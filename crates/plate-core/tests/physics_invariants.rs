@@ -119,6 +119,41 @@ fn overhang_lift_off_and_fall_are_reported() {
 }
 
 #[test]
+fn normal_force_has_gravity_euler_and_coriolis_terms() {
+    // DESIGN.md: a_n = g cos Θ + Θ̈ y + 2 Θ̇ ẏ at the centre of mass; the
+    // fully supported disk carries N = m a_n (to rounding).
+    let mut model = Model::new(ModelParams::paper_disk()).unwrap();
+    let g = plate_core::STANDARD_GRAVITY;
+    for (theta, td, tdd, y, vy) in [
+        (0.0, 0.0, 0.0, 0.0, 0.0),
+        (0.3, 0.0, 0.0, 0.01, 0.0),
+        (0.1, 2.0, -80.0, 0.012, 0.05),
+        (-0.2, -3.0, 50.0, -0.01, -0.1),
+    ] {
+        model.reset();
+        let mut s = ObjectState {
+            x: 0.05,
+            y,
+            vy,
+            ..Default::default()
+        };
+        let plate = PlateState {
+            theta,
+            theta_dot: td,
+            theta_ddot: tdd,
+            ..Default::default()
+        };
+        let r = model.step(&mut s, &plate, 1e-3).unwrap();
+        let expected = 0.048 * (g * theta.cos() + tdd * y + 2.0 * td * vy);
+        assert!(
+            (r.normal_force - expected).abs() < 1e-12,
+            "{} vs {expected}",
+            r.normal_force
+        );
+    }
+}
+
+#[test]
 fn fall_freezes_the_state() {
     let mut model = Model::new(ModelParams::paper_disk()).unwrap();
     let tilt = Constant(PlateState {
