@@ -12,6 +12,8 @@ from numpy.typing import NDArray
 
 STANDARD_GRAVITY: Final[float]
 CONTACT_STATUS_NAMES: Final[list[str]]
+MODE_NAMES: Final[list[str]]
+FAULT_NAMES: Final[list[str]]
 __version__: Final[str]
 
 # shapes, objects, models (the argument is a hyperplate.Disk/Rectangle/Polygon,
@@ -51,3 +53,39 @@ def trajectory_states(trajectory: Any, t: NDArray[np.float64], /) -> NDArray[np.
 
 # logs: {"channels": {topic: {...}}, "metadata", "complete", "stopped_early", "messages"}
 def read_log(path: str, /) -> dict[str, Any]: ...
+
+# closed loop (limits: hyperplate.Limits, sensor: hyperplate.SensorModel;
+# tolerance [position m, angle rad]; goal [x, y, theta]; -1 = no early stop)
+def control_defaults() -> dict[str, float]: ...
+def check_limits(limits: Any, /) -> None: ...
+def check_sensor(sensor: Any, /) -> None: ...
+def run(
+    model: Any,
+    limits: Any,
+    tolerance: list[float],
+    axes: str,
+    sensor: Any,
+    goal: list[float],
+    initial: NDArray[np.float64],
+    max_ticks: int,
+    stop_after_done_ticks: int,
+    controller_mu: float | None,
+    /,
+) -> dict[str, Any]: ...
+def run_batch(
+    model: Any,
+    limits: Any,
+    tolerance: list[float],
+    axes: str,
+    sensor: Any,
+    goal: list[float],
+    initial: NDArray[np.float64],
+    mu: NDArray[np.float64],
+    seed: NDArray[np.uint64],
+    max_ticks: int,
+    stop_after_done_ticks: int,
+    controller_mu: float | None,
+    threads: int,
+    record: bool,
+    /,
+) -> dict[str, Any]: ...

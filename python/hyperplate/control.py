@@ -315,14 +315,12 @@ class Run(_Columns):
         )
 
     def plate_trajectory(self) -> SampledTrajectory:
-        """The commanded plate motion from t = 0 (plate at rest) as a
-        :class:`~hyperplate.SampledTrajectory` with dt = 1 ms, for replaying
-        the plan with :func:`~hyperplate.simulate`."""
-        x = np.concatenate([[0.0], self.plate_x])
-        th = np.concatenate([[0.0], self.plate_theta])
-        if len(x) < 3:
-            x, th = np.pad(x, (0, 3 - len(x)), mode="edge"), np.pad(th, (0, 3 - len(th)), mode="edge")
-        return SampledTrajectory(x=x, theta=th, dt=TICK_S)
+        """The commanded plate motion from t = 0 (plate level at rest) as a
+        :class:`~hyperplate.SampledTrajectory` of full states every 1 ms
+        (the set-points' own derivatives, no finite differences), for
+        replaying the plan with :func:`~hyperplate.simulate`."""
+        states = np.vstack([np.zeros((1, 6)), self.plate])
+        return SampledTrajectory.from_states(states, dt=TICK_S)
 
     def __repr__(self) -> str:
         x, y, th = self.final[:3]
@@ -373,6 +371,17 @@ class _Common:
     controller_mu: float | None
 
 
+def _ticks(name: str, seconds: Any) -> int:
+    s = real(name, seconds)
+    if not (np.isfinite(s) and 0 <= s <= 1e5):
+        from ._errors import OutOfRangeError
+
+        err = OutOfRangeError(f"{name} [s] = {s!r} is out of range: expected a time in [0, 1e5] s")
+        err.name, err.value, err.expected = f"{name} [s]", s, "a time in [0, 1e5] s"
+        raise err
+    return int(round(s / TICK_S))
+
+
 def _common(
     model: Any,
     goal: Any,
@@ -401,9 +410,8 @@ def _common(
             raise PlateTypeError(f"{name}: expected hyperplate.{cls.__name__}, got {type(val).__name__}")
     if not isinstance(axes, str):
         raise PlateTypeError(f"axes: expected 'all', 'x', 'y' or 'theta', got {type(axes).__name__}")
-    d = real("duration", duration)
-    max_ticks = int(round(d / TICK_S)) if np.isfinite(d) and d >= 0 else -1
-    stop = -1 if stop_after_done is None else int(round(real("stop_after_done", stop_after_done) / TICK_S))
+    max_ticks = _ticks("duration", duration)
+    stop = -1 if stop_after_done is None else _ticks("stop_after_done", stop_after_done)
     cmu = None if controller_mu is None else real("controller_mu", controller_mu)
     return _Common(lim, tol, axes, sen, g, max_ticks, stop, cmu)
 

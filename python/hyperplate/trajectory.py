@@ -84,6 +84,7 @@ class SampledTrajectory(_TrajectoryBase):
     x: NDArray[np.float64]
     theta: NDArray[np.float64]
     dt: float
+    states_: NDArray[np.float64] | None
     kind: ClassVar[str] = "sampled"
 
     def __init__(self, x: ArrayLike, theta: ArrayLike, dt: float | None = None, t: ArrayLike | None = None) -> None:
@@ -100,7 +101,23 @@ class SampledTrajectory(_TrajectoryBase):
         object.__setattr__(self, "x", xa)
         object.__setattr__(self, "theta", ta)
         object.__setattr__(self, "dt", step)
+        object.__setattr__(self, "states_", None)
         _native.check_trajectory(self)
+
+    @classmethod
+    def from_states(cls, states: ArrayLike, dt: float) -> "SampledTrajectory":
+        """Full plate states every ``dt`` seconds from t = 0, shape ``(n, 6)``
+        with columns :data:`PLATE_FIELDS`: the derivatives are taken as given
+        (no finite differences), e.g. a controller's commanded set-points."""
+        st = float_array("states", states, ndim=2, last=6)
+        self = cls.__new__(cls)
+        st.setflags(write=False)
+        object.__setattr__(self, "x", st[:, 0])
+        object.__setattr__(self, "theta", st[:, 3])
+        object.__setattr__(self, "dt", real("SampledTrajectory.dt", dt))
+        object.__setattr__(self, "states_", st)
+        _native.check_trajectory(self)
+        return self
 
     def __repr__(self) -> str:
         return f"SampledTrajectory(<{len(self.x)} samples>, dt={fmt(self.dt)})"

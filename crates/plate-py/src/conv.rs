@@ -2,7 +2,7 @@
 //! plate-core's types. Types and shapes are checked here (raising
 //! `hyperplate.PlateTypeError`); every *value* rule is the core's.
 
-use numpy::PyReadonlyArray1;
+use numpy::{PyReadonlyArray1, PyReadonlyArray2};
 use plate_core::friction::SolverParams;
 use plate_core::plate::Constant;
 use plate_core::{
@@ -192,6 +192,41 @@ pub fn trajectory(obj: &Bound<'_, PyAny>) -> PyResult<Trajectory> {
         )
         .map(Trajectory::Sinusoid)
         .py_err(py),
+        Some("sampled") if obj.getattr("states_").is_ok_and(|s| !s.is_none()) => {
+            let dt = attr_f64(obj, "SampledTrajectory", "dt")?;
+            let st: PyReadonlyArray2<'_, f64> =
+                obj.getattr("states_")?.extract().map_err(|_| {
+                    type_error(
+                        py,
+                        "SampledTrajectory.states_: expected an (n, 6) float64 array".to_owned(),
+                    )
+                })?;
+            let a = st.as_array();
+            if a.ncols() != 6 {
+                return Err(type_error(
+                    py,
+                    format!(
+                        "SampledTrajectory states: expected shape (n, 6), got {:?}",
+                        a.shape()
+                    ),
+                ));
+            }
+            let states: Vec<PlateState> = a
+                .rows()
+                .into_iter()
+                .map(|r| PlateState {
+                    x: r[0],
+                    x_dot: r[1],
+                    x_ddot: r[2],
+                    theta: r[3],
+                    theta_dot: r[4],
+                    theta_ddot: r[5],
+                })
+                .collect();
+            SampledTrajectory::from_states(dt, states)
+                .map(Trajectory::Sampled)
+                .py_err(py)
+        }
         Some("sampled") => {
             let dt = attr_f64(obj, "SampledTrajectory", "dt")?;
             let x = f64_vec(&obj.getattr("x")?, "SampledTrajectory.x")?;
