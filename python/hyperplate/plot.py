@@ -24,7 +24,7 @@ from ._errors import PlateTypeError
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.figure import Figure
 
-__all__ = ["Series", "series", "motion_figure", "fig13", "fig15", "fig17", "fig19", "top_view"]
+__all__ = ["Series", "series", "motion_figure", "mode_phases", "fig13", "fig15", "fig17", "fig19", "top_view"]
 
 
 @dataclass(frozen=True)
@@ -127,13 +127,21 @@ def motion_figure(
         if goal and name in goal:
             ax.axhline(goal[name] * scale, color="black", linestyle="--", linewidth=0.8)
         for j, (a, b, lab) in enumerate(phases or ()):
-            ax.axvspan(a, b, color=("0.92" if j % 2 == 0 else "0.82"), zorder=0, linewidth=0)
-            if k == 0:
-                ax.text((a + b) / 2, 1.02, lab, transform=ax.get_xaxis_transform(), ha="center", va="bottom", fontsize=8)
+            colour = _PHASE_COLOURS.get(lab, "0.92" if j % 2 == 0 else "0.85")
+            ax.axvspan(a, b, color=colour, zorder=0, linewidth=0, label=lab if k == 0 else None)
         ax.set_ylabel(label)
         ax.text(-0.16, 0.5, f"({chr(ord('a') + k)})", transform=ax.transAxes, ha="right", va="center", fontsize=9)
         ax.grid(True, color="0.85", linewidth=0.5)
         ax.margins(x=0)
+    if phases:
+        handles, labels = axes[0, 0].get_legend_handles_labels()
+        seen = dict(zip(labels, handles))
+        shown = {k: v for k, v in seen.items() if k not in ("hold", "idle")}
+        if shown:
+            axes[0, 0].legend(
+                shown.values(), shown.keys(), loc="lower left", bbox_to_anchor=(0.0, 1.0), ncol=len(shown),
+                frameon=False, fontsize=8, handlelength=1.2,
+            )
     axes[-1, 0].set_xlabel("Time [s]")
     if title:
         fig.suptitle(title, fontsize=10)
@@ -159,14 +167,41 @@ def fig17(source: Any, *, title: str | None = "rotational motion") -> "Figure":
     return motion_figure(source, ("X", "Theta", "x", "y", "theta"), title=title)
 
 
-def _mode_phases(s: Series) -> list[tuple[float, float, str]]:
-    if s.mode is None or len(s.t) == 0:
+_STEP_OF_MODE = {"rotate": "rotate", "translate_x": "x", "translate_y": "y"}
+_PHASE_COLOURS = {
+    "rotate": "#dbe8f6",
+    "x": "#fbe3cf",
+    "y": "#dcefd9",
+    "done": "#eeeeee",
+    "fault": "#f6d5d5",
+    "idle": "#ffffff",
+    "hold": "#ffffff",
+}
+
+
+def mode_phases(mode: Any, t: Any) -> list[tuple[float, float, str]]:
+    """Fig. 9 steps as spans ``(t_start, t_end, label)`` from the controller's
+    mode per sample: ``"rotate"``, ``"x"``, ``"y"`` (a hold between two cycles
+    belongs to the step before it), ``"done"``, ``"fault"``."""
+    m = np.asarray(mode).astype(str)
+    tt = np.asarray(t, dtype=np.float64)
+    if len(m) == 0:
         return []
-    m = s.mode
-    cut = np.flatnonzero(m[1:] != m[:-1]) + 1
+    mapped = np.array([_STEP_OF_MODE.get(name, name) for name in np.unique(m)], dtype=object)
+    lab_of = dict(zip(np.unique(m), mapped))
+    own = np.vectorize(lab_of.get, otypes=[object])(m)
+    # forward-fill holds with the last non-hold label (vectorised)
+    idx = np.where(m != "hold", np.arange(len(m)), -1)
+    idx = np.maximum.accumulate(idx)
+    lab = np.where(idx >= 0, own[np.maximum(idx, 0)], "hold").astype(str)
+    cut = np.flatnonzero(lab[1:] != lab[:-1]) + 1
     starts = np.concatenate([[0], cut])
-    ends = np.concatenate([cut, [len(m) - 1]])
-    return [(float(s.t[a]), float(s.t[b]), str(m[a])) for a, b in zip(starts, ends)]
+    ends = np.concatenate([cut, [len(lab) - 1]])
+    return [(float(tt[a]), float(tt[b]), str(lab[a])) for a, b in zip(starts, ends)]
+
+
+def _mode_phases(s: Series) -> list[tuple[float, float, str]]:
+    return [] if s.mode is None else mode_phases(s.mode, s.t)
 
 
 def fig19(
@@ -180,8 +215,9 @@ def fig19(
 
     Args:
         goal: ``(x_G, y_G, θ_G)`` [m, m, rad], drawn as broken lines.
-        phases: shaded ``(t_start, t_end, label)`` spans; by default taken
-            from the source's controller mode per sample, if it has one.
+        phases: shaded ``(t_start, t_end, label)`` spans; by default the
+            Fig. 9 steps from the source's controller mode per sample
+            (:func:`mode_phases`), if it has one.
     """
     s = series(source)
     g = None if goal is None else {"x": goal[0], "y": goal[1], "theta": goal[2]}
