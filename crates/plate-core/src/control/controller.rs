@@ -760,14 +760,7 @@ impl Controller {
             self.mode = Mode::Done;
             return;
         };
-        let ctx = Ctx {
-            mu: p.mu,
-            g: p.gravity,
-            dt: p.dt,
-            radius: p.object_radius,
-            limits: &p.limits,
-            tuning: &p.tuning,
-        };
+        let ctx = Ctx::of(p);
         // a rotation is done in the rotation spot: translate there first
         let (mut step, mut err) = (step, err);
         if step == Step::Rotate {

@@ -107,13 +107,14 @@ pub(crate) fn braking_excursion(p: f64, v: f64, decel: f64) -> f64 {
 /// the previous tick, the (p, v, a) at the end of this tick, with |a| ≤
 /// `accel`, |v| ≤ `speed`, heading for p = 0, v = 0 on the braking curve
 /// v = −sgn(p) √(2 · 0.9 · accel · |p|) and, close to 0, halving the distance
-/// each tick. Exactly (0, 0, 0) once at rest (|p| < 1e-9, |v| < 1e-9). Pure,
+/// each tick. Exactly (0, 0, 0) from the tick after |p|, |v| < 1e-9. Pure,
 /// allocation-free; if the start is inside the limits and brakeable
 /// ([`braking_excursion`] at `0.9 · accel` within the stroke), every output is
 /// inside the limits.
 pub(crate) fn return_to_rest(p: f64, v: f64, speed: f64, accel: f64, dt: f64) -> (f64, f64, f64) {
     if abs(p) < 1e-9 && abs(v) < 1e-9 {
-        return (0.0, 0.0, 0.0);
+        // the last step to exact rest (a ≤ 1e-6 m/s² at 1 ms ticks)
+        return (0.0, 0.0, -v / dt);
     }
     let curve = sqrt(2.0 * 0.9 * accel * abs(p));
     let near = abs(p) / (2.0 * dt);
@@ -131,6 +132,7 @@ pub(crate) fn return_to_rest(p: f64, v: f64, speed: f64, accel: f64, dt: f64) ->
     v_new = v_new.clamp(-speed, speed);
     let a_eff = (v_new - v) / dt;
     let p_new = p + 0.5 * (v + v_new) * dt;
+    // the clamp only removes round-off of the division (~1e-15 relative)
     (p_new, v_new, a_eff.clamp(-accel, accel))
 }
 

@@ -28,12 +28,14 @@
 //! inside the stroke).
 
 use super::SetPoint;
-use super::controller::Tuning;
+use super::controller::{ControllerParams, Tuning};
+use super::error::ControlError;
 use super::limits::{ActuatorLimits, braking_excursion};
 use super::planner::Step;
 use super::predict::Slide;
 use super::profile::{AxisProfile, BangProfile, BurstProfile};
-use super::util::{abs, atan, cos, sqrt};
+use super::util::{abs, atan, cos, sign, sqrt};
+use alloc::vec::Vec;
 
 /// The physical context a primitive is designed in.
 #[derive(Debug, Clone, Copy)]
@@ -101,6 +103,12 @@ impl Cycle {
             theta_dot: th.v,
             theta_ddot: th.a,
         }
+    }
+
+    /// All set-points of the cycle, one per tick (`total_ticks` of them; the
+    /// tail is rest at 0), for open-loop use.
+    pub fn setpoints(&self, dt: f64) -> Vec<SetPoint> {
+        (1..=self.total_ticks).map(|k| self.sample(k, dt)).collect()
     }
 
     /// Whether every tick is inside the limits and brakeable.
@@ -463,4 +471,80 @@ pub(crate) fn design_rotation(
         }
     }
     None
+}
+
+impl<'a> Ctx<'a> {
+    pub(crate) fn of(p: &'a ControllerParams) -> Ctx<'a> {
+        Ctx {
+            mu: p.mu,
+            g: p.gravity,
+            dt: p.dt,
+            radius: p.object_radius,
+            limits: &p.limits,
+            tuning: &p.tuning,
+        }
+    }
+}
+
+fn checked(
+    params: &ControllerParams,
+    name: &'static str,
+    value: f64,
+    max: f64,
+) -> Result<(), ControlError> {
+    params.validate()?;
+    if !(value.is_finite() && value != 0.0 && abs(value) <= max) {
+        return Err(ControlError::ParamOutOfRange {
+            name,
+            value,
+            min: -max,
+            max,
+        });
+    }
+    Ok(())
+}
+
+/// One x-translation cycle (eq. 13) that moves an object by about
+/// `distance` \[m\] (signed, non-zero, |distance| ≤ 0.1) along x, as the
+/// controller would plan it (without its gain and adaptation). Errors on
+/// invalid input; `Ok(None)` when no cycle fits the limits (and, for y and
+/// rotation, the lift-off margin) from there.
+pub fn x_translation(
+    params: &ControllerParams,
+    distance: f64,
+) -> Result<Option<Cycle>, ControlError> {
+    checked(params, "distance [m]", distance, 0.1)?;
+    Ok(design_x(&Ctx::of(params), sign(distance), abs(distance)))
+}
+
+/// One y-translation cycle (eq. 14) moving an object whose centre is at `y`
+/// \[m\] by about `distance` \[m\] (signed, non-zero, |distance| ≤ 0.1).
+pub fn y_translation(
+    params: &ControllerParams,
+    distance: f64,
+    y: f64,
+) -> Result<Option<Cycle>, ControlError> {
+    checked(params, "distance [m]", distance, 0.1)?;
+    super::error::check_range("y [m]", y, -1.0, 1.0)?;
+    Ok(design_y(&Ctx::of(params), sign(distance), abs(distance), y))
+}
+
+/// One rotation cycle (eq. 15) turning an object whose centre is at `y` \[m\]
+/// by about `angle` \[rad\] (signed, counter-clockwise positive, non-zero,
+/// |angle| ≤ π): anti-phase X and Θ for a positive angle, in phase for a
+/// negative one.
+pub fn rotation(
+    params: &ControllerParams,
+    angle: f64,
+    y: f64,
+) -> Result<Option<Cycle>, ControlError> {
+    checked(params, "angle [rad]", angle, core::f64::consts::PI)?;
+    super::error::check_range("y [m]", y, -1.0, 1.0)?;
+    Ok(design_rotation(
+        &Ctx::of(params),
+        sign(angle),
+        abs(angle),
+        y,
+        1.0,
+    ))
 }
