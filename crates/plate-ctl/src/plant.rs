@@ -8,6 +8,7 @@
 //! of timing (bit-identical between `--fast` and real time).
 
 use std::net::{SocketAddr, UdpSocket};
+use std::os::fd::AsRawFd;
 use std::time::Duration;
 
 use plate_core::{ContactStatus, Model, ModelParams, ObjectState, PlateState};
@@ -196,6 +197,7 @@ impl UdpPlant {
         };
         let sock = UdpSocket::bind(local).map_err(err)?;
         sock.connect(addr).map_err(err)?;
+        sock.set_nonblocking(true).map_err(err)?;
         Ok(Self {
             sock,
             addr,
@@ -225,36 +227,22 @@ impl UdpPlant {
     fn recv(&mut self, seq: u64, wait: Duration) -> Result<Option<Reply>, PlantError> {
         let end = now_ns() + wait.as_nanos() as u64;
         loop {
-            let now = now_ns();
-            if now >= end {
-                return Ok(None);
-            }
-            let left = Duration::from_nanos((end - now).max(1_000));
-            self.sock
-                .set_read_timeout(Some(left))
-                .map_err(|source| PlantError::Socket {
-                    addr: self.addr.to_string(),
-                    source,
-                })?;
+            // Drain what is there without blocking.
             match self.sock.recv(&mut self.buf) {
-                Ok(n) => match Reply::decode(&self.buf[..n]) {
-                    Ok(r) if r.seq == seq => return Ok(Some(r)),
-                    _ => self.rejected += 1,
-                },
+                Ok(n) => {
+                    match Reply::decode(&self.buf[..n]) {
+                        Ok(r) if r.seq == seq => return Ok(Some(r)),
+                        _ => self.rejected += 1,
+                    }
+                    continue;
+                }
                 Err(e)
                     if matches!(
                         e.kind(),
                         std::io::ErrorKind::WouldBlock
-                            | std::io::ErrorKind::TimedOut
                             | std::io::ErrorKind::ConnectionRefused
                             | std::io::ErrorKind::Interrupted
-                    ) =>
-                {
-                    if e.kind() == std::io::ErrorKind::ConnectionRefused {
-                        // Nobody listening: wait out the time without spinning.
-                        std::thread::sleep(left.min(Duration::from_millis(1)));
-                    }
-                }
+                    ) => {}
                 Err(source) => {
                     return Err(PlantError::Socket {
                         addr: self.addr.to_string(),
@@ -262,6 +250,11 @@ impl UdpPlant {
                     });
                 }
             }
+            let now = now_ns();
+            if now >= end {
+                return Ok(None);
+            }
+            crate::rt::wait_readable(self.sock.as_raw_fd(), end - now);
         }
     }
 

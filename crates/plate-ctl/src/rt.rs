@@ -61,6 +61,24 @@ pub fn wait_until(deadline_ns: u64, spin_ns: u64) -> u64 {
     }
 }
 
+/// Waits until `fd` is readable or `timeout_ns` has passed (ppoll: a
+/// high-resolution timer, unlike SO_RCVTIMEO, which the kernel rounds up to
+/// whole scheduler ticks of several ms). Returns whether it is readable.
+pub fn wait_readable(fd: std::os::fd::RawFd, timeout_ns: u64) -> bool {
+    let mut pfd = libc::pollfd {
+        fd,
+        events: libc::POLLIN,
+        revents: 0,
+    };
+    let ts = libc::timespec {
+        tv_sec: (timeout_ns / 1_000_000_000) as libc::time_t,
+        tv_nsec: (timeout_ns % 1_000_000_000) as libc::c_long,
+    };
+    // SAFETY: one valid pollfd, a valid timespec, no signal mask.
+    let r = unsafe { libc::ppoll(&mut pfd, 1, &ts, std::ptr::null()) };
+    r > 0 && (pfd.revents & (libc::POLLIN | libc::POLLERR)) != 0
+}
+
 /// What real-time setup achieved.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct RtStatus {

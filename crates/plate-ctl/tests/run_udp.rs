@@ -1,0 +1,269 @@
+//! The binary driving an external plant over UDP (plate-wire protocol):
+//! an in-test plant that wraps the plate-core model reaches the goal like
+//! the built-in one, bit for bit; a plant that stops answering puts the
+//! loop into its safe fault state within the configured timeout, and the run
+//! ends with a clear message, exit code 3 and a complete log.
+//!
+//! `cargo test --workspace --release -p plate-ctl --test run_udp`
+
+mod common;
+use common::*;
+
+use std::net::UdpSocket;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Duration;
+
+use plate_core::{Model, ModelParams, ObjectState, PlateState};
+use plate_log::{SummaryMsg, read_log, read_messages};
+use plate_wire::{Command, ObjectPose, PlateSample, Reply};
+
+/// A lockstep plant on 127.0.0.1: the plate-core model with ideal
+/// actuators (what the built-in plant does), answering at most
+/// `answer_setpoints` SetPoint commands.
+fn spawn_plant(answer_setpoints: u64) -> (u16, Arc<AtomicBool>, std::thread::JoinHandle<()>) {
+    let sock = UdpSocket::bind("127.0.0.1:0").unwrap();
+    let port = sock.local_addr().unwrap().port();
+    sock.set_read_timeout(Some(Duration::from_millis(50)))
+        .unwrap();
+    let stop = Arc::new(AtomicBool::new(false));
+    let st = stop.clone();
+    let h = std::thread::spawn(move || {
+        let mut model = Model::new(ModelParams::paper_disk()).unwrap();
+        let mut obj = ObjectState::default();
+        let mut plate = PlateState::default();
+        let (mut tick, mut answered) = (0u64, 0u64);
+        let mut buf = [0u8; 256];
+        while !st.load(Ordering::Relaxed) {
+            let Ok((n, from)) = sock.recv_from(&mut buf) else {
+                continue;
+            };
+            let Ok(cmd) = Command::decode(&buf[..n]) else {
+                continue;
+            };
+            match cmd {
+                Command::Reset { object, .. } => {
+                    model.reset();
+                    obj = ObjectState::at_rest(object.x_m, object.y_m, object.theta_rad);
+                    plate = PlateState::default();
+                    tick = 0;
+                }
+                Command::SetPoint { plate: p, .. } => {
+                    if answered >= answer_setpoints {
+                        continue; // gone silent
+                    }
+                    answered += 1;
+                    plate = PlateState {
+                        x: p.x_m,
+                        x_dot: p.x_dot_m_s,
+                        x_ddot: p.x_ddot_m_s2,
+                        theta: p.theta_rad,
+                        theta_dot: p.theta_dot_rad_s,
+                        theta_ddot: p.theta_ddot_rad_s2,
+                    };
+                    model.step(&mut obj, &plate, 1e-3).unwrap();
+                    tick += 1;
+                }
+                Command::Ping { .. } => {}
+            }
+            let reply = Reply {
+                seq: cmd.seq(),
+                tick,
+                plate: PlateSample {
+                    x_m: plate.x,
+                    x_dot_m_s: plate.x_dot,
+                    x_ddot_m_s2: plate.x_ddot,
+                    theta_rad: plate.theta,
+                    theta_dot_rad_s: plate.theta_dot,
+                    theta_ddot_rad_s2: plate.theta_ddot,
+                },
+                object: ObjectPose {
+                    x_m: obj.x,
+                    y_m: obj.y,
+                    theta_rad: obj.theta,
+                },
+                object_pose_valid: true,
+                fell: false,
+                lift_off: false,
+            };
+            sock.send_to(&reply.encode().unwrap(), from).unwrap();
+        }
+    });
+    (port, stop, h)
+}
+
+#[test]
+fn udp_plant_reaches_the_goal_like_the_builtin_one() {
+    let dir = tempfile::tempdir().unwrap();
+    let (port, stop, h) = spawn_plant(u64::MAX);
+    let (udp_log, builtin_log) = (dir.path().join("udp.mcap"), dir.path().join("builtin.mcap"));
+    let plant = format!("udp://127.0.0.1:{port}");
+    let o = run(&[
+        "run",
+        "--config",
+        s(&paper_config()),
+        "--log",
+        s(&udp_log),
+        "--fast",
+        "--quiet",
+        "--plant",
+        &plant,
+    ]);
+    let (out, err) = texts(&o);
+    stop.store(true, Ordering::Relaxed);
+    h.join().unwrap();
+    assert_eq!(o.status.code(), Some(0), "{out}\n{err}");
+    assert!(out.contains("goal REACHED"), "{out}");
+    let o = run(&[
+        "run",
+        "--config",
+        s(&paper_config()),
+        "--log",
+        s(&builtin_log),
+        "--fast",
+        "--quiet",
+    ]);
+    assert_eq!(o.status.code(), Some(0));
+    // Same model on both sides of the socket, and the wire carries f64 bit
+    // for bit: the set-points and poses agree exactly.
+    let (a, b) = (read_log(&udp_log).unwrap(), read_log(&builtin_log).unwrap());
+    for (topic, field) in [
+        ("/plate/setpoint", "x_ddot_m_s2"),
+        ("/plate/setpoint", "theta_rad"),
+        ("/object/true", "x_m"),
+        ("/object/true", "theta_rad"),
+    ] {
+        let (p, q) = (
+            a.channel(topic).unwrap().f64(field).unwrap(),
+            b.channel(topic).unwrap().f64(field).unwrap(),
+        );
+        assert_eq!(p.len(), q.len(), "{topic}");
+        assert!(
+            p.iter().zip(q).all(|(x, y)| x.to_bits() == y.to_bits()),
+            "{topic}.{field} differs"
+        );
+    }
+    assert!(a.metadata["hyperplate.run"]["plant"].starts_with("udp://127.0.0.1:"));
+}
+
+fn silent_case(fast: bool) {
+    let dir = tempfile::tempdir().unwrap();
+    // Answers 1500 set-points (1.5 s), then goes silent.
+    let (port, stop, h) = spawn_plant(1500);
+    let log_path = dir.path().join("silent.mcap");
+    let cfg = paper_config();
+    let plant = format!("udp://127.0.0.1:{port}");
+    let mut args = vec![
+        "run",
+        "--config",
+        s(&cfg),
+        "--log",
+        s(&log_path),
+        "--quiet",
+        "--plant",
+        &plant,
+    ];
+    if fast {
+        args.push("--fast");
+    }
+    let o = run(&args);
+    let (out, err) = texts(&o);
+    stop.store(true, Ordering::Relaxed);
+    h.join().unwrap();
+    assert_eq!(o.status.code(), Some(3), "{out}\n{err}");
+    assert!(
+        err.contains("stopped answering") && err.contains("safe fault state"),
+        "{err}"
+    );
+
+    let log = read_log(&log_path).unwrap();
+    assert!(
+        log.complete,
+        "the log must be complete after a plant timeout"
+    );
+    let sum: SummaryMsg = read_messages(&log_path).unwrap().remove(0);
+    assert_eq!(sum.end_reason, "plant_timeout");
+    let st = log.channel("/controller/status").unwrap();
+    let names = st.text("fault_name").unwrap();
+    let first_fault = names
+        .iter()
+        .position(|n| n == "plant_timeout")
+        .expect("no fault state");
+    let meas = log.channel("/plate/measured").unwrap();
+    let stale = meas.u64("stale").unwrap();
+    // The measurement at tick k comes from the reply to command k-1; tick
+    // 1500's command is the first unanswered one. (In real time a reply can
+    // also come late now and then before that: that tick holds the previous
+    // measurement, and the silence counter restarts at the next reply.)
+    let last_fresh = stale.iter().rposition(|&s| s == 0).unwrap();
+    if fast {
+        assert_eq!(last_fresh, 1500);
+        assert!(stale[..1501].iter().all(|&s| s == 0));
+    } else {
+        assert!(last_fresh <= 1500);
+    }
+    // The loop is in its fault state within plant_timeout_ms = 20 ms of the
+    // last reply: 20 ticks of 1 ms in real time; in --fast each tick waits
+    // the whole timeout, so the very next tick.
+    let budget = if fast { 1 } else { 20 };
+    assert!(
+        first_fault > last_fresh && first_fault <= last_fresh + budget,
+        "fault at tick {first_fault}, last reply used at tick {last_fresh}"
+    );
+    // And from then on the set-point goes back to level and rest, within the limits.
+    let sp = log.channel("/plate/setpoint").unwrap();
+    let n = sp.len() - 1;
+    for f in [
+        "x_m",
+        "x_dot_m_s",
+        "x_ddot_m_s2",
+        "theta_rad",
+        "theta_dot_rad_s",
+        "theta_ddot_rad_s2",
+    ] {
+        assert_eq!(sp.f64(f).unwrap()[n], 0.0, "{f} not at rest at the end");
+    }
+    let ev = log
+        .channel("/events")
+        .unwrap()
+        .text("kind")
+        .unwrap()
+        .to_vec();
+    assert!(
+        ev.iter().any(|k| k == "plant_silent") && ev.iter().any(|k| k == "plant_timeout"),
+        "{ev:?}"
+    );
+}
+
+#[test]
+fn silent_plant_faults_within_the_timeout_fast() {
+    silent_case(true);
+}
+
+#[test]
+fn silent_plant_faults_within_the_timeout_realtime() {
+    silent_case(false);
+}
+
+#[test]
+fn no_plant_at_all_is_a_clear_error() {
+    // Nothing listens on this port (bound, then dropped).
+    let port = UdpSocket::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port();
+    let plant = format!("udp://127.0.0.1:{port}");
+    let o = run(&[
+        "run",
+        "--config",
+        s(&paper_config()),
+        "--fast",
+        "--quiet",
+        "--plant",
+        &plant,
+    ]);
+    let (_, err) = texts(&o);
+    assert_eq!(o.status.code(), Some(3), "{err}");
+    assert!(err.contains("did not answer Reset within 1000 ms"), "{err}");
+}
