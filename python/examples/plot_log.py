@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import argparse
 import os
-import tomllib
 
 import matplotlib
 
@@ -33,6 +32,10 @@ def main() -> None:
     print(log)
     goal = None
     cfg = log.metadata.get("hyperplate.run", {}).get("config_toml")
+    try:
+        import tomllib  # Python >= 3.11
+    except ImportError:  # pragma: no cover - 3.10: plot without the goal lines
+        cfg = None
     if cfg:
         g = tomllib.loads(cfg).get("goal", {})
         if {"x_mm", "y_mm", "theta_deg"} <= set(g):
