@@ -18,6 +18,9 @@ pub enum SimError {
     /// plate-core rejected an input (the message is plate-core's).
     #[error("plate-core: {0}")]
     Core(#[from] plate_core::PlateError),
+    /// plate-core's controller refused its parameters or goal.
+    #[error("controller: {0}")]
+    Control(#[from] plate_core::control::ControlError),
     /// Writing the validation report failed.
     #[error("writing {path}: {source}")]
     Io {

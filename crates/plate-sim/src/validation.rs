@@ -58,6 +58,16 @@ impl Representation {
         if !self.solver.coulomb_friction {
             s.push_str(", Simplified friction");
         }
+        let d = SolverParams::default();
+        if self.solver.contact_frequency_hz != d.contact_frequency_hz {
+            s.push_str(&format!(
+                ", contacts {} Hz",
+                self.solver.contact_frequency_hz
+            ));
+        }
+        if self.solver.solver_iterations != d.solver_iterations {
+            s.push_str(&format!(", {} iterations", self.solver.solver_iterations));
+        }
         s
     }
 }
@@ -174,9 +184,9 @@ impl Trace {
         let tm = self.t[i0..=i1].iter().sum::<f64>() / n;
         let ym = v[i0..=i1].iter().sum::<f64>() / n;
         let (mut sxy, mut sxx) = (0.0, 0.0);
-        for i in i0..=i1 {
-            sxy += (self.t[i] - tm) * (v[i] - ym);
-            sxx += (self.t[i] - tm) * (self.t[i] - tm);
+        for (t, y) in self.t[i0..=i1].iter().zip(&v[i0..=i1]) {
+            sxy += (t - tm) * (y - ym);
+            sxx += (t - tm) * (t - tm);
         }
         sxy / sxx
     }
@@ -261,6 +271,8 @@ pub enum Tolerance {
     SameSignRelative(f64),
     /// |rapier − core| ≤ this, in the row's unit.
     Absolute(f64),
+    /// Both figures ≤ this bound (e.g. a closed-loop error), in the row's unit.
+    BothAtMost(f64),
     /// Shown for information only (a study of the representation).
     Info,
 }
@@ -271,6 +283,7 @@ impl core::fmt::Display for Tolerance {
             Tolerance::Relative(r) => write!(f, "±{:.0} %", r * 100.0),
             Tolerance::SameSignRelative(r) => write!(f, "same sign, ±{:.0} %", r * 100.0),
             Tolerance::Absolute(a) => write!(f, "±{a}"),
+            Tolerance::BothAtMost(a) => write!(f, "both ≤ {a}"),
             Tolerance::Info => write!(f, "info"),
         }
     }
@@ -316,6 +329,7 @@ impl Row {
                 self.core.signum() == self.rapier.signum() && d <= r * self.core.abs()
             }
             Tolerance::Absolute(a) => d <= a,
+            Tolerance::BothAtMost(a) => self.core <= a && self.rapier <= a,
             Tolerance::Info => true,
         }
     }
@@ -435,12 +449,12 @@ pub fn tilt_threshold(rep: &Representation) -> Result<Row, SimError> {
 /// The asymmetric push of [`AsymmetricPush`] used by [`x_creep`].
 pub const CREEP_PUSH: AsymmetricPush = AsymmetricPush {
     a1: 0.005,
-    a2: 0.0006,
+    a2: 0.0008,
     frequency: 5.0,
 };
 
 /// x-creep: the disk's net travel along x under [`CREEP_PUSH`] (positive
-/// Ẍ peaks 7.3 m/s² > μg, negative ones below μg) over 0.6 s (3 periods).
+/// Ẍ peaks 8.1 m/s² > μg, negative ones at most 4.1 m/s² < μg) over 0.6 s (3 periods).
 ///
 /// # Errors
 /// Either simulator's error.
@@ -450,7 +464,7 @@ pub fn x_creep(rep: &Representation) -> Result<Row, SimError> {
     let core = run_core(&case, &CREEP_PUSH, d)?.dx(0.0, d);
     let rapier = run_rapier(&case, rep, &CREEP_PUSH, d)?.dx(0.0, d);
     Ok(Row {
-        scenario: "x-creep, asymmetric X (A1 5 mm, A2 0.6 mm, 5 Hz), 0.6 s".into(),
+        scenario: "x-creep, asymmetric X (A1 5 mm, A2 0.8 mm, 5 Hz), 0.6 s".into(),
         quantity: "Δx [mm]",
         paper: None,
         core: core * 1e3,
@@ -719,12 +733,40 @@ pub fn study_representations() -> Vec<Representation> {
         },
         Representation {
             solver: SolverParams {
-                coulomb_friction: false,
+                contact_frequency_hz: 30.0,
+                ..base.solver
+            },
+            ..base
+        },
+        Representation {
+            solver: SolverParams {
+                solver_iterations: 16,
                 ..base.solver
             },
             ..base
         },
     ]
+}
+
+/// The x-slide threshold of [`x_threshold`] at other rapier step sizes:
+/// rapier's stick creep grows with the step and lowers the apparent
+/// threshold (the row's figure is rapier's; plate-core's is the same as in
+/// the main row).
+///
+/// # Errors
+/// Either simulator's error.
+pub fn threshold_study(dts: &[f64]) -> Result<Vec<Row>, SimError> {
+    dts.iter()
+        .map(|&dt| {
+            let mut rep = Representation::default();
+            rep.solver.max_dt = dt;
+            let mut row = x_threshold(&rep)?;
+            row.scenario = format!("x-slide threshold, eq. (1): {}", rep.label());
+            row.tolerance = Tolerance::Info;
+            row.note = "representation study".into();
+            Ok(row)
+        })
+        .collect()
 }
 
 /// Renders rows as a markdown table.
@@ -779,4 +821,221 @@ pub fn csv(rows: &[Row]) -> String {
         ));
     }
     s
+}
+
+/// The paper's goal set (Sec. VI-C): from (30, −20) mm, 0° to
+/// (70 mm, 20 mm, 120°) (the start of `configs/paper.toml`).
+pub const GOAL_START: [f64; 3] = [0.03, -0.02, 0.0];
+/// The goal, (x, y, θ) in mm, mm, deg.
+pub const GOAL_MM_DEG: [f64; 3] = [70.0, 20.0, 120.0];
+/// Longest goal-set run \[ticks of 1 ms\].
+pub const GOAL_MAX_TICKS: u64 = 20_000;
+/// A goal-set run stops once the true pose has been within ±3 mm, ±5° and
+/// the controller done for this many ticks.
+pub const GOAL_HOLD_TICKS: u64 = 300;
+
+/// The outcome of a goal-set run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GoalRun {
+    /// Final pose (x, y, θ) \[m, m, rad\].
+    pub final_pose: [f64; 3],
+    /// |x − x_G| and |y − y_G| \[mm\] and the wrapped |θ − θ_G| \[deg\] at the end.
+    pub error_mm_deg: [f64; 3],
+    /// Ticks run.
+    pub ticks: u64,
+    /// Whether the object fell off the plate.
+    pub fell: bool,
+    /// The plate set-points commanded, one per tick.
+    pub plate: Vec<PlateState>,
+}
+
+fn goal_error(pose: [f64; 3]) -> [f64; 3] {
+    let [gx, gy, gt] = GOAL_MM_DEG;
+    let dth = (pose[2] - gt.to_radians()).rem_euclid(2.0 * PI);
+    let dth = dth.min(2.0 * PI - dth);
+    [
+        (pose[0] * 1e3 - gx).abs(),
+        (pose[1] * 1e3 - gy).abs(),
+        dth.to_degrees(),
+    ]
+}
+
+fn inside(err: [f64; 3]) -> bool {
+    err[0] <= 3.0 && err[1] <= 3.0 && err[2] <= 5.0
+}
+
+fn controller_for(
+    model: &ModelParams,
+) -> Result<(plate_core::control::Controller, plate_core::control::Sensor), SimError> {
+    use plate_core::control::{Controller, ControllerParams, Goal, Sensor, SensorParams};
+    let mut ctrl = Controller::new(ControllerParams::for_model(model))?;
+    let [gx, gy, gt] = GOAL_MM_DEG;
+    ctrl.set_goal(Goal::from_mm_deg(gx, gy, gt))?;
+    // The default vision model (noise, latency, dropouts) with its default
+    // seed: the run is deterministic.
+    let sensor = Sensor::new(SensorParams::default())?;
+    Ok((ctrl, sensor))
+}
+
+/// plate-core's closed loop on the goal set: its own controller, sensor
+/// model and plant (plate-core's `Model`).
+///
+/// # Errors
+/// plate-core's errors.
+pub fn goal_set_core() -> Result<GoalRun, SimError> {
+    use plate_core::control::{Mode, RunOptions, run_closed_loop};
+    let mp = ModelParams::paper_disk();
+    let mut model = Model::new(mp.clone())?;
+    let (mut ctrl, mut sensor) = controller_for(&mp)?;
+    let [x, y, th] = GOAL_START;
+    let opts = RunOptions {
+        max_ticks: GOAL_MAX_TICKS,
+        stop_after_done_ticks: Some(GOAL_HOLD_TICKS),
+        record: true,
+    };
+    let r = run_closed_loop(
+        &mut model,
+        &mut ctrl,
+        &mut sensor,
+        ObjectState::at_rest(x, y, th),
+        &opts,
+    )?;
+    let o = r.final_object;
+    let pose = [o.x, o.y, o.theta];
+    let _ = Mode::Done;
+    Ok(GoalRun {
+        final_pose: pose,
+        error_mm_deg: goal_error(pose),
+        ticks: r.ticks,
+        fell: r
+            .records
+            .iter()
+            .any(|t| matches!(t.status, ContactStatus::Fell)),
+        plate: r.records.iter().map(|t| t.plate).collect(),
+    })
+}
+
+/// The same controller and sensor model in closed loop with the rapier
+/// scene as the plant (the set-point of each tick drives one 1 ms
+/// [`Scene::step`]).
+///
+/// # Errors
+/// Either side's errors.
+pub fn goal_set_rapier(rep: &Representation) -> Result<GoalRun, SimError> {
+    use plate_core::control::Mode;
+    let mp = ModelParams::paper_disk();
+    let (mut ctrl, mut sensor) = controller_for(&mp)?;
+    let case = Case::paper_disk(GOAL_START);
+    let mut scene = case.scene(rep, PlateState::default())?;
+    let to_state = |m: &crate::scene::Measured| ObjectState {
+        x: m.x,
+        y: m.y,
+        theta: m.theta,
+        vx: m.vx,
+        vy: m.vy,
+        omega: m.omega,
+    };
+    let mut o = to_state(&scene.measure());
+    let mut measured = PlateState::default();
+    let mut plate = Vec::new();
+    let (mut held, mut ticks, mut fell) = (0, 0, false);
+    for tick in 0..GOAL_MAX_TICKS {
+        let obs = sensor.sample(tick, &o);
+        let sp = ctrl.update(obs.as_ref(), &measured, tick);
+        let m = scene.step(&sp, STEP)?;
+        measured = sp;
+        plate.push(sp);
+        o = to_state(&m);
+        ticks = tick + 1;
+        if scene.fell(&m) {
+            fell = true;
+            break;
+        }
+        if ctrl.mode() == Mode::Done && inside(goal_error([o.x, o.y, o.theta])) {
+            held += 1;
+            if held >= GOAL_HOLD_TICKS {
+                break;
+            }
+        } else {
+            held = 0;
+        }
+    }
+    let pose = [o.x, o.y, o.theta];
+    Ok(GoalRun {
+        final_pose: pose,
+        error_mm_deg: goal_error(pose),
+        ticks,
+        fell,
+        plate,
+    })
+}
+
+/// Replays plate-core's closed-loop plate trajectory open loop in both
+/// simulators (plate-core reproduces its own run; rapier shows how far an
+/// open-loop replay drifts without feedback).
+///
+/// # Errors
+/// Either simulator's error.
+pub fn goal_set_replay(
+    core_run: &GoalRun,
+    rep: &Representation,
+) -> Result<(Trace, Trace), SimError> {
+    let traj = plate_core::SampledTrajectory::from_states(STEP, core_run.plate.clone())?;
+    let case = Case::paper_disk(GOAL_START);
+    let d = core_run.plate.len() as f64 * STEP;
+    Ok((
+        run_core(&case, &traj, d)?,
+        run_rapier(&case, rep, &traj, d)?,
+    ))
+}
+
+/// The goal-set rows: the open-loop replay (information: without feedback
+/// small differences accumulate) and the closed loop on each plant (both
+/// must end within ±3 mm, ±5°).
+///
+/// # Errors
+/// Either simulator's error.
+pub fn goal_set_rows(rep: &Representation) -> Result<Vec<Row>, SimError> {
+    let core = goal_set_core()?;
+    let (replay_core, replay_rapier) = goal_set_replay(&core, rep)?;
+    let last = |t: &Trace| {
+        let i = t.t.len() - 1;
+        goal_error([t.x[i], t.y[i], t.theta[i]])
+    };
+    let (ec, er) = (last(&replay_core), last(&replay_rapier));
+    let closed = goal_set_rapier(rep)?;
+    let names = ["|x − 70 mm| [mm]", "|y − 20 mm| [mm]", "|θ − 120°| [deg]"];
+    let mut rows = Vec::new();
+    for k in 0..3 {
+        rows.push(Row {
+            scenario: format!(
+                "goal set, open-loop replay of plate-core's closed-loop plate motion ({:.1} s)",
+                core.plate.len() as f64 * STEP
+            ),
+            quantity: names[k],
+            paper: None,
+            core: ec[k],
+            rapier: er[k],
+            tolerance: Tolerance::Info,
+            note: "no feedback: rapier's faster turning accumulates".into(),
+        });
+    }
+    let bounds = [3.0, 3.0, 5.0];
+    for k in 0..3 {
+        rows.push(Row {
+            scenario: format!(
+                "goal set, closed loop (core {:.1} s, rapier {:.1} s{})",
+                core.ticks as f64 * STEP,
+                closed.ticks as f64 * STEP,
+                if closed.fell { ", FELL" } else { "" }
+            ),
+            quantity: names[k],
+            paper: None,
+            core: core.error_mm_deg[k],
+            rapier: closed.error_mm_deg[k],
+            tolerance: Tolerance::BothAtMost(bounds[k]),
+            note: "±3 mm, ±5°: the issue's goal-set tolerance".into(),
+        });
+    }
+    Ok(rows)
 }

@@ -22,7 +22,7 @@ struct Args {
     out: PathBuf,
     /// Run only the scenarios whose key contains this (keys: x_threshold,
     /// tilt_threshold, x_creep, y_slide, rotation_disk, rotation_rectangle,
-    /// rotation_stick, pressure_slope, study).
+    /// rotation_stick, pressure_slope, moment_eq6, goal_set, study).
     #[arg(long)]
     only: Option<String>,
     /// Skip the representation study (ball count, step size, rapier
@@ -78,8 +78,18 @@ fn run(args: Args) -> Result<bool, SimError> {
         print_row(&row);
         rows.push(row);
     }
+    if wanted("goal_set") {
+        for row in validation::goal_set_rows(&rep)? {
+            print_row(&row);
+            rows.push(row);
+        }
+    }
     if !args.no_study && wanted("study") {
         for row in validation::representation_study(&validation::study_representations())? {
+            print_row(&row);
+            rows.push(row);
+        }
+        for row in validation::threshold_study(&[5e-4, 2.5e-4, 6.25e-5])? {
             print_row(&row);
             rows.push(row);
         }
