@@ -41,17 +41,20 @@ def main() -> None:
     goal = hp.Goal.from_mm_deg(70.0, 0.0, 0.0)
     threads = hp.default_threads() if args.threads is None else args.threads
 
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     b = hp.run_batch(
         model, goal, initial, mu=mu, axes=args.axes, duration=args.duration, stop_after_done=None, threads=threads
     )
-    wall = time.perf_counter() - t0
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
     ticks = int(np.sum(b.ticks))
     print(
         f"{n} closed-loop rollouts x {args.duration:g} s (axes={args.axes}, cells_across={model.cells_across}) "
         f"on {threads} threads: {wall:.2f} s wall, {ticks / wall / 1e6:.2f} M ticks/s, "
-        f"{wall / ticks * threads * 1e6:.2f} us per tick per thread"
+        f"{cpu / ticks * 1e6:.2f} us CPU per tick"
     )
+    # On a loaded machine the wall time includes waiting for a core; CPU time
+    # over the thread count is what the same run takes with the cores to itself.
+    print(f"  CPU time {cpu:.2f} s: {cpu / threads:.2f} s on {threads} otherwise idle cores")
     print(f"  reached within {args.duration:g} s: {int(np.sum(b.reached))}, fell: {int(np.sum(b.fell))}, faulted: {int(np.sum(b.faulted))}")
 
     k = min(n, 64)
