@@ -514,12 +514,14 @@ pub fn bench_report(out: &RunOutcome) -> String {
     let s = &out.result.summary;
     let ticks = s.tick + 1;
     let j = &out.result.jitter;
+    let o = &out.result.sleep_overshoot;
     format!(
-        "bench-rt: {ticks} ticks in {:.3} s wall ({})\n\
+        "bench-rt: {ticks} ticks in {:.3} s wall ({}); quantiles at 1 µs resolution (upper bin edge)\n\
          tick compute:   p50 {}  p99 {}  max {}  (mean {})\n\
          wake-up jitter: p50 {}  p99 {}  p99.9 {}  max {}  (mean {})\n\
          misses (> 0.5 ms late): {} = {:.3} % of ticks; overruns: {}; skipped deadlines: {}\n\
-         log queue drops: {}",
+         log queue drops: {}\n\
+         for reference, the clock_nanosleep return before the spin (no spin): p50 {}  p99 {}  p99.9 {}  max {}",
         s.wall_time_s,
         out.rt,
         us(s.compute_p50_ns),
@@ -536,5 +538,9 @@ pub fn bench_report(out: &RunOutcome) -> String {
         s.overruns,
         s.skipped_slots,
         s.dropped,
+        us(o.quantile(0.5)),
+        us(o.quantile(0.99)),
+        us(o.quantile(0.999)),
+        us(o.max()),
     )
 }

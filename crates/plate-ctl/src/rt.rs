@@ -42,20 +42,25 @@ fn sleep_abs(t_ns: u64) {
 }
 
 /// Waits until `deadline_ns`: sleeps (absolute) until `spin_ns` before it,
-/// then spins; returns the clock sample taken when the deadline has passed
-/// (the tick's one clock sample).
-pub fn wait_until(deadline_ns: u64, spin_ns: u64) -> u64 {
+/// then spins. Returns the clock sample taken when the deadline has passed
+/// (the tick's one clock sample) and, if it slept, how late the sleep itself
+/// returned after its target (what a plain `clock_nanosleep` loop would see
+/// as its wake-up jitter; statistics only).
+pub fn wait_until(deadline_ns: u64, spin_ns: u64) -> (u64, Option<u64>) {
     let now = now_ns();
     if now >= deadline_ns {
-        return now;
+        return (now, None);
     }
+    let mut overshoot = None;
     if deadline_ns - now > spin_ns {
-        sleep_abs(deadline_ns - spin_ns);
+        let target = deadline_ns - spin_ns;
+        sleep_abs(target);
+        overshoot = Some(now_ns().saturating_sub(target));
     }
     loop {
         let t = now_ns();
         if t >= deadline_ns {
-            return t;
+            return (t, overshoot);
         }
         std::hint::spin_loop();
     }
@@ -170,11 +175,11 @@ mod tests {
         let start = now_ns();
         for k in 1..=20u64 {
             let d = start + k * 1_000_000;
-            let t = wait_until(d, 100_000);
+            let (t, _) = wait_until(d, 100_000);
             assert!(t >= d);
         }
         // A deadline in the past returns at once.
         let t = now_ns();
-        assert!(wait_until(t - 1_000_000, 100_000) >= t);
+        assert!(wait_until(t - 1_000_000, 100_000).0 >= t);
     }
 }

@@ -255,6 +255,9 @@ pub struct LoopResult {
     pub jitter: Histogram,
     /// The compute-time histogram.
     pub compute: Histogram,
+    /// How late `clock_nanosleep` returned after its target (deadline −
+    /// spin): the wake-up jitter the loop would have without the spin.
+    pub sleep_overshoot: Histogram,
 }
 
 impl PartialEq for Histogram {
@@ -318,6 +321,7 @@ pub fn run_loop(
     };
     let mut jitter = Histogram::new();
     let mut compute = Histogram::new();
+    let mut sleep_overshoot = Histogram::new();
     let mut meas: Measurement = plant.reset(start)?;
     let mut meas_stale = false;
 
@@ -343,7 +347,11 @@ pub fn run_loop(
         let wake = if opts.fast {
             rt::now_ns()
         } else {
-            rt::wait_until(deadline, opts.spin_ns)
+            let (t, over) = rt::wait_until(deadline, opts.spin_ns);
+            if let Some(o) = over {
+                sleep_overshoot.record(o);
+            }
+            t
         };
         let late = if opts.fast { 0 } else { wake - deadline };
         let mut skipped = 0;
@@ -548,5 +556,6 @@ pub fn run_loop(
         summary,
         jitter,
         compute,
+        sleep_overshoot,
     })
 }
