@@ -67,108 +67,108 @@ pub struct Config {
     pub model: ModelSection,
 }
 
-/// `[object]`: shape, mass and friction.
+/// `\[object\]`: shape, mass and friction.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ObjectSection {
     /// `disk`, `rectangle` or `polygon`.
     pub shape: String,
-    /// Disk radius [mm] (disk only).
+    /// Disk radius \[mm\] (disk only).
     pub radius_mm: Option<f64>,
-    /// Rectangle length along its body x [mm] (rectangle only).
+    /// Rectangle length along its body x \[mm\] (rectangle only).
     pub length_mm: Option<f64>,
-    /// Rectangle width [mm] (rectangle only).
+    /// Rectangle width \[mm\] (rectangle only).
     pub width_mm: Option<f64>,
-    /// Convex polygon vertices [mm] (polygon only).
+    /// Convex polygon vertices \[mm\] (polygon only).
     pub vertices_mm: Option<Vec<[f64; 2]>>,
-    /// Mass [g].
+    /// Mass \[g\].
     pub mass_g: f64,
-    /// Coulomb friction coefficient μ [-].
+    /// Coulomb friction coefficient μ \[-\].
     pub mu: f64,
 }
 
-/// `[plate]`: the plate's extent in Σm.
+/// `\[plate\]`: the plate's extent in Σm.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PlateSection {
-    /// [mm]
+    /// \[mm\]
     pub x_min_mm: f64,
-    /// [mm]
+    /// \[mm\]
     pub x_max_mm: f64,
-    /// [mm]
+    /// \[mm\]
     pub y_min_mm: f64,
-    /// [mm]
+    /// \[mm\]
     pub y_max_mm: f64,
 }
 
-/// `[limits]`: actuator limits of X and Θ.
+/// `\[limits\]`: actuator limits of X and Θ.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct LimitsSection {
-    /// |X| [mm]
+    /// |X| \[mm\]
     pub x_stroke_mm: f64,
-    /// |Ẋ| [m/s]
+    /// |Ẋ| \[m/s\]
     pub x_speed_m_s: f64,
-    /// |Ẍ| [m/s²]
+    /// |Ẍ| \[m/s²\]
     pub x_accel_m_s2: f64,
-    /// |Θ| [deg]
+    /// |Θ| \[deg\]
     pub theta_stroke_deg: f64,
-    /// |Θ̇| [rad/s]
+    /// |Θ̇| \[rad/s\]
     pub theta_speed_rad_s: f64,
-    /// |Θ̈| [rad/s²]
+    /// |Θ̈| \[rad/s²\]
     pub theta_accel_rad_s2: f64,
 }
 
-/// `[sensor]`: the vision model.
+/// `\[sensor\]`: the vision model.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SensorSection {
-    /// Frame rate [Hz].
+    /// Frame rate \[Hz\].
     pub rate_hz: f64,
-    /// Latency [ms].
+    /// Latency \[ms\].
     pub latency_ms: f64,
-    /// Position noise σ [mm].
+    /// Position noise σ \[mm\].
     pub noise_xy_mm: f64,
-    /// Heading noise σ [deg].
+    /// Heading noise σ \[deg\].
     pub noise_theta_deg: f64,
-    /// Probability that a frame is lost [-].
+    /// Probability that a frame is lost \[-\].
     pub dropout: f64,
     /// Seed of the noise and dropouts.
     pub seed: u64,
 }
 
-/// `[start]`: the object's start pose.
+/// `\[start\]`: the object's start pose.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PoseSection {
-    /// [mm]
+    /// \[mm\]
     pub x_mm: f64,
-    /// [mm]
+    /// \[mm\]
     pub y_mm: f64,
-    /// [deg]
+    /// \[deg\]
     pub theta_deg: f64,
 }
 
-/// `[goal]`: the goal pose and the tolerance that counts as reached.
+/// `\[goal\]`: the goal pose and the tolerance that counts as reached.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct GoalSection {
-    /// [mm]
+    /// \[mm\]
     pub x_mm: f64,
-    /// [mm]
+    /// \[mm\]
     pub y_mm: f64,
-    /// [deg]
+    /// \[deg\]
     pub theta_deg: f64,
-    /// Position tolerance [mm].
+    /// Position tolerance \[mm\].
     pub tolerance_mm: f64,
-    /// Heading tolerance [deg].
+    /// Heading tolerance \[deg\].
     pub tolerance_deg: f64,
     /// The controller's own tolerance: it stops moving the object once its
-    /// pose estimate is this close [mm] (default 1; must not exceed
+    /// pose estimate is this close \[mm\] (default 1; must not exceed
     /// `tolerance_mm`, so noise does not leave the run just outside it).
     #[serde(default = "default_ctl_tol_mm")]
     pub controller_tolerance_mm: f64,
-    /// The controller's heading tolerance [deg] (default 2).
+    /// The controller's heading tolerance \[deg\] (default 2).
     #[serde(default = "default_ctl_tol_deg")]
     pub controller_tolerance_deg: f64,
 }
@@ -181,30 +181,30 @@ fn default_ctl_tol_deg() -> f64 {
     2.0
 }
 
-/// `[timing]`: how long the run may last and how the loop treats its plant.
+/// `\[timing\]`: how long the run may last and how the loop treats its plant.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TimingSection {
-    /// Longest run [s] (simulated time; `--duration-s` overrides it).
+    /// Longest run \[s\] (simulated time; `--duration-s` overrides it).
     pub duration_s: f64,
-    /// The run ends once the goal has been held this long [s].
+    /// The run ends once the goal has been held this long \[s\].
     pub hold_s: f64,
     /// A plant that has not replied for this long puts the controller in its
-    /// fault state [ms].
+    /// fault state \[ms\].
     pub plant_timeout_ms: f64,
     /// How long a tick waits for the external plant's reply before holding
-    /// the last measurement (real-time mode) [µs].
+    /// the last measurement (real-time mode) \[µs\].
     pub reply_wait_us: f64,
     /// Capacity of the log queue between the tick and the writer thread
-    /// [records].
+    /// \[records\].
     pub log_queue: u64,
 }
 
-/// `[model]`: the built-in plant (optional section).
+/// `\[model\]`: the built-in plant (optional section).
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ModelSection {
-    /// Gravity [m/s²] (default 9.80665).
+    /// Gravity \[m/s²\] (default 9.80665).
     #[serde(default = "default_gravity")]
     pub gravity_m_s2: f64,
     /// Contact patch cells across the object (default: plate-core's default).
@@ -227,11 +227,11 @@ impl Default for ModelSection {
 /// The object's shape in SI.
 #[derive(Debug, Clone, PartialEq)]
 pub enum ShapeSpec {
-    /// Radius [m].
+    /// Radius \[m\].
     Disk(f64),
-    /// Length, width [m].
+    /// Length, width \[m\].
     Rectangle(f64, f64),
-    /// Vertices [m].
+    /// Vertices \[m\].
     Polygon(Vec<[f64; 2]>),
 }
 
@@ -240,51 +240,51 @@ pub enum ShapeSpec {
 pub struct RunConfig {
     /// Shape.
     pub shape: ShapeSpec,
-    /// Mass [kg].
+    /// Mass \[kg\].
     pub mass: f64,
-    /// μ [-].
+    /// μ \[-\].
     pub mu: f64,
-    /// Plate x_min, x_max, y_min, y_max [m].
+    /// Plate x_min, x_max, y_min, y_max \[m\].
     pub plate: [f64; 4],
-    /// X stroke [m], speed [m/s], accel [m/s²].
+    /// X stroke \[m\], speed \[m/s\], accel \[m/s²\].
     pub x_limits: [f64; 3],
-    /// Θ stroke [rad], speed [rad/s], accel [rad/s²].
+    /// Θ stroke \[rad\], speed \[rad/s\], accel \[rad/s²\].
     pub theta_limits: [f64; 3],
-    /// Vision rate [Hz].
+    /// Vision rate \[Hz\].
     pub sensor_rate_hz: f64,
-    /// Vision latency [s].
+    /// Vision latency \[s\].
     pub sensor_latency: f64,
-    /// Position noise σ [m].
+    /// Position noise σ \[m\].
     pub noise_xy: f64,
-    /// Heading noise σ [rad].
+    /// Heading noise σ \[rad\].
     pub noise_theta: f64,
     /// Dropout probability.
     pub dropout: f64,
     /// Sensor seed.
     pub seed: u64,
-    /// Start pose x, y [m], θ [rad].
+    /// Start pose x, y \[m\], θ \[rad\].
     pub start: [f64; 3],
-    /// Goal pose x, y [m], θ [rad].
+    /// Goal pose x, y \[m\], θ \[rad\].
     pub goal: [f64; 3],
-    /// Position tolerance [m].
+    /// Position tolerance \[m\].
     pub tol_position: f64,
-    /// Heading tolerance [rad].
+    /// Heading tolerance \[rad\].
     pub tol_angle: f64,
-    /// Controller position tolerance [m].
+    /// Controller position tolerance \[m\].
     pub ctl_tol_position: f64,
-    /// Controller heading tolerance [rad].
+    /// Controller heading tolerance \[rad\].
     pub ctl_tol_angle: f64,
-    /// Longest run [s].
+    /// Longest run \[s\].
     pub duration: f64,
-    /// Hold time [s].
+    /// Hold time \[s\].
     pub hold: f64,
-    /// Plant timeout [s].
+    /// Plant timeout \[s\].
     pub plant_timeout: f64,
-    /// Reply wait [s].
+    /// Reply wait \[s\].
     pub reply_wait: f64,
     /// Log queue capacity.
     pub log_queue: usize,
-    /// Gravity [m/s²].
+    /// Gravity \[m/s²\].
     pub gravity: f64,
     /// Patch resolution, if set.
     pub cells_across: Option<u32>,

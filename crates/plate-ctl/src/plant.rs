@@ -16,7 +16,7 @@ use plate_wire::{Command, MAX_DATAGRAM_LEN, Reply};
 
 use crate::rt::now_ns;
 
-/// The loop's step [s]: one tick.
+/// The loop's step \[s\]: one tick.
 pub const DT: f64 = 1e-3;
 
 /// The contact status code logged in `/object/true` (`contact`).
@@ -38,7 +38,7 @@ pub struct ObjectTruth {
     pub state: ObjectState,
     /// Contact status, when the plant reports it.
     pub contact: Option<ContactStatus>,
-    /// Total normal force [N] (0 when unknown).
+    /// Total normal force \[N\] (0 when unknown).
     pub normal_force: f64,
     /// The object's centre of mass has left the plate.
     pub fell: bool,
@@ -85,7 +85,7 @@ pub enum PlantError {
 
 /// A plant in lockstep with the loop.
 pub trait Plant {
-    /// Puts the object at rest at `start` (x, y [m], θ [rad]) and the plate
+    /// Puts the object at rest at `start` (x, y \[m\], θ \[rad\]) and the plate
     /// level at rest; returns the first measurement.
     fn reset(&mut self, start: [f64; 3]) -> Result<Measurement, PlantError>;
     /// Sends the set-point for the end of tick `tick` and returns the

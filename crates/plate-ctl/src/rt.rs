@@ -5,7 +5,7 @@
 //! its safety argument.
 #![allow(unsafe_code)]
 
-/// Monotonic time [ns] (CLOCK_MONOTONIC; the clock `clock_nanosleep` sleeps on).
+/// Monotonic time \[ns\] (CLOCK_MONOTONIC; the clock `clock_nanosleep` sleeps on).
 pub fn now_ns() -> u64 {
     let mut ts = libc::timespec {
         tv_sec: 0,

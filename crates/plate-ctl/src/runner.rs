@@ -37,9 +37,9 @@ use crate::rt;
 use crate::safety::{at_rest, clamp_setpoint, safe_stop};
 use crate::stats::Histogram;
 
-/// The loop's period [ns].
+/// The loop's period \[ns\].
 pub const PERIOD_NS: u64 = 1_000_000;
-/// A tick that starts later than this after its deadline is a miss [ns].
+/// A tick that starts later than this after its deadline is a miss \[ns\].
 pub const MISS_NS: u64 = 500_000;
 /// Fault code of the loop's own fault (silent plant).
 pub const FAULT_PLANT_TIMEOUT: u64 = 100;
@@ -49,7 +49,7 @@ pub const FAULT_PLANT_TIMEOUT: u64 = 100;
 pub struct Stall {
     /// The tick in which to stall.
     pub tick: u64,
-    /// How long [ns].
+    /// How long \[ns\].
     pub ns: u64,
 }
 
@@ -62,21 +62,21 @@ pub struct LoopOptions {
     pub max_ticks: u64,
     /// Stop once the controller has reported the goal reached this many ticks in a row.
     pub hold_ticks: u64,
-    /// A plant silent this long puts the loop into its safe fault state [ns].
+    /// A plant silent this long puts the loop into its safe fault state \[ns\].
     pub plant_timeout_ns: u64,
     /// Real time: how long a tick waits for the plant's reply.
     pub reply_wait: Duration,
-    /// Sleep until this long before the deadline, then spin [ns].
+    /// Sleep until this long before the deadline, then spin \[ns\].
     pub spin_ns: u64,
     /// Injected stall (tests only).
     pub stall: Option<Stall>,
     /// The actuator limits the limiter enforces.
     pub limits: ActuatorLimits,
-    /// Goal x, y [m], θ [rad].
+    /// Goal x, y \[m\], θ \[rad\].
     pub goal: [f64; 3],
-    /// Position tolerance [m].
+    /// Position tolerance \[m\].
     pub tol_position: f64,
-    /// Heading tolerance [rad].
+    /// Heading tolerance \[rad\].
     pub tol_angle: f64,
 }
 
@@ -87,7 +87,7 @@ pub enum Event {
     Start,
     /// A tick started a whole period or more late; deadlines were skipped.
     Overrun {
-        /// Lateness [ns].
+        /// Lateness \[ns\].
         late_ns: u64,
         /// Deadlines skipped.
         skipped: u64,
@@ -101,7 +101,7 @@ pub enum Event {
     },
     /// The plant was silent for the timeout: the loop commands the safe stop.
     PlantTimeout {
-        /// How long it had been silent [ns].
+        /// How long it had been silent \[ns\].
         silent_ns: u64,
     },
     /// The controller latched a fault.
@@ -177,9 +177,9 @@ pub struct TickRecord {
     pub tick: u64,
     /// Deadline slot.
     pub slot: u64,
-    /// Wake-up lateness [ns].
+    /// Wake-up lateness \[ns\].
     pub wake_late_ns: u64,
-    /// Compute time [ns].
+    /// Compute time \[ns\].
     pub compute_ns: u64,
     /// Deadlines skipped just before this tick.
     pub skipped: u64,

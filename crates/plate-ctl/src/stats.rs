@@ -43,7 +43,7 @@ impl Histogram {
         }
     }
 
-    /// Adds one sample [ns].
+    /// Adds one sample \[ns\].
     pub fn record(&mut self, ns: u64) {
         let b = (ns / BIN_NS) as usize;
         if b < BINS {
@@ -61,12 +61,12 @@ impl Histogram {
         self.count
     }
 
-    /// Largest sample [ns] (exact).
+    /// Largest sample \[ns\] (exact).
     pub fn max(&self) -> u64 {
         self.max
     }
 
-    /// Mean [ns].
+    /// Mean \[ns\].
     pub fn mean(&self) -> f64 {
         if self.count == 0 {
             0.0
@@ -75,7 +75,7 @@ impl Histogram {
         }
     }
 
-    /// The `q`-quantile (0..=1) [ns], as the upper edge of its 1 µs bin
+    /// The `q`-quantile (0..=1) \[ns\], as the upper edge of its 1 µs bin
     /// (capped at the exact maximum); 0 when empty.
     pub fn quantile(&self, q: f64) -> u64 {
         if self.count == 0 {

@@ -542,17 +542,17 @@ macro_rules! log_message {
 /// A plate state sample as logged (shared by set-point and measurement).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct PlateSample {
-    /// X [m].
+    /// X \[m\].
     pub x_m: f64,
-    /// Ẋ [m/s].
+    /// Ẋ \[m/s\].
     pub x_dot_m_s: f64,
-    /// Ẍ [m/s²].
+    /// Ẍ \[m/s²\].
     pub x_ddot_m_s2: f64,
-    /// Θ [rad].
+    /// Θ \[rad\].
     pub theta_rad: f64,
-    /// Θ̇ [rad/s].
+    /// Θ̇ \[rad/s\].
     pub theta_dot_rad_s: f64,
-    /// Θ̈ [rad/s²].
+    /// Θ̈ \[rad/s²\].
     pub theta_ddot_rad_s2: f64,
 }
 
@@ -592,11 +592,11 @@ pub struct ObservationMsg {
     pub valid: u64,
     /// Tick the sample was taken at.
     pub capture_tick: u64,
-    /// x [m].
+    /// x \[m\].
     pub x_m: f64,
-    /// y [m].
+    /// y \[m\].
     pub y_m: f64,
-    /// θ [rad].
+    /// θ \[rad\].
     pub theta_rad: f64,
 }
 log_message!(ObservationMsg, OBSERVATION);
@@ -607,21 +607,21 @@ log_message!(ObservationMsg, OBSERVATION);
 pub struct TruthMsg {
     /// Tick index.
     pub tick: u64,
-    /// x [m].
+    /// x \[m\].
     pub x_m: f64,
-    /// y [m].
+    /// y \[m\].
     pub y_m: f64,
-    /// θ [rad].
+    /// θ \[rad\].
     pub theta_rad: f64,
-    /// ẋ [m/s], relative to the plate.
+    /// ẋ \[m/s\], relative to the plate.
     pub vx_m_s: f64,
-    /// ẏ [m/s], relative to the plate.
+    /// ẏ \[m/s\], relative to the plate.
     pub vy_m_s: f64,
-    /// ω [rad/s], relative to the plate.
+    /// ω \[rad/s\], relative to the plate.
     pub omega_rad_s: f64,
     /// Contact status code (0 stick, 1 slip, 2 lift-off, 3 fell, 4 unknown).
     pub contact: u64,
-    /// Normal force [N].
+    /// Normal force \[N\].
     pub normal_force_n: f64,
 }
 log_message!(TruthMsg, TRUTH);
@@ -640,11 +640,11 @@ pub struct StatusMsg {
     pub fault: u64,
     /// Fault name (empty = none).
     pub fault_name: String,
-    /// Goal x − observed x [m].
+    /// Goal x − observed x \[m\].
     pub err_x_m: f64,
-    /// Goal y − observed y [m].
+    /// Goal y − observed y \[m\].
     pub err_y_m: f64,
-    /// Goal θ − observed θ [rad], wrapped.
+    /// Goal θ − observed θ \[rad\], wrapped.
     pub err_theta_rad: f64,
     /// 1 once the goal is reached.
     pub reached: u64,
@@ -674,9 +674,9 @@ pub struct TimingMsg {
     pub tick: u64,
     /// Deadline slot index.
     pub slot: u64,
-    /// Wake-up lateness [ns].
+    /// Wake-up lateness \[ns\].
     pub wake_late_ns: u64,
-    /// Compute time [ns].
+    /// Compute time \[ns\].
     pub compute_ns: u64,
     /// 1 when more than 0.5 ms late.
     pub missed: u64,
@@ -697,17 +697,17 @@ pub struct SummaryMsg {
     pub reached: u64,
     /// Why the run ended.
     pub end_reason: String,
-    /// Simulated time [s].
+    /// Simulated time \[s\].
     pub sim_time_s: f64,
-    /// Wall-clock time [s].
+    /// Wall-clock time \[s\].
     pub wall_time_s: f64,
-    /// Simulated time the goal was first reached [s], −1 if never.
+    /// Simulated time the goal was first reached \[s\], −1 if never.
     pub reached_time_s: f64,
-    /// Final x error [m].
+    /// Final x error \[m\].
     pub final_err_x_m: f64,
-    /// Final y error [m].
+    /// Final y error \[m\].
     pub final_err_y_m: f64,
-    /// Final θ error [rad].
+    /// Final θ error \[rad\].
     pub final_err_theta_rad: f64,
     /// Deadline misses.
     pub misses: u64,
@@ -715,19 +715,19 @@ pub struct SummaryMsg {
     pub overruns: u64,
     /// Deadlines skipped.
     pub skipped_slots: u64,
-    /// Wake-up lateness p50 [ns].
+    /// Wake-up lateness p50 \[ns\].
     pub jitter_p50_ns: u64,
-    /// Wake-up lateness p99 [ns].
+    /// Wake-up lateness p99 \[ns\].
     pub jitter_p99_ns: u64,
-    /// Wake-up lateness p99.9 [ns].
+    /// Wake-up lateness p99.9 \[ns\].
     pub jitter_p999_ns: u64,
-    /// Wake-up lateness max [ns].
+    /// Wake-up lateness max \[ns\].
     pub jitter_max_ns: u64,
-    /// Compute time p50 [ns].
+    /// Compute time p50 \[ns\].
     pub compute_p50_ns: u64,
-    /// Compute time p99 [ns].
+    /// Compute time p99 \[ns\].
     pub compute_p99_ns: u64,
-    /// Compute time max [ns].
+    /// Compute time max \[ns\].
     pub compute_max_ns: u64,
     /// Log records dropped.
     pub dropped: u64,

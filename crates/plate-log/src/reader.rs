@@ -80,9 +80,9 @@ pub struct ChannelData {
     pub schema_name: String,
     /// The message encoding (`json` or `protobuf`).
     pub message_encoding: String,
-    /// Log time of each message [s] (tick × 1 ms).
+    /// Log time of each message \[s\] (tick × 1 ms).
     pub time_s: Vec<f64>,
-    /// Log time of each message [ns].
+    /// Log time of each message \[ns\].
     pub log_time_ns: Vec<u64>,
     /// One column per field of the channel's schema ([`crate::CHANNELS`]);
     /// empty for the protobuf channels, which only report their times.
@@ -322,7 +322,7 @@ pub fn read_messages<M: LogMessage + DeserializeOwned>(path: &Path) -> Result<Ve
 }
 
 /// Reads the raw payloads of one channel (e.g. `/tf` for decoding with
-/// `foxglove::Decode`), with their log times [ns].
+/// `foxglove::Decode`), with their log times \[ns\].
 pub fn read_raw(path: &Path, topic: &str) -> Result<Vec<(u64, Vec<u8>)>, LogError> {
     struct V<'a>(&'a str, Vec<(u64, Vec<u8>)>);
     impl Visitor for V<'_> {

@@ -19,26 +19,26 @@ pub const FRAME_PLATE: &str = "plate";
 pub const FRAME_OBJECT: &str = "object";
 /// Frame id of the last vision sample of the object.
 pub const FRAME_OBJECT_OBSERVED: &str = "object_observed";
-/// Thickness of the drawn plate [m].
+/// Thickness of the drawn plate \[m\].
 pub const PLATE_THICKNESS: f64 = 0.003;
 
 /// An object pose in Σm.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct ObjectPose {
-    /// x [m].
+    /// x \[m\].
     pub x: f64,
-    /// y [m].
+    /// y \[m\].
     pub y: f64,
-    /// θ [rad], counter-clockwise about z_m.
+    /// θ \[rad\], counter-clockwise about z_m.
     pub theta: f64,
 }
 
 /// What the scene draws.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SceneSpec {
-    /// Plate extent in Σm: x_min, x_max, y_min, y_max [m].
+    /// Plate extent in Σm: x_min, x_max, y_min, y_max \[m\].
     pub plate: [f64; 4],
-    /// The object's outline in its body frame about its centroid [m], convex,
+    /// The object's outline in its body frame about its centroid \[m\], convex,
     /// at least 3 points (e.g. `Shape::outline()` of plate-core).
     pub outline: Vec<[f64; 2]>,
     /// The goal pose, drawn as an outline in the plate frame.

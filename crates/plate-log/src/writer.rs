@@ -211,7 +211,7 @@ impl LogWriter {
 
     /// Writes the transforms (`/tf`) if `tick` is on the transform grid, and
     /// the scene (`/scene`) at the first call and every `scene_every_ticks`.
-    /// `plate` is (X [m], Θ [rad]); `object` the pose to draw the object at
+    /// `plate` is (X \[m\], Θ \[rad\]); `object` the pose to draw the object at
     /// (true if known, else observed); `observed` the last vision sample.
     pub fn write_frame(
         &mut self,
