@@ -208,22 +208,27 @@ mod tests {
     #[test]
     fn layouts_have_the_shapes_centroid_and_second_moments() {
         // The ball layout is what carries the pressure: its second moments
-        // must match the lamina's (which set I_x in eq. 6) to ~1 % at 150
-        // balls, and its centroid must sit at the centre of mass (within
-        // 1 % of the size), or gravity alone would make a moment.
+        // must match the lamina's (which set I_x in eq. 6) at 150 balls, to
+        // 2 % of I_x + I_y for the disk's spiral and the rectangle's exact
+        // grid, 6 % for a polygon's clipped grid (its staircase boundary),
+        // and its centroid must sit at the centre of mass (within 1 % of
+        // the size), or gravity alone would make a moment.
         let shapes = [
-            Shape::disk(0.034).unwrap(),
-            Shape::rectangle(0.06, 0.03).unwrap(),
-            Shape::polygon(&[[0.0, 0.0], [0.05, 0.0], [0.0, 0.04]]).unwrap(),
+            (Shape::disk(0.034).unwrap(), 0.02),
+            (Shape::rectangle(0.06, 0.03).unwrap(), 0.02),
+            (
+                Shape::polygon(&[[0.0, 0.0], [0.05, 0.0], [0.0, 0.04]]).unwrap(),
+                0.06,
+            ),
         ];
-        for s in &shapes {
+        for (s, tol) in &shapes {
             let l = ContactLayout::for_shape(s, 150, DEFAULT_BALL_RADIUS).unwrap();
             let exact = second_moments(s);
             let got = moments(&l.points);
             let scale = exact[0] + exact[1];
             for d in 0..3 {
                 assert!(
-                    (got[d] - exact[d]).abs() < 0.03 * scale,
+                    (got[d] - exact[d]).abs() < tol * scale,
                     "{s:?} moment {d}: layout {} vs exact {}",
                     got[d],
                     exact[d]
