@@ -5,10 +5,18 @@
 //!   conventions (translations along the fixed axes, intrinsic rotations
 //!   about a pivot fixed in the plate) and the exact map onto
 //!   [`crate::PlateKinematics`], which the model steps with
-//!   [`crate::Model::step_kinematics`].
+//!   [`crate::Model::step_kinematics`];
+//! - [`analysis`]: the sweep over the 15 pairs of ADOFs and the decisions
+//!   (f_X, f_Y, n_Z with reversibility; decoupled object DOFs; the pattern of
+//!   Fig. 6) that make the computed Table I.
 
+pub mod analysis;
 pub mod motion;
 
+pub use analysis::{
+    MotionSpec, PairEvidence, PaperRow, Pattern, PatternSummary, RunEnd, RunOutcome, SweepConfig,
+    TableI, Thresholds, all_pairs, run_motion,
+};
 pub use motion::{
     Dof, DofMotion, FromXTheta, Harmonic2, PlateMount, PlateState6, PlateTrajectory6,
 };
