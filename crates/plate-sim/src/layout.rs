@@ -6,7 +6,7 @@
 //!   angle k·137.5°: every ball stands for the same area πR²/N;
 //! - rectangle: an n_l × n_w grid of equal cells, n_l/n_w ≈ length/width;
 //! - convex polygon: the centres of a square grid of cell area ≈ A/N that
-//!   fall inside the polygon.
+//!   fall inside the polygon, shifted so that their centroid is the shape's.
 
 use plate_core::Shape;
 
@@ -150,6 +150,16 @@ fn polygon_grid(shape: &Shape, n: usize) -> Vec<[f64; 2]> {
     }
     if pts.is_empty() {
         pts.push([0.0, 0.0]);
+    }
+    // The clipped grid's staircase moves its centroid off the shape's by up
+    // to a fraction of a cell: shift it back, so that the balls' load
+    // centre is the centre of mass (the shift is below half a cell).
+    let n = pts.len() as f64;
+    let cx = pts.iter().map(|p| p[0]).sum::<f64>() / n;
+    let cy = pts.iter().map(|p| p[1]).sum::<f64>() / n;
+    for p in &mut pts {
+        p[0] -= cx;
+        p[1] -= cy;
     }
     pts
 }
