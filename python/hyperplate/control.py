@@ -373,11 +373,11 @@ class _Common:
 
 def _ticks(name: str, seconds: Any) -> int:
     s = real(name, seconds)
-    if not (np.isfinite(s) and 0 <= s <= 1e5):
+    if not (np.isfinite(s) and 0 <= s <= 1e4):
         from ._errors import OutOfRangeError
 
-        err = OutOfRangeError(f"{name} [s] = {s!r} is out of range: expected a time in [0, 1e5] s")
-        err.name, err.value, err.expected = f"{name} [s]", s, "a time in [0, 1e5] s"
+        err = OutOfRangeError(f"{name} [s] = {s!r} is out of range: expected a time in [0, 1e4] s")
+        err.name, err.value, err.expected = f"{name} [s]", s, "a time in [0, 1e4] s"
         raise err
     return int(round(s / TICK_S))
 

@@ -60,6 +60,8 @@ VALUE_CASES = [
     (lambda: hp.simulate(MODEL, SIN, (0.05, 0.0, 0.0), steps=-1), hp.OutOfRangeError, "steps = -1"),
     (lambda: hp.simulate(MODEL, SIN, (0.05, 0.0, 0.0), duration=-1.0), hp.OutOfRangeError, "duration"),
     (lambda: hp.simulate_batch(MODEL, SIN, np.zeros((2, 3)), steps=2, threads=0), hp.OutOfRangeError, "threads = 0"),
+    (lambda: hp.simulate(MODEL, SIN, (0.05, 0.0, 0.0), steps=10**9), hp.OutOfRangeError, "steps = 1000000000"),
+    (lambda: hp.simulate_batch(MODEL, SIN, np.zeros((100, 3)), steps=10**6), hp.OutOfRangeError, "kept samples"),
     (lambda: MODEL.with_mu(9.0), hp.OutOfRangeError, "mu in [0, 5]"),
     (lambda: SIN.states([0.0, np.nan]), hp.NonFiniteError, "time t"),
 ]

@@ -116,6 +116,8 @@ BAD = [
     (lambda: hp.run(MODEL, hp.Goal(0.06, 0.0), (0.05, 0, 0), tolerance=hp.Tolerance(position=0.0)), hp.ControlParamError),
     (lambda: hp.run(MODEL, hp.Goal(0.06, 0.0), (0.05, 0, 0), duration=-1.0), hp.OutOfRangeError),
     (lambda: hp.run(MODEL, hp.Goal(0.06, 0.0), (0.05, 0, 0), stop_after_done=-0.1), hp.OutOfRangeError),
+    (lambda: hp.run(MODEL, hp.Goal(0.06, 0.0), (0.05, 0, 0), duration=1e9), hp.OutOfRangeError),
+    (lambda: hp.run_batch(MODEL, hp.Goal(0.06, 0.0), np.zeros((3000, 3)) + 0.05, duration=10.0, record=True), hp.OutOfRangeError),
     (lambda: hp.SampledTrajectory.from_states(np.full((3, 6), np.nan), dt=0.001), hp.NonFiniteError),
     (lambda: hp.run_batch(MODEL, hp.Goal(0.06, 0.0), np.zeros((2, 3)) + 0.05, mu=[0.5, 7.0], duration=0.01), hp.OutOfRangeError),
 ]

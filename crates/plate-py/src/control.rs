@@ -376,6 +376,9 @@ pub fn run_batch<'py>(
     let init = initial.as_array();
     let (mu, seed) = (mu.as_array(), seed.as_array());
     let n = init.nrows();
+    if record {
+        crate::sim::check_batch_memory(py, "runs x ticks", n, s.options.max_ticks)?;
+    }
     if init.ncols() != 6 || mu.len() != n || seed.len() != n {
         return Err(type_error(
             py,

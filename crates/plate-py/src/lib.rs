@@ -50,10 +50,12 @@ fn shape_outline<'py>(
     shape: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let pts = conv::shape(shape)?.outline();
-    let flat: Vec<f64> = pts.iter().flatten().copied().collect();
-    Ok(numpy::ndarray::Array2::from_shape_vec((pts.len(), 2), flat)
-        .expect("n x 2 from n pairs")
-        .into_pyarray(py))
+    let mut a = numpy::ndarray::Array2::<f64>::zeros((pts.len(), 2));
+    for (mut row, p) in a.rows_mut().into_iter().zip(&pts) {
+        row[0] = p[0];
+        row[1] = p[1];
+    }
+    Ok(a.into_pyarray(py))
 }
 
 /// Whether each body-frame point of `points (n, 2)` lies in the shape.

@@ -44,8 +44,40 @@ pub fn count(py: Python<'_>, name: &str, value: i64, min: i64, max: i64) -> PyRe
     }
 }
 
-/// Largest step count of one rollout (10⁸ steps = a day at 1 ms, ~10 GB of samples).
-pub const MAX_STEPS: i64 = 100_000_000;
+/// Largest step count of one rollout: 10⁷ steps (2.8 h at 1 ms; about
+/// 1 GB of samples), so that a typo cannot exhaust the memory (an allocation
+/// failure aborts the process instead of raising).
+pub const MAX_STEPS: i64 = 10_000_000;
+/// Largest number of samples kept by one batch call (rollouts × samples):
+/// 2·10⁷ samples ≈ 1 GB of object states. Beyond it, keep only the final
+/// states (`keep = False`) or split the batch.
+pub const MAX_BATCH_SAMPLES: u64 = 20_000_000;
+
+/// Refuses a batch whose kept samples would exceed [`MAX_BATCH_SAMPLES`].
+pub fn check_batch_memory(
+    py: Python<'_>,
+    what: &str,
+    runs: usize,
+    samples_each: u64,
+) -> PyResult<()> {
+    let total = (runs as u64).saturating_mul(samples_each);
+    if total <= MAX_BATCH_SAMPLES {
+        return Ok(());
+    }
+    let expected = format!(
+        "at most {MAX_BATCH_SAMPLES} kept samples per call; keep only final states or split the batch"
+    );
+    Err(raise(
+        py,
+        "OutOfRangeError",
+        format!("{what} = {total} is out of range: expected {expected}"),
+        &[
+            ("name", what.into_pyobject(py)?.into_any()),
+            ("value", (total as f64).into_pyobject(py)?.into_any()),
+            ("expected", expected.into_pyobject(py)?.into_any()),
+        ],
+    ))
+}
 /// Largest thread count accepted.
 pub const MAX_THREADS: i64 = 1024;
 
@@ -140,6 +172,9 @@ pub fn simulate_batch<'py>(
         ));
     }
     let n = init.nrows();
+    if keep {
+        check_batch_memory(py, "rollouts x samples", n, steps as u64 + 1)?;
+    }
     let starts: Vec<[f64; 6]> = init
         .rows()
         .into_iter()
