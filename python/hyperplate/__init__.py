@@ -10,7 +10,8 @@ manipulation"). This package is the Python face of the Rust core:
 - open loop: :class:`Sinusoid`, :class:`SampledTrajectory`,
   :class:`ConstantPlate`, :func:`simulate`, :func:`simulate_batch`;
 - closed loop: :class:`Goal`, :class:`Limits`, :class:`SensorModel`,
-  :class:`Tolerance`, :func:`run`, :func:`plan`, :func:`run_batch`;
+  :class:`Tolerance`, :func:`run`, :func:`plan`, :func:`run_batch`,
+  :func:`primitive` (one planned cycle of eq. 13, 14 or 15);
 - logs: :func:`read_log` (the control binary's MCAP logs into numpy);
 - errors: :class:`PlateError` and its subclasses;
 - figures: :mod:`hyperplate.plot`.
@@ -38,7 +39,23 @@ from ._errors import (
     PlateValueError,
     SolverDivergedError,
 )
-from .control import FAULT_NAMES, TICK_S, BatchRun, Goal, Limits, Mode, Run, RunEvents, SensorModel, Tolerance, plan, run, run_batch
+from .control import (
+    FAULT_NAMES,
+    TICK_S,
+    BatchRun,
+    Goal,
+    Limits,
+    Mode,
+    Primitive,
+    Run,
+    RunEvents,
+    SensorModel,
+    Tolerance,
+    plan,
+    primitive,
+    run,
+    run_batch,
+)
 from .log import Channel, LogData, read_log
 from .model import STANDARD_GRAVITY, Disk, Model, Object, ObjectState, Plate, Polygon, Rectangle, Shape
 from .simulate import (
@@ -106,6 +123,8 @@ __all__ = [
     "run",
     "plan",
     "run_batch",
+    "Primitive",
+    "primitive",
     "read_log",
     "LogData",
     "Channel",

@@ -89,3 +89,6 @@ def run_batch(
     record: bool,
     /,
 ) -> dict[str, Any]: ...
+def primitive(
+    model: Any, limits: Any, kind: str, amount: float, y: float, /
+) -> dict[str, Any] | None: ...

@@ -45,6 +45,8 @@ __all__ = [
     "run",
     "plan",
     "run_batch",
+    "Primitive",
+    "primitive",
 ]
 
 _D = _native.control_defaults()
@@ -597,4 +599,80 @@ def run_batch(
     return BatchRun(
         goal=c.goal, mu=mus, seed=seeds, settled_tick=d["settled_tick"], ticks=d["ticks"], fell=d["fell"],
         faulted=d["faulted"], cycles=d["cycles"], final=d["final"], runs=runs,
+    )
+
+
+@dataclass(frozen=True, repr=False, eq=False)
+class Primitive:
+    """One cycle of a motion primitive, planned as the controller would plan
+    it (without its feedback gain and adaptation).
+
+    Attributes:
+        kind: ``"x"`` (eq. 13), ``"y"`` (eq. 14) or ``"rotate"`` (eq. 15).
+        trajectory: the plate motion from rest at t = 0 (full states every
+            1 ms), to replay with :func:`~hyperplate.simulate`.
+        predicted: the change of the driven coordinate the core's predictor
+            expects [m or rad, signed].
+        amplitude: the primitive's scheduled amplitude (x: peak speed of the
+            pull [m/s]; y: tilt [rad]; rotate: Θ amplitude [rad]).
+        motion_time: how long the plate moves [s]; total_time: with the wait
+            for the object to stop [s].
+    """
+
+    kind: str
+    trajectory: SampledTrajectory
+    predicted: float
+    amplitude: float
+    motion_time: float
+    total_time: float
+
+    def __repr__(self) -> str:
+        return (
+            f"Primitive({self.kind!r}, predicted={self.predicted:.5g}, amplitude={self.amplitude:.5g}, "
+            f"motion {self.motion_time:.3f} s of {self.total_time:.3f} s)"
+        )
+
+
+def primitive(
+    model: Model,
+    kind: Literal["x", "y", "rotate"],
+    amount: float,
+    *,
+    y: float = 0.0,
+    limits: Limits | None = None,
+) -> Primitive | None:
+    """Plan one cycle of a motion primitive of the paper's Sec. V-D.
+
+    Args:
+        model: the object and plate (μ, g and the object's size size the cycle).
+        kind: ``"x"``: move by ``amount`` [m] along x (eq. 13: |Ẍ| just above
+            μg, asymmetric); ``"y"``: move by ``amount`` [m] along y (eq. 14:
+            tilt just beyond atan μ); ``"rotate"``: turn by ``amount`` [rad],
+            counter-clockwise positive (eq. 15: X and Θ in anti-phase for
+            CCW, in phase for CW).
+        amount: signed, non-zero; |distance| ≤ 0.1 m, |angle| ≤ π.
+        y: the object's y [m] (for y and rotation: sizes the lift-off cap on Θ̈).
+        limits: actuator limits (default :class:`Limits`).
+
+    Returns:
+        A :class:`Primitive`, or ``None`` when no cycle fits the limits.
+    """
+    if not isinstance(model, Model):
+        raise PlateTypeError(f"model: expected hyperplate.Model, got {type(model).__name__}")
+    lim = Limits() if limits is None else limits
+    if not isinstance(lim, Limits):
+        raise PlateTypeError(f"limits: expected hyperplate.Limits, got {type(lim).__name__}")
+    if not isinstance(kind, str):
+        raise PlateTypeError(f"kind: expected 'x', 'y' or 'rotate', got {type(kind).__name__}")
+    d = _native.primitive(model, lim, kind, real("amount", amount), real("y", y))
+    if d is None:
+        return None
+    states = np.vstack([np.zeros((1, 6)), d["setpoints"]])
+    return Primitive(
+        kind=kind,
+        trajectory=SampledTrajectory.from_states(states, dt=TICK_S),
+        predicted=float(d["predicted"]),
+        amplitude=float(d["amplitude"]),
+        motion_time=int(d["motion_ticks"]) * TICK_S,
+        total_time=int(d["total_ticks"]) * TICK_S,
     )

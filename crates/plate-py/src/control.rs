@@ -490,3 +490,53 @@ pub fn check_sensor(py: Python<'_>, sensor_obj: &Bound<'_, PyAny>) -> PyResult<(
         .validate()
         .map_err(|e| crate::errors::control_error_of(py, &e, ""))
 }
+
+/// One motion-primitive cycle as the controller would plan it: `kind` is
+/// `"x"` (eq. 13, `amount` = distance \[m\]), `"y"` (eq. 14, distance \[m\],
+/// object at `y`) or `"rotate"` (eq. 15, angle \[rad\], object at `y`).
+/// Returns `None` when no cycle fits the limits, else a dict with the
+/// set-points `(n, 6)` (one per tick, from the end of tick 0), `motion_ticks`,
+/// `total_ticks`, `predicted` and `amplitude`.
+#[pyfunction]
+pub fn primitive<'py>(
+    py: Python<'py>,
+    model: &Bound<'py, PyAny>,
+    limits_obj: &Bound<'py, PyAny>,
+    kind: &str,
+    amount: f64,
+    y: f64,
+) -> PyResult<Option<Bound<'py, PyDict>>> {
+    use plate_core::control::primitives::{rotation, x_translation, y_translation};
+    let model = conv::model(model)?;
+    let mut params = ControllerParams::for_model(&model);
+    params.limits = limits(limits_obj)?;
+    let cyc = match kind {
+        "x" => x_translation(&params, amount),
+        "y" => y_translation(&params, amount, y),
+        "rotate" => rotation(&params, amount, y),
+        other => {
+            return Err(type_error(
+                py,
+                format!("kind: expected 'x', 'y' or 'rotate', got {other:?}"),
+            ));
+        }
+    }
+    .map_err(|e| crate::errors::control_error_of(py, &e, ""))?;
+    let Some(c) = cyc else {
+        return Ok(None);
+    };
+    let sp = py.detach(|| c.setpoints(params.dt));
+    let mut a = Array2::<f64>::zeros((sp.len(), 6));
+    for (mut row, s) in a.rows_mut().into_iter().zip(&sp) {
+        for (d, v) in row.iter_mut().zip(conv::plate_row(s)) {
+            *d = v;
+        }
+    }
+    let d = PyDict::new(py);
+    d.set_item("setpoints", a.into_pyarray(py))?;
+    d.set_item("motion_ticks", c.motion_ticks)?;
+    d.set_item("total_ticks", c.total_ticks)?;
+    d.set_item("predicted", c.predicted)?;
+    d.set_item("amplitude", c.amplitude)?;
+    Ok(Some(d))
+}

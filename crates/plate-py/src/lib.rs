@@ -197,5 +197,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(control::control_defaults, m)?)?;
     m.add_function(wrap_pyfunction!(control::check_limits, m)?)?;
     m.add_function(wrap_pyfunction!(control::check_sensor, m)?)?;
+    m.add_function(wrap_pyfunction!(control::primitive, m)?)?;
     Ok(())
 }
