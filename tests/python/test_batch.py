@@ -88,3 +88,32 @@ def test_empty_batch(setup) -> None:
     model, motion, _, _ = setup
     b = hp.simulate_batch(model, motion, np.zeros((0, 3)), steps=10)
     assert len(b) == 0
+
+
+def test_batches_release_the_gil() -> None:
+    # While a batch runs in a worker thread, the main thread keeps running
+    # Python code: with the GIL held, its longest pause would be the whole
+    # batch. Half the batch's duration is the bound (a busy 2-core machine
+    # can still deschedule us for a while, but not for that long).
+    import threading
+    import time
+
+    model = hp.Model.paper_disk()
+    motion = hp.Sinusoid(x_amplitude=0.008, theta_amplitude=-np.deg2rad(12.0), frequency=5.0)
+    init = np.tile([0.05, 0.0, 0.0], (64, 1))
+    t0 = time.perf_counter()
+    hp.simulate_batch(model, motion, init, duration=0.5, threads=1, keep_trajectories=False)
+    alone = time.perf_counter() - t0
+    worker = threading.Thread(
+        target=hp.simulate_batch, args=(model, motion, init), kwargs=dict(duration=0.5, threads=1, keep_trajectories=False)
+    )
+    gaps = []
+    worker.start()
+    last = time.perf_counter()
+    while worker.is_alive():
+        now = time.perf_counter()
+        gaps.append(now - last)
+        last = now
+    worker.join()
+    assert len(gaps) > 10
+    assert max(gaps) < 0.5 * alone, (max(gaps), alone)
