@@ -276,7 +276,11 @@ pub fn run(args: &RunArgs, stop: Arc<AtomicBool>) -> Result<RunOutcome, AppError
         } else {
             ((s.run.hold * 1000.0).round() as u64).max(1)
         },
-        plant_timeout_ns: (s.run.plant_timeout * 1e9) as u64,
+        plant_timeout_ns: if args.fast {
+            (s.run.fast_plant_timeout * 1e9) as u64
+        } else {
+            (s.run.plant_timeout * 1e9) as u64
+        },
         reply_wait: Duration::from_secs_f64(s.run.reply_wait),
         spin_ns: 100_000,
         stall,

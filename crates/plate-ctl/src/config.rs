@@ -192,6 +192,9 @@ pub struct TimingSection {
     /// A plant that has not replied for this long puts the controller in its
     /// fault state \[ms\].
     pub plant_timeout_ms: f64,
+    /// The same for `--fast` runs, where a lockstep plant may be slower than
+    /// real time (rapier takes 1-20 ms per step) \[ms\].
+    pub fast_plant_timeout_ms: f64,
     /// How long a tick waits for the external plant's reply before holding
     /// the last measurement (real-time mode) \[µs\].
     pub reply_wait_us: f64,
@@ -280,6 +283,8 @@ pub struct RunConfig {
     pub hold: f64,
     /// Plant timeout \[s\].
     pub plant_timeout: f64,
+    /// Plant timeout in `--fast` \[s\].
+    pub fast_plant_timeout: f64,
     /// Reply wait \[s\].
     pub reply_wait: f64,
     /// Log queue capacity.
@@ -612,6 +617,13 @@ impl Config {
             1000.0,
             "between 2 and 1000 ms",
         )? * 1e-3;
+        let fast_plant_timeout = Checker::range(
+            "timing.fast_plant_timeout_ms",
+            t.fast_plant_timeout_ms,
+            2.0,
+            60_000.0,
+            "between 2 and 60000 ms",
+        )? * 1e-3;
         let reply_wait = Checker::range(
             "timing.reply_wait_us",
             t.reply_wait_us,
@@ -660,6 +672,7 @@ impl Config {
             duration,
             hold,
             plant_timeout,
+            fast_plant_timeout,
             reply_wait,
             log_queue: t.log_queue as usize,
             gravity,

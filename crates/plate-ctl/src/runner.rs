@@ -447,7 +447,10 @@ pub fn run_loop(
         }
 
         // Plant.
-        let wait = if opts.fast {
+        // --fast waits for a lockstep plant up to the whole timeout; once the
+        // loop has faulted on a silent plant, only the short real-time wait
+        // (the safe stop must not take a timeout per tick).
+        let wait = if opts.fast && !safe {
             Duration::from_nanos(opts.plant_timeout_ns)
         } else {
             opts.reply_wait

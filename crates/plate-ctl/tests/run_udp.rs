@@ -204,7 +204,7 @@ fn silent_case(fast: bool) {
     }
     // The loop is in its fault state within plant_timeout_ms = 20 ms of the
     // last reply: 20 ticks of 1 ms in real time; in --fast each tick waits
-    // the whole timeout, so the very next tick.
+    // the whole fast_plant_timeout_ms = 1 s, so the very next tick.
     let budget = if fast { 1 } else { 20 };
     assert!(
         first_fault > last_fresh && first_fault <= last_fresh + budget,

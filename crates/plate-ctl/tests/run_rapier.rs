@@ -1,0 +1,110 @@
+//! The binary driving the rapier plant of plate-sim over loopback UDP (the
+//! plate-wire protocol): the paper's goal-set task is reached on an
+//! independent physics engine, not only on the model the controller was
+//! designed with.
+//!
+//! The plant is plate-sim's `Plant` served in-process on 127.0.0.1 (what
+//! `cargo run -p plate-sim --release --bin plant` runs). rapier steps about
+//! 2 ms of wall time per 1 ms at its accurate settings, slower than real
+//! time, so the run uses `--fast` (lockstep: each tick waits for the reply)
+//! and the faster representation (50 balls, 250 µs substeps, about 4x
+//! faster; the README's validation section gives its accuracy).
+//!
+//! `cargo test --workspace --release -p plate-ctl --test run_rapier`
+
+mod common;
+use common::*;
+
+use std::net::UdpSocket;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use plate_core::{ObjectParams, PlateState, Shape};
+use plate_log::{SummaryMsg, read_log, read_messages};
+use plate_sim::validation::{Representation, scene_params};
+use plate_sim::{Plant, Scene};
+
+#[test]
+fn rapier_plant_reaches_the_goal() {
+    let object = ObjectParams::new(Shape::disk(0.034).unwrap(), 0.048, 0.6).unwrap();
+    let mut rep = Representation {
+        balls: 50,
+        ..Representation::default()
+    };
+    rep.solver.max_dt = 250e-6;
+    let scene = Scene::new(
+        scene_params(&object, &rep).unwrap(),
+        [0.03, -0.02, 0.0],
+        PlateState::default(),
+    )
+    .unwrap();
+    let mut plant = Plant::new(scene);
+    let sock = UdpSocket::bind("127.0.0.1:0").unwrap();
+    let port = sock.local_addr().unwrap().port();
+    let stop = Arc::new(AtomicBool::new(false));
+    let st = stop.clone();
+    let server =
+        std::thread::spawn(move || plate_sim::plant::serve(&sock, &mut plant, &st, None).unwrap());
+
+    let dir = tempfile::tempdir().unwrap();
+    // Issue 4's bound for the goal set on rapier: 3 mm and 5 deg (the
+    // controller's own tolerance stays 1 mm, 2 deg).
+    let cfg = config_with(
+        dir.path(),
+        "rapier.toml",
+        "tolerance_mm = 2.0",
+        "tolerance_mm = 3.0",
+    );
+    let text = std::fs::read_to_string(&cfg).unwrap().replacen(
+        "tolerance_deg = 3.0",
+        "tolerance_deg = 5.0",
+        1,
+    );
+    std::fs::write(&cfg, text).unwrap();
+    let log_path = dir.path().join("rapier.mcap");
+    let plant_arg = format!("udp://127.0.0.1:{port}");
+    let o = run(&[
+        "run",
+        "--config",
+        s(&cfg),
+        "--log",
+        s(&log_path),
+        "--fast",
+        "--quiet",
+        "--plant",
+        &plant_arg,
+        "--duration-s",
+        "30",
+    ]);
+    let (out, err) = texts(&o);
+    stop.store(true, Ordering::Relaxed);
+    let counters = server.join().unwrap();
+    assert_eq!(o.status.code(), Some(0), "{out}\n{err}");
+    assert!(out.contains("goal REACHED"), "{out}");
+
+    let log = read_log(&log_path).unwrap();
+    assert!(log.complete);
+    let sum: SummaryMsg = read_messages(&log_path).unwrap().remove(0);
+    assert_eq!(
+        sum.plant_missed_replies, 0,
+        "lockstep: every command answered"
+    );
+    // The final pose is rapier's, reported over the wire.
+    let t = log.channel("/object/true").unwrap();
+    let n = t.len() - 1;
+    let (x, y, th) = (
+        t.f64("x_m").unwrap()[n],
+        t.f64("y_m").unwrap()[n],
+        t.f64("theta_rad").unwrap()[n],
+    );
+    assert!(
+        (x - 0.07).abs() <= 3e-3 && (y - 0.02).abs() <= 3e-3,
+        "({x}, {y})"
+    );
+    assert!(
+        plate_ctl::runner::wrap(120f64.to_radians() - th).abs() <= 5f64.to_radians(),
+        "θ {th}"
+    );
+    assert!(counters.malformed() == 0, "{counters:?}");
+    eprintln!("rapier goal set: {out}");
+}
