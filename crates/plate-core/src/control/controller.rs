@@ -12,7 +12,9 @@
 use super::error::{ControlError, check_range};
 use super::limits::{ActuatorLimits, return_to_rest};
 use super::planner::{Planner, Step};
-use super::primitives::{Ctx, Cycle, design_rotation, design_x, design_y};
+use super::primitives::{
+    Ctx, Cycle, MAX_FLAT_PERIODS, RotUnit, YSearch, design_rotation, design_x,
+};
 use super::sensor::Observation;
 use super::util::{abs, atan, sign, wrap_angle};
 use super::{Axes, FaultReason, Goal, Mode, SetPoint, Tolerance};
@@ -60,7 +62,7 @@ pub struct Tuning {
     pub rot_x_amplitude: f64,
     /// Rotation: the window's ramps, in periods (default 1, range [0.5, 10]).
     pub rot_ramp_periods: f64,
-    /// Rotation: most flat periods per cycle (default 4, range 1..=50).
+    /// Rotation: most flat periods per cycle (default 4, range 1..=16).
     pub rot_max_flat_periods: u32,
     /// Rotation: largest Θ amplitude \[rad\] (default 12°, the paper's; range (0, stroke]).
     pub rot_theta_max: f64,
@@ -210,7 +212,7 @@ impl Tuning {
             "tuning.rot_max_flat_periods [-]",
             self.rot_max_flat_periods as f64,
             1.0,
-            50.0,
+            MAX_FLAT_PERIODS as f64,
         )?;
         check_range("tuning.rot_theta_max [rad]", self.rot_theta_max, 1e-4, 1.4)?;
         check_range(
@@ -449,12 +451,28 @@ pub struct Controller {
     adapt: [f64; 3],
     cycles: u32,
     fault: Option<FaultReason>,
+    rot_unit: Option<RotUnit>,
+    pending_y: Option<(YSearch, [f64; 3])>,
 }
 
 impl Controller {
     /// A controller from validated parameters, with no goal (mode Idle).
     pub fn new(params: ControllerParams) -> Result<Controller, ControlError> {
         params.validate()?;
+        let rot_unit = if params.axes.theta {
+            let u = RotUnit::new(&Ctx::of(&params));
+            if u.is_none() {
+                return Err(ControlError::ParamOutOfRange {
+                    name: "tuning.rot_x_amplitude [m] (the rotation burst must fit the X limits, be brakeable and turn the object)",
+                    value: params.tuning.rot_x_amplitude,
+                    min: 0.0,
+                    max: params.limits.x.stroke,
+                });
+            }
+            u
+        } else {
+            None
+        };
         Ok(Controller {
             params,
             goal: None,
@@ -475,6 +493,8 @@ impl Controller {
             adapt: [1.0; 3],
             cycles: 0,
             fault: None,
+            rot_unit,
+            pending_y: None,
         })
     }
 
@@ -513,6 +533,7 @@ impl Controller {
             });
         }
         self.goal = Some(goal);
+        self.pending_y = None;
         self.planner.reset();
         self.cycles = 0;
         if self.fault.is_none() && self.cycle.is_none() {
@@ -580,6 +601,7 @@ impl Controller {
             self.fault = Some(why);
         }
         self.cycle = None;
+        self.pending_y = None;
         self.mode = Mode::Fault(self.fault.unwrap_or(why));
     }
 
@@ -680,9 +702,21 @@ impl Controller {
         self.last_sp = sp;
         let at_rest = sp == SetPoint::default();
         let Some(goal) = self.goal else {
+            self.pending_y = None;
             self.mode = Mode::Idle;
             return sp;
         };
+        if self.pending_y.is_some() && at_rest {
+            self.advance_pending(tick);
+            if let Some((c, start)) = self.cycle {
+                let s = c.sample(tick - start + 1, self.params.dt);
+                self.last_sp = s;
+                return s;
+            }
+            if self.pending_y.is_some() {
+                return sp;
+            }
+        }
         if !matches!(self.mode, Mode::Hold | Mode::Done) {
             self.mode = Mode::Hold;
         }
@@ -780,17 +814,51 @@ impl Controller {
         let cyc = match step {
             Step::Rotate => {
                 let e = err[0];
-                design_rotation(&ctx, sign(e), t.gain * abs(e), est[1], self.adapt[0])
+                match &self.rot_unit {
+                    Some(u) => design_rotation(
+                        &ctx,
+                        u,
+                        sign(e),
+                        t.gain * abs(e),
+                        est[0],
+                        est[1],
+                        self.adapt[0],
+                    ),
+                    None => None,
+                }
             }
             Step::TranslateX => {
                 let e = err[1];
                 design_x(&ctx, sign(e), t.gain * abs(e) / self.adapt[1])
             }
             Step::TranslateY => {
+                // spread over ticks: one candidate per tick (see YSearch)
                 let e = err[2];
-                design_y(&ctx, sign(e), t.gain * abs(e) / self.adapt[2], est[1])
+                self.pending_y = Some((
+                    YSearch::new(sign(e), t.gain * abs(e) / self.adapt[2], est[0], est[1]),
+                    est,
+                ));
+                self.mode = Mode::TranslateY;
+                self.advance_pending(tick);
+                return;
             }
         };
+        self.start_cycle(step, cyc, est, tick);
+    }
+
+    /// One candidate of a pending y search; starts the cycle when it is found.
+    fn advance_pending(&mut self, tick: u64) {
+        let Some((mut search, est)) = self.pending_y.take() else {
+            return;
+        };
+        let ctx = Ctx::of(&self.params);
+        match search.advance(&ctx) {
+            None => self.pending_y = Some((search, est)),
+            Some(cyc) => self.start_cycle(Step::TranslateY, cyc, est, tick),
+        }
+    }
+
+    fn start_cycle(&mut self, step: Step, cyc: Option<Cycle>, est: [f64; 3], tick: u64) {
         match cyc {
             Some(c) => {
                 self.mode = match step {

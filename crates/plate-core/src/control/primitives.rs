@@ -32,8 +32,8 @@ use super::controller::{ControllerParams, Tuning};
 use super::error::ControlError;
 use super::limits::{ActuatorLimits, braking_excursion};
 use super::planner::Step;
-use super::predict::Slide;
-use super::profile::{AxisProfile, BangProfile, BurstProfile};
+use super::predict::{Slide, pressure_margin};
+use super::profile::{AxisProfile, AxisSample, BangProfile, BurstProfile};
 use super::util::{abs, atan, cos, sign, sqrt};
 use alloc::vec::Vec;
 
@@ -50,6 +50,8 @@ pub(crate) struct Ctx<'a> {
     pub radius: f64,
     /// Actuator limits.
     pub limits: &'a ActuatorLimits,
+    /// The plate's extent (for the overhang-aware lift-off check).
+    pub plate: &'a crate::PlateGeometry,
     /// Tuning.
     pub tuning: &'a Tuning,
 }
@@ -254,7 +256,7 @@ pub(crate) fn design_x(ctx: &Ctx, dir: f64, target: f64) -> Option<Cycle> {
 /// y-translation (eq. 14). `dir` = +1 moves the object towards +y (tilt Θ < 0).
 /// `s` in \[0, 2\]: up to 1 the tilt grows from just under atan μ to the
 /// maximum, beyond 1 the hold at the maximum lengthens.
-fn build_y(ctx: &Ctx, dir: f64, s: f64, y0: f64, target: f64) -> Option<(Cycle, f64)> {
+fn build_y(ctx: &Ctx, dir: f64, s: f64, x0: f64, y0: f64, target: f64) -> Option<(Cycle, f64)> {
     let dt = ctx.dt;
     let t = ctx.tuning;
     let th_c = atan(ctx.mu);
@@ -277,8 +279,22 @@ fn build_y(ctx: &Ctx, dir: f64, s: f64, y0: f64, target: f64) -> Option<(Cycle, 
         let b = t.liftoff_margin * gc / if e > 1e-3 { e } else { 1e-3 };
         if b < amax { b } else { amax }
     };
-    let b_neg = cap(y_top); // for Θ̈ < 0 the pressure is lowest at y_top
-    let b_pos = cap(-y_bot); // for Θ̈ > 0 it is lowest at y_bot
+    // for Θ̈ < 0 the pressure is lowest at y_top, for Θ̈ > 0 at y_bot; then
+    // the overhang-aware check at both ends of the path
+    let refine = |mut b: f64, sgn: f64| {
+        for _ in 0..12 {
+            let ok = [y0, y1].iter().all(|&yy| {
+                pressure_margin(x0, yy, r, ctx.plate, gc, sgn * b) >= t.liftoff_min_normal
+            });
+            if ok {
+                break;
+            }
+            b *= 0.75;
+        }
+        b
+    };
+    let b_neg = refine(cap(y_top), -1.0);
+    let b_pos = refine(cap(-y_bot), 1.0);
     // tilt towards −dir: for dir = +1, Θ goes negative (Θ̈ < 0 first)
     let (a_first, a_second) = if dir > 0.0 {
         (b_neg, b_pos)
@@ -299,14 +315,14 @@ fn build_y(ctx: &Ctx, dir: f64, s: f64, y0: f64, target: f64) -> Option<(Cycle, 
     let mut min_n = f64::INFINITY;
     for k in 1..=motion {
         let smp = th.eval(k as f64 * dt);
-        let n = sl.step_y(smp.p, smp.v, smp.a, ctx.g, ctx.mu, r, dt);
+        let n = sl.step_y(smp, ctx.g, ctx.mu, r, dt);
         if n < min_n {
             min_n = n;
         }
     }
     let mut extra = 0;
-    while sl.vel != 0.0 && extra < 1000 {
-        sl.step_y(0.0, 0.0, 0.0, ctx.g, ctx.mu, r, dt);
+    while sl.vel != 0.0 && extra < 600 {
+        sl.step_y(AxisSample::default(), ctx.g, ctx.mu, r, dt);
         extra += 1;
     }
     if min_n < t.liftoff_min_normal * ctx.g {
@@ -328,36 +344,96 @@ fn build_y(ctx: &Ctx, dir: f64, s: f64, y0: f64, target: f64) -> Option<(Cycle, 
     Some((cyc, moved))
 }
 
-/// Designs a y-translation cycle moving the object at `y0` by about `target`
-/// (> 0) in direction `dir` (±1).
-pub(crate) fn design_y(ctx: &Ctx, dir: f64, target: f64, y0: f64) -> Option<Cycle> {
-    // the largest feasible scale
-    let mut hi = 2.0;
-    let mut top = None;
-    for _ in 0..16 {
-        if let Some(c) = build_y(ctx, dir, hi, y0, target) {
-            top = Some(c);
-            break;
+/// A resumable search for a y-translation cycle moving the object at `y0` by
+/// about `target` (> 0) in direction `dir` (±1): each [`YSearch::advance`]
+/// builds and predicts ONE candidate (at most ~2000 predictor ticks), so the
+/// controller can spread the search over ticks and keep every tick short.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct YSearch {
+    dir: f64,
+    target: f64,
+    x0: f64,
+    y0: f64,
+    lo: f64,
+    hi: f64,
+    tries: u32,
+    bisecting: bool,
+    best: Option<Cycle>,
+}
+
+impl YSearch {
+    const MAX_TRIES: u32 = 12;
+    const BISECTIONS: u32 = 10;
+
+    pub(crate) fn new(dir: f64, target: f64, x0: f64, y0: f64) -> YSearch {
+        YSearch {
+            dir,
+            target,
+            x0,
+            y0,
+            lo: 0.0,
+            hi: 2.0,
+            tries: 0,
+            bisecting: false,
+            best: None,
         }
-        hi *= 0.8;
     }
-    let (mut best, p_hi) = top?;
-    if dir * p_hi <= target {
-        return Some(best);
-    }
-    let mut lo = 0.0;
-    for _ in 0..12 {
-        let mid = 0.5 * (lo + hi);
-        match build_y(ctx, dir, mid, y0, target) {
-            Some((c, p)) if dir * p > target => {
-                hi = mid;
-                best = c;
+
+    /// One candidate. Returns None while the search goes on, Some(result)
+    /// when it is over (Some(None): no feasible cycle).
+    pub(crate) fn advance(&mut self, ctx: &Ctx) -> Option<Option<Cycle>> {
+        let (dir, target, x0, y0) = (self.dir, self.target, self.x0, self.y0);
+        if !self.bisecting {
+            // the largest feasible scale
+            match build_y(ctx, dir, self.hi, x0, y0, target) {
+                Some((c, p)) => {
+                    if dir * p <= target {
+                        return Some(Some(c));
+                    }
+                    self.best = Some(c);
+                    self.bisecting = true;
+                    self.tries = 0;
+                    None
+                }
+                None => {
+                    self.tries += 1;
+                    self.hi *= 0.8;
+                    if self.tries >= Self::MAX_TRIES {
+                        Some(None)
+                    } else {
+                        None
+                    }
+                }
             }
-            Some(_) => lo = mid,
-            None => hi = mid,
+        } else {
+            let mid = 0.5 * (self.lo + self.hi);
+            match build_y(ctx, dir, mid, x0, y0, target) {
+                Some((c, p)) if dir * p > target => {
+                    self.hi = mid;
+                    self.best = Some(c);
+                }
+                Some(_) => self.lo = mid,
+                None => self.hi = mid,
+            }
+            self.tries += 1;
+            if self.tries >= Self::BISECTIONS {
+                Some(self.best)
+            } else {
+                None
+            }
         }
     }
-    Some(best)
+}
+
+/// Designs a y-translation cycle moving the object at `y0` by about `target`
+/// (> 0) in direction `dir` (±1), running the whole [`YSearch`] at once.
+pub(crate) fn design_y(ctx: &Ctx, dir: f64, target: f64, x0: f64, y0: f64) -> Option<Cycle> {
+    let mut s = YSearch::new(dir, target, x0, y0);
+    loop {
+        if let Some(r) = s.advance(ctx) {
+            return r;
+        }
+    }
 }
 
 /// The rotation burst of unit Θ amplitude for `flat` flat periods; returns
@@ -397,80 +473,146 @@ fn predict_turn(ctx: &Ctx, x: &BurstProfile, th: &BurstProfile, motion: u64) -> 
     turn
 }
 
+/// Most flat periods of a rotation burst ([`Tuning::rot_max_flat_periods`]).
+pub const MAX_FLAT_PERIODS: u32 = 16;
+
+/// What a rotation burst does per unit Θ amplitude, computed once (at
+/// [`crate::control::Controller::new`]) so that planning a rotation cycle in
+/// the 1 kHz tick is a few arithmetic operations.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct RotUnit {
+    /// Peaks of |Θ|, |Θ̇|, |Θ̈| per unit amplitude over the sampled ticks
+    /// (the largest over every flat count).
+    k0: f64,
+    k1: f64,
+    k2: f64,
+    /// Predicted CCW turn per unit amplitude, per flat count (index = flat).
+    turn: [f64; MAX_FLAT_PERIODS as usize + 1],
+}
+
+impl RotUnit {
+    /// Samples the bursts of every flat count. None if the X burst does not
+    /// fit the X limits (or is not brakeable), or the predicted turn of the
+    /// CCW burst is not positive.
+    pub(crate) fn new(ctx: &Ctx) -> Option<RotUnit> {
+        let t = ctx.tuning;
+        let dt = ctx.dt;
+        // reference amplitude for the prediction (the normal force depends
+        // weakly on Θ through cos Θ)
+        let a_ref = 0.1;
+        let mut u = RotUnit {
+            k0: 0.0,
+            k1: 0.0,
+            k2: 0.0,
+            turn: [0.0; MAX_FLAT_PERIODS as usize + 1],
+        };
+        let nmax = t.rot_max_flat_periods.min(MAX_FLAT_PERIODS);
+        for flat in 1..=nmax {
+            let (x, th) = rotation_profiles(ctx, 1.0, a_ref, flat);
+            let motion = ticks_for(x.duration(), dt);
+            let bx = ctx.brake_x();
+            for k in 1..=motion {
+                let tk = k as f64 * dt;
+                let xs = x.eval(tk);
+                if !ctx.limits.x.contains(xs.p, xs.v, xs.a)
+                    || braking_excursion(xs.p, xs.v, bx) > ctx.limits.x.stroke
+                {
+                    return None;
+                }
+                let s = th.eval(tk);
+                u.k0 = u.k0.max(abs(s.p) / a_ref);
+                u.k1 = u.k1.max(abs(s.v) / a_ref);
+                u.k2 = u.k2.max(abs(s.a) / a_ref);
+            }
+            let turn = predict_turn(ctx, &x, &th, motion) / a_ref;
+            if turn <= 0.0 {
+                return None;
+            }
+            u.turn[flat as usize] = turn;
+        }
+        Some(u)
+    }
+}
+
 /// Designs a rotation cycle turning by about `target` (> 0 rad) in direction
 /// `dir` (+1 counter-clockwise). `y0` is the object's y (for the lift-off cap
 /// on Θ̈); `gain` is the adaptive correction (observed / predicted turn).
+/// Constant time: the amplitude cap is analytic from the unit peaks (|Θ|,
+/// |Θ̇|, |Θ̈| scale with the amplitude A; the braking excursion is at most
+/// A·k0 + A²k1²/(2 b)).
 pub(crate) fn design_rotation(
     ctx: &Ctx,
+    unit: &RotUnit,
     dir: f64,
     target: f64,
+    x0: f64,
     y0: f64,
     gain: f64,
 ) -> Option<Cycle> {
     let t = ctx.tuning;
     let dt = ctx.dt;
-    for flat in 1..=t.rot_max_flat_periods {
-        let (x, th_unit) = rotation_profiles(ctx, dir, 1.0, flat);
-        let motion = ticks_for(x.duration(), dt);
-        // peaks of the unit Θ profile, sampled at the ticks (exact for what is commanded)
-        let (mut k1, mut k2) = (0.0_f64, 0.0_f64);
-        for k in 1..=motion {
-            let s = th_unit.eval(k as f64 * dt);
-            k1 = k1.max(abs(s.v));
-            k2 = k2.max(abs(s.a));
-        }
-        let extent = abs(y0) + ctx.radius;
-        let mut b_max = t.rot_theta_max;
-        let caps = [
-            0.9 * ctx.limits.theta.stroke,
-            0.9 * ctx.limits.theta.speed / k1,
-            0.9 * ctx.limits.theta.accel / k2,
-            t.rot_liftoff_margin * ctx.g * cos(t.rot_theta_max) / (extent * k2),
-        ];
-        for c in caps {
-            if c < b_max {
-                b_max = c;
-            }
-        }
-        let unit_turn = dir * predict_turn(ctx, &x, &th_unit, motion);
-        if unit_turn <= 0.0 {
-            return None;
-        }
-        let per_b = unit_turn * gain;
-        if per_b * b_max >= target || flat == t.rot_max_flat_periods {
-            let mut amp = target / per_b;
-            if amp > b_max {
-                amp = b_max;
-            }
-            if amp < t.rot_theta_min {
-                amp = t.rot_theta_min.min(b_max);
-            }
-            let (x, th) = rotation_profiles(ctx, dir, amp, flat);
-            let mut cyc = Cycle {
-                step: Step::Rotate,
-                x: AxisProfile::Burst(x),
-                theta: AxisProfile::Burst(th),
-                motion_ticks: motion + 1,
-                total_ticks: motion + 1 + t.settle_ticks + t.rot_extra_settle_ticks,
-                predicted: dir * unit_turn * amp,
-                amplitude: amp,
-            };
-            // shrink until inside the limits and brakeable (the bounds above are
-            // per-axis; this is the final tick-by-tick check)
-            for _ in 0..10 {
-                if cyc.verify(ctx) {
-                    return Some(cyc);
-                }
-                cyc.amplitude *= 0.85;
-                let (x, th) = rotation_profiles(ctx, dir, cyc.amplitude, flat);
-                cyc.x = AxisProfile::Burst(x);
-                cyc.theta = AxisProfile::Burst(th);
-                cyc.predicted = dir * unit_turn * cyc.amplitude;
-            }
-            return None;
+    let lt = &ctx.limits.theta;
+    let extent = abs(y0) + ctx.radius;
+    let mut b_max = t.rot_theta_max;
+    // braking: A k0 + A² k1² / (2b) ≤ 0.95 stroke
+    let q = unit.k1 * unit.k1 / (2.0 * ctx.brake_theta());
+    let c = 0.95 * lt.stroke;
+    let brake_cap = (-unit.k0 + sqrt(unit.k0 * unit.k0 + 4.0 * q * c)) / (2.0 * q);
+    let caps = [
+        0.9 * lt.stroke / unit.k0,
+        0.9 * lt.speed / unit.k1,
+        0.9 * lt.accel / unit.k2,
+        t.rot_liftoff_margin * ctx.g * cos(t.rot_theta_max) / (extent * unit.k2),
+        brake_cap,
+    ];
+    for cap in caps {
+        if cap < b_max {
+            b_max = cap;
         }
     }
-    None
+    // the overhang-aware lift-off check at the peak |Θ̈| of either sign
+    for _ in 0..12 {
+        let gc = ctx.g * cos(b_max * unit.k0);
+        let b = b_max * unit.k2;
+        let m1 = pressure_margin(x0, y0, ctx.radius, ctx.plate, gc, b);
+        let m2 = pressure_margin(x0, y0, ctx.radius, ctx.plate, gc, -b);
+        if m1 >= t.liftoff_min_normal && m2 >= t.liftoff_min_normal {
+            break;
+        }
+        b_max *= 0.8;
+    }
+    if !(b_max > 0.0) {
+        return None;
+    }
+    let nmax = t.rot_max_flat_periods.min(MAX_FLAT_PERIODS);
+    let mut flat = 1;
+    while flat < nmax && gain * unit.turn[flat as usize] * b_max < target {
+        flat += 1;
+    }
+    let per_a = gain * unit.turn[flat as usize];
+    let mut amp = target / per_a;
+    if amp > b_max {
+        amp = b_max;
+    }
+    let floor = if t.rot_theta_min < b_max {
+        t.rot_theta_min
+    } else {
+        b_max
+    };
+    if amp < floor {
+        amp = floor;
+    }
+    let (x, th) = rotation_profiles(ctx, dir, amp, flat);
+    let motion = ticks_for(x.duration(), dt);
+    Some(Cycle {
+        step: Step::Rotate,
+        x: AxisProfile::Burst(x),
+        theta: AxisProfile::Burst(th),
+        motion_ticks: motion + 1,
+        total_ticks: motion + 1 + t.settle_ticks + t.rot_extra_settle_ticks,
+        predicted: dir * unit.turn[flat as usize] * amp,
+        amplitude: amp,
+    })
 }
 
 impl<'a> Ctx<'a> {
@@ -481,6 +623,7 @@ impl<'a> Ctx<'a> {
             dt: p.dt,
             radius: p.object_radius,
             limits: &p.limits,
+            plate: &p.plate,
             tuning: &p.tuning,
         }
     }
@@ -518,7 +661,8 @@ pub fn x_translation(
 }
 
 /// One y-translation cycle (eq. 14) moving an object whose centre is at `y`
-/// \[m\] by about `distance` \[m\] (signed, non-zero, |distance| ≤ 0.1).
+/// \[m\] by about `distance` \[m\] (signed, non-zero, |distance| ≤ 0.1), with
+/// its x at the plate's middle.
 pub fn y_translation(
     params: &ControllerParams,
     distance: f64,
@@ -526,10 +670,18 @@ pub fn y_translation(
 ) -> Result<Option<Cycle>, ControlError> {
     checked(params, "distance [m]", distance, 0.1)?;
     super::error::check_range("y [m]", y, -1.0, 1.0)?;
-    Ok(design_y(&Ctx::of(params), sign(distance), abs(distance), y))
+    let xm = 0.5 * (params.plate.x_min + params.plate.x_max);
+    Ok(design_y(
+        &Ctx::of(params),
+        sign(distance),
+        abs(distance),
+        xm,
+        y,
+    ))
 }
 
 /// One rotation cycle (eq. 15) turning an object whose centre is at `y` \[m\]
+/// (and the plate's middle in x)
 /// by about `angle` \[rad\] (signed, counter-clockwise positive, non-zero,
 /// |angle| ≤ π): anti-phase X and Θ for a positive angle, in phase for a
 /// negative one.
@@ -540,10 +692,17 @@ pub fn rotation(
 ) -> Result<Option<Cycle>, ControlError> {
     checked(params, "angle [rad]", angle, core::f64::consts::PI)?;
     super::error::check_range("y [m]", y, -1.0, 1.0)?;
+    let ctx = Ctx::of(params);
+    let Some(unit) = RotUnit::new(&ctx) else {
+        return Ok(None);
+    };
+    let xm = 0.5 * (params.plate.x_min + params.plate.x_max);
     Ok(design_rotation(
-        &Ctx::of(params),
+        &ctx,
+        &unit,
         sign(angle),
         abs(angle),
+        xm,
         y,
         1.0,
     ))

@@ -54,7 +54,7 @@ impl Default for SensorParams {
             sigma_position: 0.2e-3,
             sigma_angle: 0.3_f64.to_radians(),
             dropout_probability: 0.0,
-            seed: 0x5eed_0f_91a7e,
+            seed: 0x5eed_0f91_a7e0,
             dt: 1e-3,
         }
     }
@@ -207,7 +207,7 @@ impl Sensor {
     /// one is due and not dropped, and returns the newest frame whose
     /// delivery tick has come (older undelivered ones are superseded).
     pub fn sample(&mut self, tick: u64, truth: &ObjectState) -> Option<Observation> {
-        if tick % self.interval == 0 {
+        if tick.is_multiple_of(self.interval) {
             // draw the noise and the dropout in a fixed order so the stream
             // does not depend on which frames are kept
             let nx = self.rng.normal();
