@@ -31,7 +31,7 @@ pub mod exit {
     pub const PLANT: i32 = 3;
     /// The log could not be written or read.
     pub const LOG: i32 = 4;
-    /// The controller faulted.
+    /// The controller faulted, or the object fell off the plate.
     pub const FAULT: i32 = 5;
     /// SIGINT ended the run (the log is complete).
     pub const SIGINT: i32 = 130;
@@ -127,7 +127,7 @@ impl RunOutcome {
             EndReason::GoalReached | EndReason::Duration => exit::NOT_REACHED,
             EndReason::Sigint => exit::SIGINT,
             EndReason::PlantTimeout => exit::PLANT,
-            EndReason::Fault => exit::FAULT,
+            EndReason::Fault | EndReason::Fell => exit::FAULT,
         }
     }
 }

@@ -11,7 +11,7 @@ use plate_ctl::app::{self, RunArgs, exit};
 const AFTER_HELP: &str = "\
 Exit codes: 0 goal reached (run) or success; 1 run ended without reaching the goal;
 2 bad command line or config; 3 the plant failed or stopped answering; 4 log error;
-5 controller fault; 130 ended by SIGINT (the log is complete).
+5 controller fault or the object fell; 130 ended by SIGINT (the log is complete).
 
 Example:
   plate-ctl run --config configs/paper.toml --log runs/paper.mcap

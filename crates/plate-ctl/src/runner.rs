@@ -229,6 +229,8 @@ pub enum EndReason {
     PlantTimeout,
     /// The controller faulted.
     Fault,
+    /// The object fell off the plate.
+    Fell,
 }
 
 impl EndReason {
@@ -240,6 +242,7 @@ impl EndReason {
             EndReason::Sigint => "sigint",
             EndReason::PlantTimeout => "plant_timeout",
             EndReason::Fault => "fault",
+            EndReason::Fell => "fell",
         }
     }
 }
@@ -332,7 +335,6 @@ pub fn run_loop(
     let mut done_run = 0u64;
     let mut reached_tick: Option<u64> = None;
     let mut fault_seen = false;
-    let mut fell_seen = false;
     let mut last_obs: Option<Observation> = None;
     let mut last_sp = PlateState::default();
     let mut last_err = error_to(&opts.goal, start[0], start[1], start[2]);
@@ -389,9 +391,10 @@ pub fn run_loop(
         }
         if let Some(t) = truth {
             final_pose = [t.state.x, t.state.y, t.state.theta];
-            if t.fell && !fell_seen {
-                fell_seen = true;
+            if t.fell {
+                // The centre of mass left the plate: nothing left to control.
                 out.send(LogRecord::Event(tick, Event::Fell));
+                break EndReason::Fell;
             }
         } else if let Some(o) = last_obs {
             final_pose = [o.x, o.y, o.theta];

@@ -317,13 +317,13 @@ const SUMMARY_FIELDS: [FieldSpec; 22] = [
         "reached",
         U64,
         "-",
-        "1 when the goal was reached (and held) at the end of the run"
+        "1 when the final pose (true if the plant knows it, else observed) is within the goal tolerance"
     ),
     field!(
         "end_reason",
         Text,
         "-",
-        "goal_reached, duration, sigint, plant_timeout, fault or error"
+        "goal_reached, duration, sigint, plant_timeout, fault or fell"
     ),
     field!("sim_time_s", F64, "s", "simulated time run (ticks × 1 ms)"),
     field!("wall_time_s", F64, "s", "wall-clock time of the loop"),
