@@ -152,6 +152,19 @@ fn missing_file_and_bad_arguments_exit_2() {
         "{o}"
     );
 
+    // A log that cannot be created: exit 4 before the loop starts.
+    let out = run(&[
+        "run",
+        "--config",
+        s(&cfg),
+        "--fast",
+        "--log",
+        "/proc/no/such/dir/run.mcap",
+    ]);
+    let (o, e) = texts(&out);
+    assert_eq!(out.status.code(), Some(4), "{e}");
+    assert!(e.contains("/proc/no/such/dir") && o.is_empty(), "{e}");
+
     let out = run(&["inspect", "/nonexistent/run.mcap"]);
     let (_, e) = texts(&out);
     assert_eq!(out.status.code(), Some(4), "{e}");
