@@ -64,6 +64,7 @@ VALUE_CASES = [
     (lambda: hp.simulate_batch(MODEL, SIN, np.zeros((100, 3)), steps=10**6), hp.OutOfRangeError, "kept samples"),
     (lambda: MODEL.with_mu(9.0), hp.OutOfRangeError, "mu in [0, 5]"),
     (lambda: SIN.states([0.0, np.nan]), hp.NonFiniteError, "time t"),
+    (lambda: hp.plan(MODEL, hp.Goal(0.2, 0.0), (0.05, 0.0, 0.0)), hp.GoalUnreachableError, "outside the reachable region"),
 ]
 
 
@@ -124,6 +125,14 @@ TYPE_CASES = [
     lambda: SIN.states("now"),
     lambda: hp.read_log(42),
     lambda: plot.fig13({"t": [0, 1]}),
+    lambda: plot.fig15(42),
+    lambda: plot.fig17("rollout"),
+    lambda: plot.fig19({"t": [0.0, 1.0], "plate_x": [0.0], "plate_theta": [0.0, 0.0], "x": [0, 0], "y": [0, 0], "theta": [0, 0]}),
+    lambda: plot.top_view(None, DISK, hp.Plate()),
+    lambda: hp.plan("model", hp.Goal(0.06, 0.0), (0.05, 0, 0)),
+    lambda: hp.plan(MODEL, hp.Goal(0.06, 0.0), (0.05, 0, 0), sensor="ideal"),
+    lambda: hp.Goal.from_mm_deg("70", 0.0),
+    lambda: hp.ObjectState.coerce([1, 2, 3, 4]),
     lambda: plot.motion_figure({"t": [0.0], "plate_x": [0.0], "plate_theta": [0.0], "x": [0.0], "y": [0.0], "theta": [0.0]}, ["Z"]),
 ]
 
