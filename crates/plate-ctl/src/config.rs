@@ -718,6 +718,42 @@ mod tests {
     }
 
     #[test]
+    fn other_shapes_parse() {
+        let c = with("radius_mm = 34.0", "length_mm = 60.0\nwidth_mm = 30.0")
+            .err()
+            .map(|e| e.to_string());
+        // shape is still "disk": the rectangle keys are refused for it.
+        assert!(c.unwrap().contains("object.length_mm"));
+        let r = Config::parse(
+            &PAPER
+                .replacen("shape = \"disk\"", "shape = \"rectangle\"", 1)
+                .replacen("radius_mm = 34.0", "length_mm = 60.0\nwidth_mm = 30.0", 1),
+            "r.toml",
+        )
+        .unwrap()
+        .to_run()
+        .unwrap();
+        assert_eq!(r.shape, ShapeSpec::Rectangle(0.06, 0.03));
+        let p = Config::parse(
+            &PAPER
+                .replacen("shape = \"disk\"", "shape = \"polygon\"", 1)
+                .replacen(
+                    "radius_mm = 34.0",
+                    "vertices_mm = [[-20.0, -10.0], [20.0, -10.0], [0.0, 25.0]]",
+                    1,
+                ),
+            "p.toml",
+        )
+        .unwrap()
+        .to_run()
+        .unwrap();
+        assert_eq!(
+            p.shape,
+            ShapeSpec::Polygon(vec![[-0.02, -0.01], [0.02, -0.01], [0.0, 0.025]])
+        );
+    }
+
+    #[test]
     fn bad_values_name_key_value_and_range() {
         let e = with("mass_g = 48.0", "mass_g = -3.0")
             .unwrap_err()
