@@ -628,6 +628,69 @@ pub fn moment_eq6(rep: &Representation) -> Result<Row, SimError> {
     })
 }
 
+/// The exact Coulomb friction of a uniformly loaded disk (radius `r`,
+/// mass `m`) sliding at `v` along x while spinning at `omega`: the
+/// angular acceleration ω̇ = n / I_z it causes \[rad/s²\], by direct
+/// integration of −μ p û(r) over the disk (DESIGN.md's friction law, the
+/// integrand of the paper's eqs. (4)–(8); 800 × 800 grid, converged to
+/// < 0.1 %).
+pub fn exact_spin_deceleration(r: f64, m: f64, mu: f64, v: f64, omega: f64) -> f64 {
+    let n = 800;
+    let h = 2.0 * r / n as f64;
+    let p = m * plate_core::STANDARD_GRAVITY / (PI * r * r);
+    let mut moment = 0.0;
+    for i in 0..n {
+        let x = -r + (i as f64 + 0.5) * h;
+        for j in 0..n {
+            let y = -r + (j as f64 + 0.5) * h;
+            if x * x + y * y > r * r {
+                continue;
+            }
+            let (ux, uy) = (v - omega * y, omega * x);
+            let norm = ux.hypot(uy);
+            if norm > 0.0 {
+                // moment of the cell's force −μ p dA û about the centre
+                moment += -mu * p * h * h * (x * uy - y * ux) / norm;
+            }
+        }
+    }
+    moment / (0.5 * m * r * r)
+}
+
+/// The friction moment that resists spinning: the paper disk sliding at
+/// 0.05 m/s along x and spinning at 0.75 rad/s (the state at the end of
+/// each slide of the rotation experiment), plate at rest. ω̇ over the first
+/// millisecond, against the exact Coulomb integral
+/// ([`exact_spin_deceleration`], −45 rad/s²).
+///
+/// # Errors
+/// Either simulator's error.
+pub fn spin_friction(rep: &Representation) -> Result<Row, SimError> {
+    let (v, w) = (0.05, 0.75);
+    let mut case = Case::paper_disk([0.05, 0.0, 0.0]);
+    case.velocity = [v, 0.0, w];
+    let traj = ConstantAcceleration {
+        x_ddot: 0.0,
+        theta: 0.0,
+    };
+    let d = 0.001;
+    let core = (run_core(&case, &traj, d)?.omega[1] - w) / d;
+    let rapier = (run_rapier(&case, rep, &traj, d)?.omega[1] - w) / d;
+    let ob = &case.object;
+    let Shape::Disk { radius } = ob.shape else {
+        unreachable!("the paper's object is a disk")
+    };
+    Ok(Row {
+        scenario: "spin friction: disk sliding 0.05 m/s and spinning 0.75 rad/s".into(),
+        quantity: "ω̇ over 1 ms [rad/s²]",
+        paper: Some(exact_spin_deceleration(radius, ob.mass, ob.mu, v, w)),
+        core,
+        rapier,
+        tolerance: Tolerance::SameSignRelative(0.1),
+        note: "10 %: the exact Coulomb integral is the oracle (the closed form ignores the 1 ms of decay)".into(),
+    })
+}
+
 /// The pressure field of eq. (3) in rapier: at t = 50 ms of the rotation
 /// experiment (Θ̈ = +206.7 rad/s², Θ̇ = 0) the balls' normal forces,
 /// regressed on their y in Σm, give ∂p/∂y; eq. (3) says m Θ̈ / A. The row

@@ -87,16 +87,42 @@ fn paper_rotation_counter_clockwise_within_30_percent() {
 }
 
 #[test]
+fn spin_friction_core_matches_exact_coulomb_rapier_is_weak() {
+    // The friction moment that brakes a spinning, sliding disk, against the
+    // exact Coulomb integral. plate-core must match it (10 %: its implicit
+    // 1 ms step sees the decayed state, ~6 % more braking). rapier's
+    // per-contact friction (a 2×2 solve capped in magnitude, whose fixed
+    // point is not the maximal-dissipation direction) brakes the spin
+    // 25–40 % too weakly at every step size, iteration count and ball count
+    // tried (README validation section): that is why rapier turns faster
+    // in the rotation rows. The lower bound pins the diagnosis: if a rapier
+    // update fixes it, this test says so and the rotation tolerances can
+    // be tightened.
+    let r = validation::spin_friction(&rep()).unwrap();
+    show(&r);
+    let exact = r.paper.unwrap();
+    assert!((r.core - exact).abs() <= 0.1 * exact.abs(), "{r:?}");
+    assert!(
+        r.rapier < 0.0,
+        "rapier's friction must still brake the spin: {r:?}"
+    );
+    assert!(
+        r.rapier.abs() < 0.9 * exact.abs(),
+        "rapier now brakes the spin within 10 % of exact Coulomb: tighten the rotation tolerances: {r:?}"
+    );
+}
+
+#[test]
 fn rectangle_rotation_same_direction_known_gap() {
     // KNOWN GAP (README validation section): rapier turns the 60 × 30 mm
     // rectangle ~40 % faster than plate-core (≈ 9.5 vs 6.9 deg/s), beyond
     // the 30 %. plate-core is converged (patch 16→64 cells, h
-    // 1→0.25 ms: 6.87→6.96 deg/s); rapier's 2 % low sliding friction
-    // explains ~8 points of it (plate-core at μ = 0.588: 7.4 deg/s), and
-    // rapier's instantaneous yaw moment for the rectangle is not converged
-    // (it moves by 2× with solver iterations and ball count). Until that is
-    // resolved the test pins the direction and a 50 % bound, so a sign slip
-    // or a regression still fails.
+    // 1→0.25 ms: 6.87→6.96 deg/s) and matches the exact Coulomb integral
+    // (test above); rapier's 2 % low sliding friction explains ~8 points of
+    // the gap (plate-core at μ = 0.588: 7.4 deg/s) and its too-weak spin
+    // braking the rest (the rectangle, with I_x small, turns mostly during
+    // the slide ends where that braking decides). The test pins the
+    // direction and a 50 % bound, so a sign slip or a regression fails.
     let r = validation::rotation_rectangle(&rep()).unwrap();
     show(&r);
     assert!(r.core > 0.0 && r.rapier > 0.0, "{r:?}");

@@ -6,10 +6,13 @@
 //! rejected and counted. Ctrl-C (or `--idle-exit-s` of silence) stops it and
 //! prints the counters.
 //!
-//! Speed: at the default 150 balls and 125 µs substeps one 1 ms step takes
-//! about 2–2.5 ms of wall time on the reference machine, so the plant runs
-//! at about half real time; `--balls 50 --max-dt-us 250` runs about 4×
-//! faster at the cost of accuracy (see the README's validation section).
+//! Speed (criterion bench `scene_step`, 2-core machine under load): one
+//! 1 ms step takes about 4 ms of wall time at the default 150 balls and
+//! 125 µs substeps, 1.4 ms at `--balls 50`. The plant therefore runs slower
+//! than real time; it steps once per `SetPoint`, so a controller that
+//! waits for each reply (lock-step) sees exactly the simulated plant. Larger
+//! substeps are faster but wrong: at 250 µs rapier's stick creep lowers the
+//! apparent eq. (1) threshold by 17 % (README validation section).
 
 use std::net::{IpAddr, SocketAddr, UdpSocket};
 use std::process::ExitCode;

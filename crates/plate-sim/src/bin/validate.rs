@@ -22,7 +22,7 @@ struct Args {
     out: PathBuf,
     /// Run only the scenarios whose key contains this (keys: x_threshold,
     /// tilt_threshold, x_creep, y_slide, rotation_disk, rotation_rectangle,
-    /// rotation_stick, pressure_slope, moment_eq6, goal_set, study).
+    /// rotation_stick, pressure_slope, moment_eq6, spin_friction, goal_set, study).
     #[arg(long)]
     only: Option<String>,
     /// Skip the representation study (ball count, step size, rapier
@@ -56,7 +56,8 @@ fn run(args: Args) -> Result<bool, SimError> {
         ..Representation::default()
     };
     rep.solver.max_dt = args.max_dt_us * 1e-6;
-    let scenarios: [(&str, Scenario); 9] = [
+    let scenarios: [(&str, Scenario); 10] = [
+        ("spin_friction", validation::spin_friction),
         ("moment_eq6", validation::moment_eq6),
         ("x_threshold", validation::x_threshold),
         ("tilt_threshold", validation::tilt_threshold),
