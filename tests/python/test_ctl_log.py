@@ -19,6 +19,7 @@ import subprocess
 import time
 from collections import Counter
 from pathlib import Path
+from typing import Any
 
 import pytest
 from mcap.exceptions import McapError
@@ -44,8 +45,8 @@ def test_complete_log_matches_the_printout(tmp_path: Path) -> None:
     )
     assert p.returncode == 0, p.stderr
     counts: Counter[str] = Counter()
-    summary = None
-    last_truth = None
+    summary: dict[str, Any] | None = None
+    last_truth: dict[str, Any] | None = None
     with open(log, "rb") as f:
         reader = make_reader(f, decoder_factories=[DecoderFactory()])
         header = reader.get_header()
@@ -103,7 +104,7 @@ def test_killed_run_reads_up_to_the_last_chunk(tmp_path: Path) -> None:
     child.send_signal(signal.SIGKILL)
     elapsed = time.monotonic() - t0
     child.wait()
-    ticks = []
+    ticks: list[int] = []
     # A killed run has no summary or footer, so read it linearly:
     # make_reader() on a seekable file looks for the footer first and fails.
     # The chunk that was being written when the process died has a
