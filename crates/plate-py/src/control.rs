@@ -196,38 +196,42 @@ fn setup(
             record,
         },
     };
-    // Validate the shared parts once, with the GIL held, so a bad
-    // configuration raises before any thread starts.
+    // Validate the shared parts once, before any thread starts (the
+    // controller's goal is checked when the prototype is built).
     s.controller
         .validate()
         .map_err(|e| crate::errors::control_error_of(py, &e, ""))?;
     s.sensor
         .validate()
         .map_err(|e| crate::errors::control_error_of(py, &e, ""))?;
-    let mut probe =
-        Controller::new(s.controller).map_err(|e| crate::errors::control_error_of(py, &e, ""))?;
-    probe
-        .set_goal(s.goal)
-        .map_err(|e| crate::errors::control_error_of(py, &e, ""))?;
     Ok(s)
 }
 
-/// One run: `plant_mu` is the plant's μ, `controller_mu` the μ the
-/// controller assumes; `seed` the sensor's seed.
+/// The controller every run of a call starts from: built (and its goal set)
+/// once, then cloned per run. Construction precomputes the primitives'
+/// tables (about 0.7 ms), which would otherwise dominate short batch runs; a
+/// clone of a controller that has not ticked is the same state.
+fn prototype(s: &Setup, controller_mu: f64) -> Result<Controller, CoreFailure> {
+    let mut cp = s.controller;
+    cp.mu = controller_mu;
+    let mut ctrl = Controller::new(cp).map_err(CoreFailure::Control)?;
+    ctrl.set_goal(s.goal).map_err(CoreFailure::Control)?;
+    Ok(ctrl)
+}
+
+/// One run: `plant_mu` is the plant's μ, `seed` the sensor's seed; the
+/// controller is a clone of `proto`.
 fn one_run(
     s: &Setup,
+    proto: &Controller,
     initial: [f64; 6],
     plant_mu: f64,
-    controller_mu: f64,
     seed: u64,
 ) -> Result<(RunResult, u32), CoreFailure> {
     let mut mp = s.model.clone();
     mp.object.mu = plant_mu;
     let mut model = Model::new(mp)?;
-    let mut cp = s.controller;
-    cp.mu = controller_mu;
-    let mut ctrl = Controller::new(cp).map_err(CoreFailure::Control)?;
-    ctrl.set_goal(s.goal).map_err(CoreFailure::Control)?;
+    let mut ctrl = proto.clone();
     let mut sensor =
         Sensor::new(SensorParams { seed, ..s.sensor }).map_err(CoreFailure::Control)?;
     let r = run_closed_loop(
@@ -333,7 +337,12 @@ pub fn run<'py>(
     )?;
     let cmu = controller_mu.unwrap_or(s.model.object.mu);
     let (r, cycles) = py
-        .detach(|| guarded(|| one_run(&s, initial, s.model.object.mu, cmu, s.sensor.seed)))
+        .detach(|| {
+            guarded(|| {
+                let proto = prototype(&s, cmu)?;
+                one_run(&s, &proto, initial, s.model.object.mu, s.sensor.seed)
+            })
+        })
         .map_err(|e| e.to_py(py, ""))?;
     run_dict(py, &r, cycles, s.controller.dt)
 }
@@ -404,10 +413,13 @@ pub fn run_batch<'py>(
             .map_err(|e| CoreFailure::from(e).to_py(py, &format!("run {i}: ")))?;
     }
     let cmu = controller_mu.unwrap_or(s.model.object.mu);
+    let proto = py
+        .detach(|| guarded(|| prototype(&s, cmu)))
+        .map_err(|e| e.to_py(py, ""))?;
     let results = py
         .detach(|| {
             map_indexed(n, threads, |i| {
-                one_run(&s, starts[i], mus[i], cmu, seeds[i])
+                one_run(&s, &proto, starts[i], mus[i], seeds[i])
             })
         })
         .map_err(|(i, e)| e.to_py(py, &format!("run {i}: ")))?;
