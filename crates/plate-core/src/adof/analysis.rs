@@ -739,12 +739,10 @@ fn evidence(
             }
             let travel = out.displacement[i] * scale[i];
             if math::abs(travel) >= th.min_travel {
-                let mut worst = 0.0f64;
-                for j in 0..3 {
-                    if j != i {
-                        worst = worst.max(out.excursion[j] * scale[j]);
-                    }
-                }
+                let worst = (0..3)
+                    .filter(|&j| j != i)
+                    .map(|j| out.excursion[j] * scale[j])
+                    .fold(0.0f64, f64::max);
                 let ratio = worst / math::abs(travel);
                 let side = usize::from(travel > 0.0);
                 if ratio < coupling[i][side] {
@@ -949,6 +947,12 @@ impl TableI {
                     f(r.coupling[i][1])
                 )
             };
+            let radial = format!(
+                "{} ({:+.1} … {:+.1})",
+                yes(r.radial_reversible),
+                r.radial_velocity[0] * 1e3,
+                r.radial_velocity[1] * 1e3
+            );
             s.push_str(&format!(
                 "| {} | {}, {} | {} ({}) | {} | {} | {} | {} | {} | {} | {} | {} / {} / {} | {} | {} |\n",
                 r.pattern.label(),
@@ -962,12 +966,7 @@ impl TableI {
                 yes(r.generates[0]),
                 yes(r.generates[1]),
                 yes(r.generates[2]),
-                format!(
-                    "{} ({:+.1} … {:+.1})",
-                    yes(r.radial_reversible),
-                    r.radial_velocity[0] * 1e3,
-                    r.radial_velocity[1] * 1e3
-                ),
+                radial,
                 coup(0),
                 coup(1),
                 coup(2),
