@@ -395,7 +395,9 @@ pub struct Progress {
     pub error: Option<[f64; 3]>,
     /// Cycles started since the goal was set.
     pub cycles: u32,
-    /// Adaptive correction factors (observed / predicted change) \[θ, x, y\].
+    /// Adaptive corrections \[θ, x, y\]: for θ and x the factor observed /
+    /// predicted change of the last cycles; for y the estimated μ over the
+    /// nominal μ (see the y primitive).
     pub adapt: [f64; 3],
 }
 
@@ -448,6 +450,8 @@ pub struct Controller {
     estimate: Option<[f64; 3]>,
     before: Option<[f64; 3]>,
     last_pred: Option<f64>,
+    last_amp: f64,
+    mu_y: f64,
     adapt: [f64; 3],
     cycles: u32,
     fault: Option<FaultReason>,
@@ -490,6 +494,8 @@ impl Controller {
             estimate: None,
             before: None,
             last_pred: None,
+            last_amp: 0.0,
+            mu_y: params.mu,
             adapt: [1.0; 3],
             cycles: 0,
             fault: None,
@@ -764,11 +770,39 @@ impl Controller {
             Step::TranslateX => (1, est[0] - before[0], 0.5e-3),
             Step::TranslateY => (2, est[1] - before[1], 0.5e-3),
         };
+        if step == Step::TranslateY {
+            self.adapt_mu_y(obs, pred);
+            return;
+        }
         if abs(pred) < min {
             return;
         }
         let r = (obs / pred).clamp(0.3, 3.0);
         self.adapt[i] = (0.5 * self.adapt[i] + 0.5 * r).clamp(0.3, 3.0);
+    }
+
+    /// The y slide is very sensitive to μ near the threshold of eq. (2): the
+    /// downhill specific force on the tilt Θ_p is g (sin Θ_p − μ cos Θ_p), so a
+    /// 10 % error in μ changes a slide by ~60 %. Instead of a gain, the
+    /// controller estimates μ from each y cycle: the observed / predicted
+    /// displacement r scales that force, so μ ≈ (s − r (s − μ̂ c)) / c with
+    /// s, c = sin, cos Θ_p; the estimate moves 60 % of the way there, within
+    /// [0.5, 1.5] × the nominal μ.
+    fn adapt_mu_y(&mut self, obs: f64, pred: f64) {
+        let mu0 = self.params.mu;
+        let tilt = self.last_amp;
+        let (sn, cs) = (libm::sin(tilt), libm::cos(tilt));
+        let target = if abs(pred) >= 0.3e-3 {
+            let r = (obs / pred).clamp(0.0, 5.0);
+            (sn - r * (sn - self.mu_y * cs)) / cs
+        } else if abs(obs) >= 0.5e-3 {
+            // slid although none was predicted: μ is lower
+            self.mu_y - 0.05 * mu0
+        } else {
+            return;
+        };
+        self.mu_y = (self.mu_y + 0.6 * (target - self.mu_y)).clamp(0.5 * mu0, 1.5 * mu0);
+        self.adapt[2] = self.mu_y / mu0;
     }
 
     fn decide(&mut self, goal: Goal, est: [f64; 3], tick: u64) {
@@ -834,10 +868,8 @@ impl Controller {
             Step::TranslateY => {
                 // spread over ticks: one candidate per tick (see YSearch)
                 let e = err[2];
-                self.pending_y = Some((
-                    YSearch::new(sign(e), t.gain * abs(e) / self.adapt[2], est[0], est[1]),
-                    est,
-                ));
+                self.pending_y =
+                    Some((YSearch::new(sign(e), t.gain * abs(e), est[0], est[1]), est));
                 self.mode = Mode::TranslateY;
                 self.advance_pending(tick);
                 return;
@@ -851,7 +883,8 @@ impl Controller {
         let Some((mut search, est)) = self.pending_y.take() else {
             return;
         };
-        let ctx = Ctx::of(&self.params);
+        let mut ctx = Ctx::of(&self.params);
+        ctx.mu = self.mu_y;
         match search.advance(&ctx) {
             None => self.pending_y = Some((search, est)),
             Some(cyc) => self.start_cycle(Step::TranslateY, cyc, est, tick),
@@ -869,6 +902,7 @@ impl Controller {
                 self.before = Some(est);
                 self.last_step = Some(step);
                 self.last_pred = Some(c.predicted);
+                self.last_amp = c.amplitude;
                 self.cycles += 1;
                 self.cycle = Some((c, tick));
             }
