@@ -3,7 +3,7 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::AtomicBool;
 use std::time::Duration;
 
 use plate_core::control::{
@@ -379,7 +379,6 @@ pub fn run(args: &RunArgs, stop: Arc<AtomicBool>) -> Result<RunOutcome, AppError
     if let Some(e) = report.error {
         return Err(e.into());
     }
-    stop.store(false, Ordering::Relaxed);
     Ok(RunOutcome {
         result,
         messages: report.messages,
