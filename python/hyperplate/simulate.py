@@ -223,7 +223,17 @@ def default_threads() -> int:
     return int(_native.default_threads())
 
 
+def _out_of_range(name: str, value: float, expected: str) -> OutOfRangeError:
+    err = OutOfRangeError(f"{name} = {value!r} is out of range: expected {expected}")
+    err.name, err.value, err.expected = name, value, expected
+    return err
+
+
 def _steps(trajectory: Trajectory, dt: float, duration: float | None, steps: int | None) -> int:
+    if not (np.isfinite(dt) and dt > 0):
+        # Checked here only because a step count is derived from it; the
+        # core checks its full range (0, 0.01] s when it steps.
+        raise _out_of_range("dt [s]", dt, "a finite step > 0 s")
     if duration is not None and steps is not None:
         raise PlateTypeError("give at most one of duration (s) or steps")
     if steps is not None:
@@ -235,9 +245,7 @@ def _steps(trajectory: Trajectory, dt: float, duration: float | None, steps: int
             raise PlateTypeError(f"a {type(trajectory).__name__} never ends: give duration (s) or steps")
     d = real("duration", duration)
     if not np.isfinite(d) or d < 0:
-        err = OutOfRangeError(f"duration [s] = {d!r} is out of range: expected a finite duration >= 0 s")
-        err.name, err.value, err.expected = "duration [s]", d, "a finite duration >= 0 s"
-        raise err
+        raise _out_of_range("duration [s]", d, "a finite duration >= 0 s")
     return int(round(d / dt))
 
 
