@@ -28,6 +28,33 @@ def integer(name: str, value: Any) -> int:
     return int(value)
 
 
+def i64(name: str, value: Any) -> int:
+    """An integer that also fits the native layer's 64-bit signed integers
+    (larger ones are out of range for every count the core takes)."""
+    v = integer(name, value)
+    if not -(2**63) <= v < 2**63:
+        from ._errors import OutOfRangeError
+
+        err = OutOfRangeError(f"{name} = {v} is out of range: expected a 64-bit integer")
+        err.name, err.value, err.expected = name, float(v), "a 64-bit integer"
+        raise err
+    return v
+
+
+def float_nd(name: str, value: Any) -> NDArray[np.float64]:
+    """Convert ``value`` (a real number or an array of them, any shape) to a
+    float64 array, or raise :class:`PlateTypeError`."""
+    if isinstance(value, (str, bytes)):
+        raise PlateTypeError(f"{name}: expected real numbers, got {type(value).__name__}")
+    try:
+        arr = np.asarray(value)
+    except Exception as exc:
+        raise PlateTypeError(f"{name}: expected real numbers, could not convert: {exc}") from None
+    if arr.dtype == np.bool_ or not (np.issubdtype(arr.dtype, np.floating) or np.issubdtype(arr.dtype, np.integer)):
+        raise PlateTypeError(f"{name}: expected real numbers, got dtype {arr.dtype}")
+    return np.ascontiguousarray(arr, dtype=np.float64)
+
+
 def float_array(name: str, value: Any, ndim: int, last: int | None = None) -> NDArray[np.float64]:
     """Convert ``value`` to a C-contiguous float64 array with ``ndim`` dimensions
     (and ``last`` entries along the last one, if given), or raise

@@ -15,6 +15,7 @@ CONTACT_STATUS_NAMES: Final[list[str]]
 MODE_NAMES: Final[list[str]]
 FAULT_NAMES: Final[list[str]]
 __version__: Final[str]
+MAX_STEPS: Final[int]
 
 # shapes, objects, models (the argument is a hyperplate.Disk/Rectangle/Polygon,
 # Object, Plate or Model; validated by the core)

@@ -26,7 +26,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _native
-from ._conv import float_array, fmt, integer, real
+from ._conv import float_array, fmt, i64, integer, real
 from ._errors import PlateTypeError
 from .model import Model, ObjectState
 from .simulate import ContactStatus, _Columns, _initial_batch, _mu_batch, default_threads
@@ -585,7 +585,7 @@ def run_batch(
         if np.any(s < 0):
             raise PlateTypeError("seed: expected non-negative integers")
         seeds = s.astype(np.uint64)
-    th = default_threads() if threads is None else integer("threads", threads)
+    th = default_threads() if threads is None else i64("threads", threads)
     if not isinstance(record, (bool, np.bool_)):
         raise PlateTypeError(f"record: expected a bool, got {type(record).__name__}")
     d = _native.run_batch(

@@ -20,7 +20,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _native
-from ._conv import float_array, fmt, integer, real
+from ._conv import float_array, float_nd, fmt, i64, real
 from ._errors import PlateTypeError
 
 __all__ = [
@@ -165,8 +165,8 @@ class Object:
         Returns a dict with ``"i_z"``, ``"i_x"`` (about the axis parallel to
         x_m: the paper's I_x(θ) of eq. 6), ``"i_y"`` and ``"i_xy"`` [kg m²],
         each an array shaped like ``theta``."""
-        th = np.asarray(theta, dtype=np.float64) if not isinstance(theta, (str, bytes)) else theta
-        flat = float_array("theta", np.ravel(th), ndim=1)
+        th = float_nd("theta", theta)
+        flat = np.ravel(th)
         i_z, i_x, i_y, i_xy = _native.object_inertia(self, flat)
         shape = np.shape(th)
         return {
@@ -232,7 +232,7 @@ class Model:
         if not isinstance(self.plate, Plate):
             raise PlateTypeError(f"Model.plate: expected hyperplate.Plate, got {type(self.plate).__name__}")
         object.__setattr__(self, "gravity", real("Model.gravity", self.gravity))
-        object.__setattr__(self, "cells_across", integer("Model.cells_across", self.cells_across))
+        object.__setattr__(self, "cells_across", i64("Model.cells_across", self.cells_across))
         _native.check_model(self)
 
     def __repr__(self) -> str:

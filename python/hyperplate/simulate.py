@@ -15,7 +15,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _native
-from ._conv import float_array, integer, real
+from ._conv import float_array, i64, integer, real
 from ._errors import OutOfRangeError, PlateTypeError
 from .model import Model, ObjectState
 from .trajectory import PLATE_FIELDS, SampledTrajectory, Trajectory, coerce_trajectory
@@ -237,7 +237,7 @@ def _steps(trajectory: Trajectory, dt: float, duration: float | None, steps: int
     if duration is not None and steps is not None:
         raise PlateTypeError("give at most one of duration (s) or steps")
     if steps is not None:
-        return integer("steps", steps)
+        return i64("steps", steps)
     if duration is None:
         if isinstance(trajectory, SampledTrajectory):
             duration = trajectory.duration
@@ -246,7 +246,10 @@ def _steps(trajectory: Trajectory, dt: float, duration: float | None, steps: int
     d = real("duration", duration)
     if not np.isfinite(d) or d < 0:
         raise _out_of_range("duration [s]", d, "a finite duration >= 0 s")
-    return int(round(d / dt))
+    n = d / dt
+    if n > _native.MAX_STEPS:
+        raise _out_of_range("duration [s]", d, f"at most {_native.MAX_STEPS} steps of dt = {dt!r} s")
+    return int(round(n))
 
 
 def simulate(
@@ -327,7 +330,7 @@ def simulate_batch(
     mus = _mu_batch(mu, model, len(init))
     h = real("dt", dt)
     n = _steps(traj, h, duration, steps)
-    th = default_threads() if threads is None else integer("threads", threads)
+    th = default_threads() if threads is None else i64("threads", threads)
     if not isinstance(keep_trajectories, (bool, np.bool_)):
         raise PlateTypeError(f"keep_trajectories: expected a bool, got {type(keep_trajectories).__name__}")
     out = _native.simulate_batch(model, traj, init, mus, h, n, th, bool(keep_trajectories))

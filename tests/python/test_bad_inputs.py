@@ -169,3 +169,59 @@ def test_missing_and_non_mcap_logs(tmp_path) -> None:
         hp.read_log(junk)
     with pytest.raises(hp.LogError):
         hp.read_log(tmp_path)  # a directory
+
+
+WEIRD = [None, "", [], {}, np.array([1.0, 2.0]), complex(1, 1), 1e308, -1e308, float("nan"), np.float32(0.03),
+         np.int64(3), True, object(), (1, 2, 3), [[1, 2], [3, 4]], -0.0, 2**70]
+SIM_M = hp.Model.paper_disk()
+FUZZ = {
+    "Disk": lambda v: hp.Disk(radius=v),
+    "Rectangle": lambda v: hp.Rectangle(length=v, width=0.01),
+    "Polygon": lambda v: hp.Polygon(vertices=v),
+    "Object": lambda v: hp.Object(shape=DISK, mass=v, mu=0.5),
+    "Plate": lambda v: hp.Plate(x_max=v),
+    "Model.gravity": lambda v: hp.Model(object=SIM_M.object, gravity=v),
+    "Model.cells": lambda v: hp.Model(object=SIM_M.object, cells_across=v),
+    "Sinusoid": lambda v: hp.Sinusoid(x_amplitude=v, theta_amplitude=0, frequency=1),
+    "SampledTrajectory": lambda v: hp.SampledTrajectory(x=v, theta=v, dt=0.001),
+    "from_states": lambda v: hp.SampledTrajectory.from_states(v, dt=0.001),
+    "ConstantPlate": lambda v: hp.ConstantPlate(theta=v),
+    "simulate.initial": lambda v: hp.simulate(SIM_M, SIN, v, steps=3),
+    "simulate.trajectory": lambda v: hp.simulate(SIM_M, v, (0.05, 0, 0), steps=3),
+    "simulate.steps": lambda v: hp.simulate(SIM_M, SIN, (0.05, 0, 0), steps=v),
+    "simulate.duration": lambda v: hp.simulate(SIM_M, SIN, (0.05, 0, 0), duration=v),
+    "simulate.dt": lambda v: hp.simulate(SIM_M, SIN, (0.05, 0, 0), steps=2, dt=v),
+    "simulate_batch.initial": lambda v: hp.simulate_batch(SIM_M, SIN, v, steps=3),
+    "simulate_batch.mu": lambda v: hp.simulate_batch(SIM_M, SIN, np.zeros((2, 3)) + 0.05, mu=v, steps=3),
+    "simulate_batch.threads": lambda v: hp.simulate_batch(SIM_M, SIN, np.zeros((2, 3)) + 0.05, steps=3, threads=v),
+    "run.goal": lambda v: hp.run(SIM_M, v, (0.05, 0, 0), duration=0.01),
+    "run.initial": lambda v: hp.run(SIM_M, hp.Goal(0.06, 0), v, duration=0.01),
+    "run.duration": lambda v: hp.run(SIM_M, hp.Goal(0.06, 0), (0.05, 0, 0), duration=v),
+    "run.controller_mu": lambda v: hp.run(SIM_M, hp.Goal(0.06, 0), (0.05, 0, 0), duration=0.01, controller_mu=v),
+    "run_batch.seed": lambda v: hp.run_batch(SIM_M, hp.Goal(0.06, 0), np.zeros((2, 3)) + 0.05, seed=v, duration=0.01),
+    "run_batch.initial": lambda v: hp.run_batch(SIM_M, hp.Goal(0.06, 0), v, duration=0.01),
+    "Limits": lambda v: hp.Limits(x_accel=v),
+    "SensorModel.seed": lambda v: hp.SensorModel(seed=v),
+    "SensorModel.rate": lambda v: hp.SensorModel(rate_hz=v),
+    "Tolerance": lambda v: hp.Tolerance(position=v),
+    "Goal": lambda v: hp.Goal(x=v, y=0.0),
+    "primitive.amount": lambda v: hp.primitive(SIM_M, "x", v),
+    "primitive.kind": lambda v: hp.primitive(SIM_M, v, 0.01),
+    "read_log": lambda v: hp.read_log(v),
+    "Shape.contains": lambda v: DISK.contains(v),
+    "Object.inertia": lambda v: SIM_M.object.inertia(v),
+    "states": lambda v: SIN.states(v),
+    "plot.fig13": lambda v: plot.fig13(v),
+    "ObjectState.coerce": lambda v: hp.ObjectState.coerce(v),
+}
+
+
+@pytest.mark.parametrize("name", sorted(FUZZ))
+def test_odd_values_raise_only_plate_errors(name: str) -> None:
+    # Every odd value either works or raises a PlateError subclass: never a
+    # bare OverflowError/TypeError/ZeroDivisionError, never a panic.
+    for v in WEIRD:
+        try:
+            FUZZ[name](v)
+        except hp.PlateError:
+            pass

@@ -90,6 +90,11 @@ def test_complete_log_matches_the_printout(tmp_path: Path) -> None:
     # The last transform sits at the final pose (written every 10 ticks; the object is at rest by then).
     assert abs(obj.translation.x - last_truth["x_m"]) < 1e-6
     assert [e.id for e in scenes[0].entities] == ["plate", "object", "goal"]
+    with open(log, "rb") as f:
+        reader = make_reader(f, decoder_factories=[DecoderFactory()])
+        lines = [d.message for _, _, _, d in reader.iter_decoded_messages(topics=["/log"])]
+    assert any(line.startswith("goal_reached:") for line in lines)
+    assert lines[-1] == "end: run ended: goal_reached"
 
 
 def test_killed_run_reads_up_to_the_last_chunk(tmp_path: Path) -> None:

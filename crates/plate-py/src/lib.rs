@@ -173,6 +173,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("STANDARD_GRAVITY", STANDARD_GRAVITY)?;
     m.add("CONTACT_STATUS_NAMES", sim::STATUS_NAMES.to_vec())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add("MAX_STEPS", sim::MAX_STEPS)?;
     m.add_function(wrap_pyfunction!(check_shape, m)?)?;
     m.add_function(wrap_pyfunction!(shape_area, m)?)?;
     m.add_function(wrap_pyfunction!(shape_bounding_radius, m)?)?;
