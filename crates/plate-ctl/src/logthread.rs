@@ -199,7 +199,7 @@ pub fn spawn(
                             );
                         }
                         st.try_log(|w| {
-                            w.write(&EventMsg {
+                            w.write_event(&EventMsg {
                                 tick,
                                 level: level.into(),
                                 kind: kind.into(),
@@ -209,7 +209,7 @@ pub fn spawn(
                     }
                     LogRecord::End(s) => {
                         st.try_log(|w| {
-                            w.write(&EventMsg {
+                            w.write_event(&EventMsg {
                                 tick: s.tick,
                                 level: "info".into(),
                                 kind: "end".into(),

@@ -501,8 +501,18 @@ pub const SCENE: ChannelSpec = ChannelSpec {
     fields: &[],
 };
 
+/// `/log`: the events again, as Foxglove log lines.
+pub const LOG: ChannelSpec = ChannelSpec {
+    topic: "/log",
+    schema_name: "foxglove.Log",
+    encoding: Encoding::FoxgloveProtobuf,
+    rate: "when something happens (with `/events`)",
+    doc: "The `/events` messages as `foxglove.Log` (level INFO/WARNING/ERROR, name `plate-ctl`, message `kind: text`), for Foxglove's Log panel.",
+    fields: &[],
+};
+
 /// Every channel, in the order they are registered in the log.
-pub const CHANNELS: [&ChannelSpec; 10] = [
+pub const CHANNELS: [&ChannelSpec; 11] = [
     &SETPOINT,
     &MEASURED,
     &OBSERVATION,
@@ -513,6 +523,7 @@ pub const CHANNELS: [&ChannelSpec; 10] = [
     &SUMMARY,
     &TF,
     &SCENE,
+    &LOG,
 ];
 
 /// Looks a channel up by topic.

@@ -9,8 +9,9 @@
 //! Foxglove: `/tf` (`foxglove.FrameTransforms`) and `/scene`
 //! (`foxglove.SceneUpdate`) use Foxglove's well-known protobuf schemas from
 //! the `foxglove` crate, so the 3D panel shows the plate and the object
-//! moving; the numeric JSON channels plot directly in the Plot panel
-//! (e.g. `/object/true.x_m`).
+//! moving; `/log` (`foxglove.Log`) repeats the events for the Log panel; the
+//! numeric JSON channels plot directly in the Plot panel (e.g.
+//! `/object/true.x_m`).
 //!
 //! ```no_run
 //! let log = plate_log::read_log(std::path::Path::new("runs/paper.mcap"))?;

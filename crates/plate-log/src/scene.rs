@@ -73,7 +73,8 @@ impl SceneSpec {
     }
 }
 
-fn stamp(t_ns: u64) -> Timestamp {
+/// A Foxglove timestamp from nanoseconds.
+pub fn stamp(t_ns: u64) -> Timestamp {
     let sec = u32::try_from(t_ns / 1_000_000_000).unwrap_or(u32::MAX);
     Timestamp::new(sec, (t_ns % 1_000_000_000) as u32)
 }

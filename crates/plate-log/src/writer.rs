@@ -6,7 +6,7 @@ use std::io::BufWriter;
 use std::path::Path;
 
 use foxglove::Encode;
-use foxglove::messages::{FrameTransforms, SceneUpdate};
+use foxglove::messages::{FrameTransforms, Log, SceneUpdate, log};
 use mcap::records::MessageHeader;
 
 use crate::channels::{self, ChannelSpec, Encoding, LogMessage};
@@ -125,10 +125,10 @@ impl LogWriter {
                     spec.json_schema().as_bytes(),
                 )?,
                 Encoding::FoxgloveProtobuf => {
-                    let s = if spec.schema_name == channels::TF.schema_name {
-                        FrameTransforms::get_schema()
-                    } else {
-                        SceneUpdate::get_schema()
+                    let s = match spec.schema_name {
+                        "foxglove.FrameTransforms" => FrameTransforms::get_schema(),
+                        "foxglove.SceneUpdate" => SceneUpdate::get_schema(),
+                        _ => Log::get_schema(),
                     }
                     .ok_or(LogError::MissingSchema(spec.schema_name))?;
                     w.add_schema(&s.name, &s.encoding, &s.data)?
@@ -207,6 +207,30 @@ impl LogWriter {
         self.buf.clear();
         serde_json::to_writer(&mut self.buf, msg).map_err(LogError::Encode)?;
         self.raw(M::CHANNEL, msg.tick())
+    }
+
+    /// Writes an event to `/events` and, as a `foxglove.Log` line, to `/log`.
+    /// `level` is `info`, `warn` or `error` (anything else logs as unknown).
+    pub fn write_event(&mut self, ev: &crate::EventMsg) -> Result<(), LogError> {
+        self.write(ev)?;
+        let level = match ev.level.as_str() {
+            "info" => log::Level::Info,
+            "warn" => log::Level::Warning,
+            "error" => log::Level::Error,
+            _ => log::Level::Unknown,
+        };
+        let msg = Log {
+            timestamp: Some(crate::scene::stamp(tick_ns(ev.tick))),
+            level: level as i32,
+            message: format!("{}: {}", ev.kind, ev.message),
+            name: "plate-ctl".into(),
+            file: String::new(),
+            line: 0,
+        };
+        self.buf.clear();
+        msg.encode(&mut self.buf)
+            .map_err(|e| LogError::Protobuf(e.to_string()))?;
+        self.raw(&channels::LOG, ev.tick)
     }
 
     /// Writes the transforms (`/tf`) if `tick` is on the transform grid, and

@@ -70,7 +70,7 @@ fn write_log(path: &Path, ticks: u64, finish: bool) -> Vec<SetpointMsg> {
         .unwrap();
         sps.push(sp);
     }
-    w.write(&EventMsg {
+    w.write_event(&EventMsg {
         tick: ticks,
         level: "info".into(),
         kind: "end".into(),
@@ -156,6 +156,11 @@ fn foxglove_channels_decode() {
     let ids: Vec<_> = s.entities.iter().map(|e| e.id.as_str()).collect();
     assert_eq!(ids, ["plate", "object", "goal"]);
     assert_eq!(s.entities[1].triangles[0].points.len(), 3 * 64);
+    let logs = read_raw(&p, "/log").unwrap();
+    assert_eq!(logs.len(), 1);
+    let l = foxglove::messages::Log::decode(&logs[0].1[..]).unwrap();
+    assert_eq!(l.level, foxglove::messages::log::Level::Info as i32);
+    assert_eq!(l.message, "end: done \"quoted\" ünïcode");
 }
 
 /// A process killed mid-run leaves the chunks closed so far: at most 1 s
