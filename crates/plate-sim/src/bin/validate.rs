@@ -3,7 +3,8 @@
 //! Runs every validation scenario in plate-core and in the rapier scene,
 //! prints the comparison table and writes it as `validation.md` and
 //! `validation.csv` under `--out` (default `target/validation/`). Exits
-//! with status 1 if a row fails its tolerance.
+//! with status 1 if a row fails its tolerance without a documented known
+//! gap (README validation section).
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -112,7 +113,13 @@ fn run(args: Args) -> Result<bool, SimError> {
         })?;
         println!("wrote {}", path.display());
     }
-    Ok(rows.iter().all(Row::pass))
+    for r in rows.iter().filter(|r| !r.pass()) {
+        match r.known_gap {
+            Some(why) => println!("known gap: {}: {why}", r.scenario),
+            None => println!("FAILED: {}", r.scenario),
+        }
+    }
+    Ok(rows.iter().all(Row::acceptable))
 }
 
 fn print_row(r: &Row) {
@@ -123,7 +130,13 @@ fn print_row(r: &Row) {
         r.rapier,
         r.difference(),
         r.tolerance,
-        if r.pass() { "ok" } else { "FAIL" }
+        if r.pass() {
+            "ok"
+        } else if r.known_gap.is_some() {
+            "FAIL (known gap)"
+        } else {
+            "FAIL"
+        }
     );
     let _ = std::io::stdout().flush();
 }
