@@ -36,7 +36,7 @@ enum ShapeArg {
 
 /// rapier behind the plate-wire protocol on UDP.
 #[derive(Parser, Debug)]
-#[command(version, about)]
+#[command(version, about, allow_negative_numbers = true)]
 struct Args {
     /// Address to bind (loopback by default: the protocol has no
     /// authentication).
