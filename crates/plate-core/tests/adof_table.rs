@@ -1,6 +1,6 @@
 //! The computed Table I (issue 7) against the paper's.
 //!
-//! The standard sweep (2 472 runs of the paper's disk, about 10 s in release)
+//! The standard sweep (2 484 runs of the paper's disk, about 10 s in release)
 //! is computed once and shared. It agrees with the paper's Table I on seven
 //! of the nine patterns. On (d) (X, Θ_Y)/(Y, Θ_X) and (f) (Z, Θ_X)/(Z, Θ_Y)
 //! the model finds no n_Z and no cross force at all, to round-off: every

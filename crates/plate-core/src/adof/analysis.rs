@@ -230,6 +230,10 @@ pub struct SweepConfig {
     /// Fundamental frequencies \[Hz\]; each period must be a whole number of
     /// steps.
     pub frequencies_hz: Vec<f64>,
+    /// Extra, slow frequencies \[Hz\] for single-DOF runs of the tilts Θ_X,
+    /// Θ_Y only (quasi-static tilts as the paper's eq. (14); their Θ̈ stays
+    /// small even when the tilt axis is far from the object).
+    pub slow_tilt_hz: Vec<f64>,
     /// X, Y: `A ω²` / (μ g).
     pub translation_accel: Vec<f64>,
     /// Z: `A ω²` / g.
@@ -256,16 +260,17 @@ pub struct SweepConfig {
 }
 
 impl SweepConfig {
-    /// The sweep behind the printed table: 2 and 5 Hz, two amplitudes per
-    /// DOF, κ ∈ {−0.15, 0, 0.15}, four relative phases; from rest at
+    /// The sweep behind the printed table: 2 and 5 Hz (and 1 Hz for single
+    /// tilts), two amplitudes per DOF, κ ∈ {−0.15, 0, 0.15}, four relative phases; from rest at
     /// (40, −8) mm, θ = 0 (12.8 mm from the plate centre, where the pivot is,
     /// so that the Θ_Z axis is not at the object; close enough that a 4 mm
     /// move keeps the disk on the plate); runs of at most 1.5 s, stopped at
-    /// 4 mm of travel (2 472 runs in all, shared single-DOF runs counted
+    /// 4 mm of travel (2 484 runs in all, shared single-DOF runs counted
     /// once).
     pub fn standard() -> Self {
         Self {
             frequencies_hz: alloc::vec![2.0, 5.0],
+            slow_tilt_hz: alloc::vec![1.0],
             translation_accel: alloc::vec![0.9, 1.8],
             vertical_accel: alloc::vec![0.35, 0.7],
             tilt_amplitude: alloc::vec![12f64.to_radians(), 34f64.to_radians()],
@@ -286,7 +291,7 @@ impl SweepConfig {
         if self.frequencies_hz.is_empty() {
             return Err(empty("sweep frequencies"));
         }
-        for &f in &self.frequencies_hz {
+        for &f in self.frequencies_hz.iter().chain(self.slow_tilt_hz.iter()) {
             positive(
                 "sweep frequency [Hz]",
                 f,
@@ -626,7 +631,12 @@ impl PairEvidence {
 /// All motions of the sweep for one DOF alone.
 fn single_motions(cfg: &SweepConfig, dof: Dof, mu: f64, g: f64) -> Vec<MotionSpec> {
     let mut out = Vec::new();
-    for &f in &cfg.frequencies_hz {
+    let slow: &[f64] = if matches!(dof, Dof::ThetaX | Dof::ThetaY) {
+        &cfg.slow_tilt_hz
+    } else {
+        &[]
+    };
+    for &f in cfg.frequencies_hz.iter().chain(slow.iter()) {
         for a in cfg.amplitudes(dof, f, mu, g) {
             for k in [-cfg.asymmetry, 0.0, cfg.asymmetry] {
                 let w = Harmonic2 {
