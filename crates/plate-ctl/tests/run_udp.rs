@@ -11,6 +11,7 @@ use common::*;
 
 use std::net::UdpSocket;
 use std::sync::Arc;
+use std::sync::Mutex;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
 
@@ -18,10 +19,27 @@ use plate_core::{Model, ModelParams, ObjectState, PlateState};
 use plate_log::{SummaryMsg, read_log, read_messages};
 use plate_wire::{Command, ObjectPose, PlateSample, Reply};
 
+/// One test at a time: the real-time case needs its plant thread to answer
+/// within `reply_wait_us`, which a CPU-bound neighbour test on this 2-core
+/// machine could prevent.
+static SERIAL: Mutex<()> = Mutex::new(());
+
+fn serial() -> std::sync::MutexGuard<'static, ()> {
+    SERIAL.lock().unwrap_or_else(|e| e.into_inner())
+}
+
 /// A lockstep plant on 127.0.0.1: the plate-core model with ideal
 /// actuators (what the built-in plant does), answering at most
 /// `answer_setpoints` SetPoint commands.
 fn spawn_plant(answer_setpoints: u64) -> (u16, Arc<AtomicBool>, std::thread::JoinHandle<()>) {
+    spawn_plant_opts(answer_setpoints, u64::MAX)
+}
+
+/// As [`spawn_plant`], and reporting the object fallen from step `fell_at` on.
+fn spawn_plant_opts(
+    answer_setpoints: u64,
+    fell_at: u64,
+) -> (u16, Arc<AtomicBool>, std::thread::JoinHandle<()>) {
     let sock = UdpSocket::bind("127.0.0.1:0").unwrap();
     let port = sock.local_addr().unwrap().port();
     sock.set_read_timeout(Some(Duration::from_millis(50)))
@@ -29,6 +47,10 @@ fn spawn_plant(answer_setpoints: u64) -> (u16, Arc<AtomicBool>, std::thread::Joi
     let stop = Arc::new(AtomicBool::new(false));
     let st = stop.clone();
     let h = std::thread::spawn(move || {
+        // Answer like a real-time plant would: under SCHED_FIFO (below the
+        // loop's 80) when allowed, so that a busy machine does not delay
+        // the replies past the loop's wait (falls back silently otherwise).
+        let _ = plate_ctl::rt::setup_realtime(70, None);
         let mut model = Model::new(ModelParams::paper_disk()).unwrap();
         let mut obj = ObjectState::default();
         let mut plate = PlateState::default();
@@ -83,7 +105,7 @@ fn spawn_plant(answer_setpoints: u64) -> (u16, Arc<AtomicBool>, std::thread::Joi
                     theta_rad: obj.theta,
                 },
                 object_pose_valid: true,
-                fell: false,
+                fell: tick >= fell_at,
                 lift_off: false,
             };
             sock.send_to(&reply.encode().unwrap(), from).unwrap();
@@ -94,6 +116,7 @@ fn spawn_plant(answer_setpoints: u64) -> (u16, Arc<AtomicBool>, std::thread::Joi
 
 #[test]
 fn udp_plant_reaches_the_goal_like_the_builtin_one() {
+    let _serial = serial();
     let dir = tempfile::tempdir().unwrap();
     let (port, stop, h) = spawn_plant(u64::MAX);
     let (udp_log, builtin_log) = (dir.path().join("udp.mcap"), dir.path().join("builtin.mcap"));
@@ -147,11 +170,22 @@ fn udp_plant_reaches_the_goal_like_the_builtin_one() {
 }
 
 fn silent_case(fast: bool) {
+    let _serial = serial();
     let dir = tempfile::tempdir().unwrap();
     // Answers 1500 set-points (1.5 s), then goes silent.
     let (port, stop, h) = spawn_plant(1500);
     let log_path = dir.path().join("silent.mcap");
-    let cfg = paper_config();
+    // Real time: the longest reply wait the config allows (900 µs).
+    let cfg = if fast {
+        paper_config()
+    } else {
+        config_with(
+            dir.path(),
+            "wait.toml",
+            "reply_wait_us = 600.0",
+            "reply_wait_us = 900.0",
+        )
+    };
     let plant = format!("udp://127.0.0.1:{port}");
     let mut args = vec![
         "run",
@@ -247,6 +281,7 @@ fn silent_plant_faults_within_the_timeout_realtime() {
 
 #[test]
 fn no_plant_at_all_is_a_clear_error() {
+    let _serial = serial();
     // Nothing listens on this port (bound, then dropped).
     let port = UdpSocket::bind("127.0.0.1:0")
         .unwrap()
@@ -266,4 +301,45 @@ fn no_plant_at_all_is_a_clear_error() {
     let (_, err) = texts(&o);
     assert_eq!(o.status.code(), Some(3), "{err}");
     assert!(err.contains("did not answer Reset within 1000 ms"), "{err}");
+}
+
+#[test]
+fn a_fallen_object_ends_the_run() {
+    let _serial = serial();
+    let dir = tempfile::tempdir().unwrap();
+    let (port, stop, h) = spawn_plant_opts(u64::MAX, 700);
+    let log_path = dir.path().join("fell.mcap");
+    let plant = format!("udp://127.0.0.1:{port}");
+    let cfg = paper_config();
+    let o = run(&[
+        "run",
+        "--config",
+        s(&cfg),
+        "--log",
+        s(&log_path),
+        "--fast",
+        "--quiet",
+        "--plant",
+        &plant,
+    ]);
+    let (out, err) = texts(&o);
+    stop.store(true, Ordering::Relaxed);
+    h.join().unwrap();
+    assert_eq!(o.status.code(), Some(5), "{out}\n{err}");
+    assert!(err.contains("left the plate"), "{err}");
+    let log = read_log(&log_path).unwrap();
+    assert!(log.complete);
+    let sum: SummaryMsg = read_messages(&log_path).unwrap().remove(0);
+    assert_eq!(sum.end_reason, "fell");
+    // The reply to command 699 (plant step 700) is the first with the flag:
+    // tick 700 sees it and ends the run before commanding anything.
+    assert_eq!(log.channel("/plate/setpoint").unwrap().len(), 700);
+    let ev = log.channel("/events").unwrap();
+    let i = ev
+        .text("kind")
+        .unwrap()
+        .iter()
+        .position(|k| k == "fell")
+        .expect("no fell event");
+    assert_eq!(ev.u64("tick").unwrap()[i], 700);
 }
