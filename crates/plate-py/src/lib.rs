@@ -2,10 +2,10 @@
 //!
 //! The private native module `hyperplate._native`: thin pyo3 + rust-numpy
 //! wrappers over plate-core (and plate-log's reader). Each function converts
-//! its inputs ([`conv`]), calls the core (with the GIL released for anything
+//! its inputs (module `conv`), calls the core (with the GIL released for anything
 //! that loops) and converts the result to numpy arrays; there is no physics
 //! or control logic here. Core errors become the exception tree of
-//! `hyperplate._errors` ([`errors`]); panics are caught at the boundary.
+//! `hyperplate._errors` (module `errors`); panics are caught at the boundary.
 //!
 //! The public API is the pure-Python package in `python/hyperplate/`; the
 //! signatures here are typed in `python/hyperplate/_native.pyi`.
