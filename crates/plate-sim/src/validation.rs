@@ -716,6 +716,45 @@ pub fn spin_friction(rep: &Representation) -> Result<Row, SimError> {
     })
 }
 
+/// [`spin_friction`] at other ratios of sliding to spinning: rapier
+/// matches the exact Coulomb integral for pure spin and for fast sliding,
+/// and brakes the spin too weakly in between (where the slip direction at
+/// a contact is neither along nor across its lever arm).
+///
+/// # Errors
+/// Either simulator's error.
+pub fn spin_study(rep: &Representation) -> Result<Vec<Row>, SimError> {
+    let w = 0.75;
+    [0.0, 0.01, 0.025, 0.1, 0.3]
+        .iter()
+        .map(|&v| {
+            let mut case = Case::paper_disk([0.05, 0.0, 0.0]);
+            case.velocity = [v, 0.0, w];
+            let traj = ConstantAcceleration {
+                x_ddot: 0.0,
+                theta: 0.0,
+            };
+            let d = 0.001;
+            let core = (run_core(&case, &traj, d)?.omega[1] - w) / d;
+            let rapier = (run_rapier(&case, rep, &traj, d)?.omega[1] - w) / d;
+            let ob = &case.object;
+            let Shape::Disk { radius } = ob.shape else {
+                unreachable!("the paper's object is a disk")
+            };
+            Ok(Row {
+                scenario: format!("spin friction: disk sliding {v} m/s and spinning {w} rad/s"),
+                quantity: "ω̇ over 1 ms [rad/s²]",
+                paper: Some(exact_spin_deceleration(radius, ob.mass, ob.mu, v, w)),
+                core,
+                rapier,
+                tolerance: Tolerance::Info,
+                note: "representation study".into(),
+                known_gap: None,
+            })
+        })
+        .collect()
+}
+
 /// The pressure field of eq. (3) in rapier: at t = 50 ms of the rotation
 /// experiment (Θ̈ = +206.7 rad/s², Θ̇ = 0) the balls' normal forces,
 /// regressed on their y in Σm, give ∂p/∂y; eq. (3) says m Θ̈ / A. The row

@@ -91,6 +91,10 @@ fn run(args: Args) -> Result<bool, SimError> {
             print_row(&row);
             rows.push(row);
         }
+        for row in validation::spin_study(&rep)? {
+            print_row(&row);
+            rows.push(row);
+        }
         for row in validation::threshold_study(&[5e-4, 2.5e-4, 6.25e-5])? {
             print_row(&row);
             rows.push(row);
