@@ -153,3 +153,38 @@ fn limits_that_cannot_make_a_primitive_are_refused() {
         .is_err()
     );
 }
+
+#[test]
+fn reachable_region_of_the_paper_disk() {
+    let c = Controller::new(params()).unwrap();
+    let (x0, x1, y0, y1) = c.reachable_region();
+    println!("reachable: x in [{x0}, {x1}], y in [{y0}, {y1}]");
+    // the paper's starts and goals are inside it
+    for (x, y) in [
+        (0.0251, 0.0),
+        (0.07, 0.0),
+        (0.05, -0.0301),
+        (0.03, -0.02),
+        (0.07, 0.02),
+    ] {
+        assert!(x >= x0 && x <= x1 && y >= y0 && y <= y1, "({x}, {y})");
+    }
+    // a disk centre 10 mm from the edge overhangs by 24 mm: refused
+    let mut c = c;
+    assert!(matches!(
+        c.set_goal(Goal::from_mm_deg(10.0, 0.0, 0.0)),
+        Err(ControlError::GoalUnreachable { .. })
+    ));
+    assert!(c.set_goal(Goal::from_mm_deg(50.0, 42.0, 0.0)).is_err());
+    // inside the rectangle but at its corner the disk overhangs two edges
+    let e = c
+        .check_goal(&Goal {
+            x: x0 + 1e-4,
+            y: y1 - 1e-4,
+            theta: 0.0,
+        })
+        .unwrap_err();
+    assert!(e.to_string().contains("overhangs"), "{e}");
+    // symmetric plate, symmetric region (1 µm: round-off of the 0.5 mm steps)
+    assert!((x0 + x1 - 0.1).abs() < 1e-6 && (y0 + y1).abs() < 1e-6);
+}

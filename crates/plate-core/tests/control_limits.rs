@@ -57,9 +57,9 @@ proptest! {
 
     #[test]
     fn setpoints_stay_inside_the_limits(
-        start in (0.02f64..0.08, -0.03f64..0.03, -3.0f64..3.0),
-        goal in (0.02f64..0.08, -0.03f64..0.03, -3.0f64..3.0),
-        goal2 in (0.02f64..0.08, -0.03f64..0.03, -3.0f64..3.0),
+        start in (0.025f64..0.075, -0.025f64..0.025, -3.0f64..3.0),
+        goal in (0.025f64..0.075, -0.025f64..0.025, -3.0f64..3.0),
+        goal2 in (0.025f64..0.075, -0.025f64..0.025, -3.0f64..3.0),
         goal2_tick in 0u64..3000,
         seed in any::<u64>(),
         what in inject(),
@@ -90,7 +90,8 @@ proptest! {
                     Inject::NanObservation => obs = Some(Observation { x: f64::NAN, ..base }),
                     Inject::NanPlate => plate.theta_dot = f64::INFINITY,
                     Inject::PlateOffset => plate.x += 0.01,
-                    Inject::Jump => obs = Some(Observation { x: o.x - 0.03, ..base }),
+                    // 30 mm towards the plate's middle: a jump, still on the plate
+                    Inject::Jump => obs = Some(Observation { x: o.x + if o.x < 0.05 { 0.03 } else { -0.03 }, ..base }),
                     Inject::OffPlate => obs = Some(Observation { x: 0.2, ..base }),
                 }
             }

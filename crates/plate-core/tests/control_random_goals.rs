@@ -1,15 +1,16 @@
-//! 100 random start/goal pairs for the paper's disk in the reachable region
-//! (x in [20, 80] mm, y in [-30, 30] mm, any heading), fixed seed, vision
-//! noise on: at least 95 % must reach the goal (±2 mm, ±3°) and stay there
-//! within 20 s of simulated time, without a fall or a fault.
+//! 100 random start/goal pairs for the paper's disk, both drawn uniformly
+//! from the controller's own reachable region (any heading), fixed seed,
+//! vision noise on: at least 95 % must reach the goal (±2 mm, ±3°) and stay
+//! there to the end of the 20 s run, reached by 19 s, without a fall.
 //!
-//! The region: the plate is 100 mm × 100 mm; a 34 mm disk whose centre is
-//! within 20 mm of the plate's edge overhangs it by 14 mm or more, and the
-//! y primitive's lift-off cap (|Θ̈| (|y| + r) ≤ 0.5 g cos Θ) makes moves out
-//! there slow, so the test region keeps 20 mm from every edge.
+//! The region ([`Controller::reachable_region`] and `check_goal`): the plate
+//! (100 mm × 100 mm) minus a band where the 34 mm disk overhangs the edges so
+//! far that it cannot rest there with positive pressure everywhere (for the
+//! paper's disk x in [18, 82] mm, y in [-32, 32] mm, minus the
+//! corners).
 //!
 //! `cargo test --workspace --release --test control_random_goals -- --nocapture`
-//! (about 10-20 s wall time in release).
+//! (about 10 s wall time in release).
 
 mod control_common;
 
@@ -20,16 +21,34 @@ use plate_core::control::{Axes, EventKind, SensorParams};
 #[test]
 fn random_goals_reach_at_least_95_percent_within_20_s() {
     let mut rng = Rng::new(2024);
+    let probe = plate_core::control::Controller::new(
+        plate_core::control::ControllerParams::for_model(&plate_core::ModelParams::paper_disk()),
+    )
+    .unwrap();
+    let (x_lo, x_hi, y_lo, y_hi) = {
+        let (a, b, c2, d) = probe.reachable_region();
+        (a * 1e3, b * 1e3, c2 * 1e3, d * 1e3)
+    };
+    println!("reachable region: x in [{x_lo:.1}, {x_hi:.1}] mm, y in [{y_lo:.1}, {y_hi:.1}] mm");
     let n = 100;
     let mut times = Vec::new();
     let mut failures = Vec::new();
+    let mut lifted = 0;
     for i in 0..n {
-        let mut pose = || {
-            (
-                20.0 + 60.0 * rng.uniform(),
-                -30.0 + 60.0 * rng.uniform(),
+        // uniform over the reachable region: the rectangle, minus the corners
+        // where the controller refuses the goal (rejection sampling)
+        let mut pose = || loop {
+            let p = (
+                x_lo + (x_hi - x_lo) * rng.uniform(),
+                y_lo + (y_hi - y_lo) * rng.uniform(),
                 -180.0 + 360.0 * rng.uniform(),
-            )
+            );
+            if probe
+                .check_goal(&plate_core::control::Goal::from_mm_deg(p.0, p.1, p.2))
+                .is_ok()
+            {
+                break p;
+            }
         };
         let start = pose();
         let goal = pose();
@@ -41,6 +60,7 @@ fn random_goals_reach_at_least_95_percent_within_20_s() {
             p.tolerance.position = 2e-3;
             p.tolerance.angle = 3f64.to_radians();
         });
+        lifted += res.has(EventKind::LiftOff) as usize;
         let bad = res.has(EventKind::Fell)
             || res.has(EventKind::Fault(
                 plate_core::control::FaultReason::VisionLost,
@@ -69,6 +89,7 @@ fn random_goals_reach_at_least_95_percent_within_20_s() {
         rate * 100.0,
         times.last().unwrap_or(&f64::NAN)
     );
+    println!("runs with a lift-off event: {lifted} / {n}");
     for f in &failures {
         println!("failed: {f:?}");
     }

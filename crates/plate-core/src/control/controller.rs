@@ -92,9 +92,16 @@ pub struct Tuning {
     /// Fault if no frame arrives for this long while one is needed \[s\]
     /// (default 0.3, range (0, 10]).
     pub vision_timeout: f64,
-    /// The reachable region is the plate shrunk by this margin \[m\] (default
-    /// 0.005, range [0, 0.05]).
+    /// The reachable region is at least this far inside the plate's edges
+    /// \[m\] (default 0.005, range [0, 0.05]).
     pub goal_margin: f64,
+    /// ... and the object resting there must press on the plate everywhere:
+    /// the smallest contact pressure of the linear field over the supported
+    /// part, relative to the mean, at least this (default 0.2, range [0, 1)).
+    /// A centre too close to an edge overhangs so far that the plant's
+    /// pressure turns negative even at rest (for the paper's disk about 12 mm
+    /// from an edge), and any Θ̈ tips it.
+    pub goal_min_support: f64,
     /// Fault braking uses this fraction of the acceleration limits (default
     /// 0.5, range (0, 1]); every cycle is checked brakeable at 0.9 × that.
     pub fault_decel_fraction: f64,
@@ -138,6 +145,7 @@ impl Default for Tuning {
             measure_frames: 15,
             vision_timeout: 0.3,
             goal_margin: 0.005,
+            goal_min_support: 0.2,
             fault_decel_fraction: 0.5,
             max_object_speed: 1.0,
             jump_slack: 0.005,
@@ -235,6 +243,12 @@ impl Tuning {
         )?;
         check_range("tuning.vision_timeout [s]", self.vision_timeout, 1e-3, 10.0)?;
         check_range("tuning.goal_margin [m]", self.goal_margin, 0.0, 0.05)?;
+        check_range(
+            "tuning.goal_min_support [-]",
+            self.goal_min_support,
+            0.0,
+            0.999,
+        )?;
         check_range(
             "tuning.fault_decel_fraction [-]",
             self.fault_decel_fraction,
@@ -457,6 +471,37 @@ pub struct Controller {
     fault: Option<FaultReason>,
     rot_unit: Option<RotUnit>,
     pending_y: Option<(YSearch, [f64; 3])>,
+    region: (f64, f64, f64, f64),
+}
+
+/// The reachable rectangle: the plate shrunk by the goal margin, then each
+/// side moved in (0.5 mm steps) until the object resting at that side's
+/// middle keeps [`Tuning::goal_min_support`] (the corners of the rectangle
+/// need not: [`Controller::check_goal`] tests each goal itself).
+fn reachable(p: &ControllerParams) -> (f64, f64, f64, f64) {
+    let pl = &p.plate;
+    let t = &p.tuning;
+    let m = t.goal_margin;
+    let ok = |x: f64, y: f64| {
+        super::predict::pressure_margin_n(x, y, p.object_radius, pl, p.gravity, 0.0, 48)
+            >= t.goal_min_support
+    };
+    let (mut x0, mut x1, mut y0, mut y1) = (pl.x_min + m, pl.x_max - m, pl.y_min + m, pl.y_max - m);
+    let step = 0.5e-3;
+    let (xm, ym) = (0.5 * (pl.x_min + pl.x_max), 0.5 * (pl.y_min + pl.y_max));
+    while x0 < xm && !ok(x0, ym) {
+        x0 += step;
+    }
+    while x1 > xm && !ok(x1, ym) {
+        x1 -= step;
+    }
+    while y0 < ym && !ok(xm, y0) {
+        y0 += step;
+    }
+    while y1 > ym && !ok(xm, y1) {
+        y1 -= step;
+    }
+    (x0, x1, y0, y1)
 }
 
 impl Controller {
@@ -501,6 +546,7 @@ impl Controller {
             fault: None,
             rot_unit,
             pending_y: None,
+            region: reachable(&params),
         })
     }
 
@@ -509,17 +555,39 @@ impl Controller {
         &self.params
     }
 
-    /// The reachable region for goal centres: (x_min, x_max, y_min, y_max) \[m\].
+    /// The rectangle of reachable goal centres: (x_min, x_max, y_min, y_max)
+    /// \[m\]: inside the plate by [`Tuning::goal_margin`] and, on the
+    /// rectangle's mid-lines, where the object resting there keeps
+    /// [`Tuning::goal_min_support`] (computed at construction; for the
+    /// paper's disk on the paper's plate x ∈ \[18, 82\] mm, y ∈ \[−32, 32\]
+    /// mm). Towards its corners a goal must also pass the support
+    /// test itself ([`Controller::check_goal`]).
     pub fn reachable_region(&self) -> (f64, f64, f64, f64) {
-        let p = &self.params.plate;
-        let m = self.params.tuning.goal_margin;
-        (p.x_min + m, p.x_max - m, p.y_min + m, p.y_max - m)
+        self.region
     }
 
     /// Sets the goal. Refuses a non-finite goal and a centre outside the
-    /// reachable region ([`Controller::reachable_region`]). A running cycle
+    /// reachable region ([`Controller::reachable_region`]): off the plate, or
+    /// so close to an edge that the object overhangs too far to be held or
+    /// moved. A running cycle
     /// finishes first; the scheme then restarts from step 1 of Fig. 9.
     pub fn set_goal(&mut self, goal: Goal) -> Result<(), ControlError> {
+        self.check_goal(&goal)?;
+        self.goal = Some(goal);
+        self.pending_y = None;
+        self.planner.reset();
+        self.cycles = 0;
+        if self.fault.is_none() && self.cycle.is_none() {
+            self.mode = Mode::Hold;
+        }
+        Ok(())
+    }
+
+    /// Whether [`Controller::set_goal`] would accept `goal`: finite, centre
+    /// inside [`Controller::reachable_region`], and the object resting there
+    /// keeps [`Tuning::goal_min_support`] (otherwise
+    /// [`ControlError::ParamOutOfRange`] names the support margin).
+    pub fn check_goal(&self, goal: &Goal) -> Result<(), ControlError> {
         if !(goal.x.is_finite() && goal.y.is_finite() && goal.theta.is_finite()) {
             return Err(ControlError::GoalNotFinite {
                 x: goal.x,
@@ -538,12 +606,23 @@ impl Controller {
                 y_max,
             });
         }
-        self.goal = Some(goal);
-        self.pending_y = None;
-        self.planner.reset();
-        self.cycles = 0;
-        if self.fault.is_none() && self.cycle.is_none() {
-            self.mode = Mode::Hold;
+        let p = &self.params;
+        let support = super::predict::pressure_margin_n(
+            goal.x,
+            goal.y,
+            p.object_radius,
+            &p.plate,
+            p.gravity,
+            0.0,
+            48,
+        );
+        if support < p.tuning.goal_min_support {
+            return Err(ControlError::ParamOutOfRange {
+                name: "goal: contact support at rest there (min / mean pressure; the object overhangs the plate edges too far) [-]",
+                value: support,
+                min: p.tuning.goal_min_support,
+                max: 1.0,
+            });
         }
         Ok(())
     }

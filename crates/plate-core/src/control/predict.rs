@@ -107,7 +107,7 @@ mod tests {
 }
 
 /// Cells across the bounding disk in [`pressure_margin`].
-const MARGIN_CELLS: usize = 12;
+const MARGIN_CELLS: usize = 16;
 
 /// The smallest contact pressure over the supported part of the object,
 /// relative to the mean (1: uniform, ≤ 0: lift-off or tipping), for an object
@@ -129,7 +129,21 @@ pub(crate) fn pressure_margin(
     normal0: f64,
     theta_ddot: f64,
 ) -> f64 {
-    let n = MARGIN_CELLS;
+    pressure_margin_n(x, y, radius, plate, normal0, theta_ddot, MARGIN_CELLS)
+}
+
+/// [`pressure_margin`] on an `n` × `n` grid (finer grids resolve the
+/// overhang better: the margin moves in steps of one cell as cells cross
+/// the edge).
+pub(crate) fn pressure_margin_n(
+    x: f64,
+    y: f64,
+    radius: f64,
+    plate: &crate::PlateGeometry,
+    normal0: f64,
+    theta_ddot: f64,
+    n: usize,
+) -> f64 {
     let h = 2.0 * radius / n as f64;
     let r2 = radius * radius;
     let (mut load, mut lx, mut ly) = (0.0, 0.0, 0.0);
@@ -199,7 +213,7 @@ mod margin_tests {
     fn margin_matches_the_closed_form_when_fully_supported() {
         // fully supported disk: min pressure at the far edge, (g + Θ̈ (y − r)) /
         // (g + Θ̈ y); the 12-cell grid's outermost cell centres sit inside the
-        // rim, so allow 15 % of the gradient term
+        // rim, so allow 15 % of the gradient term (16 cells)
         let p = PlateGeometry::default();
         let (g, r, y, b) = (9.8, 0.02, 0.0, 200.0);
         let m = pressure_margin(0.05, y, r, &p, g, b);
