@@ -56,7 +56,7 @@ from .control import (
     run,
     run_batch,
 )
-from .log import Channel, LogData, read_log
+from .log import Channel, LogData, Transforms, read_log
 from .model import STANDARD_GRAVITY, Disk, Model, Object, ObjectState, Plate, Polygon, Rectangle, Shape
 from .simulate import (
     OBJECT_FIELDS,
@@ -128,4 +128,5 @@ __all__ = [
     "read_log",
     "LogData",
     "Channel",
+    "Transforms",
 ]

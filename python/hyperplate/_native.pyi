@@ -54,6 +54,7 @@ def trajectory_states(trajectory: Any, t: NDArray[np.float64], /) -> NDArray[np.
 
 # logs: {"channels": {topic: {...}}, "metadata", "complete", "stopped_early", "messages"}
 def read_log(path: str, /) -> dict[str, Any]: ...
+def read_transforms(path: str, topic: str, /) -> dict[str, Any]: ...
 
 # closed loop (limits: hyperplate.Limits, sensor: hyperplate.SensorModel;
 # tolerance [position m, angle rad]; goal [x, y, theta]; -1 = no early stop)

@@ -28,7 +28,7 @@ from numpy.typing import NDArray
 from . import _native
 from ._errors import PlateTypeError
 
-__all__ = ["Channel", "LogData", "read_log"]
+__all__ = ["Channel", "LogData", "Transforms", "read_log"]
 
 
 @dataclass(frozen=True, repr=False, eq=False)
@@ -86,6 +86,44 @@ class Channel:
 
 
 @dataclass(frozen=True, repr=False, eq=False)
+class Transforms:
+    """The transforms of one parent → child pair from a ``foxglove.FrameTransforms``
+    channel, one row per message that carried the pair.
+
+    Attributes:
+        parent, child: the frame names (e.g. ``"world"``, ``"plate"``).
+        time: log time of each message [s]; log_time_ns: the same in ns.
+        stamp: the transform's own timestamp [s].
+        translation: ``(n, 3)`` [m], the child's origin in the parent frame.
+        rotation: ``(n, 4)`` unit quaternions ``(x, y, z, w)``.
+    """
+
+    parent: str
+    child: str
+    time: NDArray[np.float64]
+    log_time_ns: NDArray[np.uint64]
+    stamp: NDArray[np.float64]
+    translation: NDArray[np.float64]
+    rotation: NDArray[np.float64]
+
+    def __len__(self) -> int:
+        return len(self.time)
+
+    def angle_about(self, axis: str) -> NDArray[np.float64]:
+        """The rotation angle [rad] for quaternions about one axis (``"x"``,
+        ``"y"`` or ``"z"``): Θ for ``world → plate`` (about x), θ for
+        ``plate → object`` (about z), wrapped to (−π, π]."""
+        k = {"x": 0, "y": 1, "z": 2}.get(axis)
+        if k is None:
+            raise PlateTypeError(f"axis: expected 'x', 'y' or 'z', got {axis!r}")
+        a: NDArray[np.float64] = 2.0 * np.arctan2(self.rotation[:, k], self.rotation[:, 3])
+        return np.angle(np.exp(1j * a))
+
+    def __repr__(self) -> str:
+        return f"Transforms({self.parent!r} -> {self.child!r}, n={len(self)})"
+
+
+@dataclass(frozen=True, repr=False, eq=False)
 class LogData:
     """A whole log.
 
@@ -122,6 +160,35 @@ class LogData:
         counts = ", ".join(f"{k}: {len(v)}" for k, v in self.channels.items())
         state = "complete" if self.complete else f"incomplete ({self.stopped_early})"
         return f"LogData({self.path!r}, {state}, {{{counts}}})"
+
+    def transforms(self, topic: str = "/tf") -> dict[str, Transforms]:
+        """Decode a ``foxglove.FrameTransforms`` channel (default ``/tf``)
+        into one :class:`Transforms` per ``"parent->child"`` pair, e.g.
+        ``log.transforms()["world->plate"].translation[:, 0]`` is X [m].
+
+        The payloads come from plate-log's reader and are decoded with the
+        ``foxglove`` crate's protobuf types (no second MCAP parser)."""
+        ch = self[topic]
+        if ch.schema_name != "foxglove.FrameTransforms":
+            raise PlateTypeError(f"{topic} has schema {ch.schema_name}, not foxglove.FrameTransforms")
+        raw = _native.read_transforms(self.path, topic)
+        parent = np.asarray(raw["parent"], dtype=str) if raw["parent"] else np.zeros(0, dtype="<U1")
+        child = np.asarray(raw["child"], dtype=str) if raw["child"] else np.zeros(0, dtype="<U1")
+        out: dict[str, Transforms] = {}
+        pairs = sorted(set(zip(parent.tolist(), child.tolist())))
+        for p, c in pairs:
+            sel = (parent == p) & (child == c)
+            ns = raw["log_time_ns"][sel]
+            out[f"{p}->{c}"] = Transforms(
+                parent=p,
+                child=c,
+                time=ns.astype(np.float64) / 1e9,
+                log_time_ns=ns,
+                stamp=raw["stamp_ns"][sel].astype(np.float64) / 1e9,
+                translation=raw["translation"][sel],
+                rotation=raw["rotation"][sel],
+            )
+        return out
 
     def series(self) -> Any:
         """The plate and object time series for :mod:`hyperplate.plot`.

@@ -111,6 +111,40 @@ def test_protobuf_channels_times_match_decoded_messages(log_path: Path) -> None:
     assert checked == len(log["/tf"]) > 0
 
 
+def test_decoded_transforms_match_mcap_protobuf_support(log_path: Path) -> None:
+    log = hp.read_log(log_path)
+    mine = log.transforms()
+    ref: dict[str, dict[str, list]] = defaultdict(lambda: {"t": [], "tr": [], "q": [], "stamp": []})
+    with open(log_path, "rb") as f:
+        reader = make_reader(f, decoder_factories=[DecoderFactory()])
+        for _, _, m, d in reader.iter_decoded_messages(topics=["/tf"], log_time_order=False):
+            for tr in d.transforms:
+                r = ref[f"{tr.parent_frame_id}->{tr.child_frame_id}"]
+                r["t"].append(m.log_time)
+                r["tr"].append([tr.translation.x, tr.translation.y, tr.translation.z])
+                r["q"].append([tr.rotation.x, tr.rotation.y, tr.rotation.z, tr.rotation.w])
+                r["stamp"].append(tr.timestamp.seconds * 10**9 + tr.timestamp.nanos)
+    assert set(mine) == set(ref) and "world->plate" in mine and "plate->object" in mine
+    for pair, r in ref.items():
+        t = mine[pair]
+        assert np.array_equal(t.log_time_ns, np.array(r["t"], dtype=np.uint64)), pair
+        # Bitwise: both decode the same protobuf doubles.
+        assert np.array_equal(t.translation.view(np.uint64), np.array(r["tr"]).view(np.uint64)), pair
+        assert np.array_equal(t.rotation.view(np.uint64), np.array(r["q"]).view(np.uint64)), pair
+        assert np.array_equal(np.round(t.stamp * 1e9).astype(np.int64), np.array(r["stamp"], dtype=np.int64)), pair
+    # Θ about x from world -> plate equals the logged plate angle at the
+    # same tick (to 1e-9 rad: quaternion round trip).
+    wp = mine["world->plate"]
+    meas = log["/plate/measured"]
+    idx = np.searchsorted(meas["tick"], wp.log_time_ns // 1_000_000)
+    th = meas["theta_rad"][idx]
+    sp = log["/plate/setpoint"]["theta_rad"][idx]
+    err = np.minimum(np.abs(wp.angle_about("x") - th), np.abs(wp.angle_about("x") - sp))
+    assert np.max(err) < 1e-9
+    with pytest.raises(hp.PlateTypeError):
+        log.transforms("/plate/measured")
+
+
 def test_structured_arrays_and_series(log_path: Path) -> None:
     log = hp.read_log(log_path)
     truth = log["/object/true"]

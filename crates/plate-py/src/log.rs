@@ -68,3 +68,76 @@ pub fn read_log<'py>(py: Python<'py>, path: PathBuf) -> PyResult<Bound<'py, PyDi
     d.set_item("messages", data.messages)?;
     Ok(d)
 }
+
+/// Decodes the `foxglove.FrameTransforms` messages of a topic (plate-log's
+/// raw payloads, the `foxglove` crate's prost decoder) into one row per
+/// transform: `message` (index of the message), `log_time_ns`, `stamp_ns`
+/// (the transform's own timestamp), `parent`, `child` (lists of str),
+/// `translation (m, 3)` \[m\] and `rotation (m, 4)` (x, y, z, w).
+#[pyfunction]
+pub fn read_transforms<'py>(
+    py: Python<'py>,
+    path: PathBuf,
+    topic: &str,
+) -> PyResult<Bound<'py, PyDict>> {
+    use foxglove::Decode;
+    use foxglove::messages::FrameTransforms;
+    let raw = py
+        .detach(|| guarded_log(|| plate_log::read_raw(&path, topic)))
+        .map_err(|e| match e {
+            Ok(le) => log_error(py, &le),
+            Err(p) => p.to_py(py),
+        })?;
+    let mut message = Vec::new();
+    let mut log_time = Vec::new();
+    let mut stamp = Vec::new();
+    let mut parent = Vec::new();
+    let mut child = Vec::new();
+    let mut tr: Vec<[f64; 3]> = Vec::new();
+    let mut rot: Vec<[f64; 4]> = Vec::new();
+    for (i, (t, bytes)) in raw.iter().enumerate() {
+        let msg = FrameTransforms::decode(&bytes[..]).map_err(|e| {
+            raise(
+                py,
+                "LogError",
+                format!("message {i} on {topic} is not a foxglove.FrameTransforms: {e}"),
+                &[],
+            )
+        })?;
+        for f in msg.transforms {
+            message.push(i as u64);
+            log_time.push(*t);
+            stamp.push(f.timestamp.map_or(0, |s| s.total_nanos()));
+            parent.push(f.parent_frame_id);
+            child.push(f.child_frame_id);
+            let v = f.translation.unwrap_or_default();
+            tr.push([v.x, v.y, v.z]);
+            let q = f.rotation.unwrap_or_default();
+            rot.push([q.x, q.y, q.z, q.w]);
+        }
+    }
+    let to2 = |rows: &[[f64; 3]]| {
+        let mut a = numpy::ndarray::Array2::<f64>::zeros((rows.len(), 3));
+        for (mut r, v) in a.rows_mut().into_iter().zip(rows) {
+            r[0] = v[0];
+            r[1] = v[1];
+            r[2] = v[2];
+        }
+        a
+    };
+    let mut q = numpy::ndarray::Array2::<f64>::zeros((rot.len(), 4));
+    for (mut r, v) in q.rows_mut().into_iter().zip(&rot) {
+        for (d, x) in r.iter_mut().zip(v) {
+            *d = *x;
+        }
+    }
+    let d = PyDict::new(py);
+    d.set_item("message", Array1::from(message).into_pyarray(py))?;
+    d.set_item("log_time_ns", Array1::from(log_time).into_pyarray(py))?;
+    d.set_item("stamp_ns", Array1::from(stamp).into_pyarray(py))?;
+    d.set_item("parent", PyList::new(py, parent)?)?;
+    d.set_item("child", PyList::new(py, child)?)?;
+    d.set_item("translation", to2(&tr).into_pyarray(py))?;
+    d.set_item("rotation", q.into_pyarray(py))?;
+    Ok(d)
+}
