@@ -117,7 +117,8 @@ class Transforms:
         if k is None:
             raise PlateTypeError(f"axis: expected 'x', 'y' or 'z', got {axis!r}")
         a: NDArray[np.float64] = 2.0 * np.arctan2(self.rotation[:, k], self.rotation[:, 3])
-        return np.angle(np.exp(1j * a))
+        wrapped: NDArray[np.float64] = np.angle(np.exp(1j * a))
+        return wrapped
 
     def __repr__(self) -> str:
         return f"Transforms({self.parent!r} -> {self.child!r}, n={len(self)})"
