@@ -89,6 +89,11 @@ pub struct Tuning {
     pub settle_ticks: u64,
     /// Frames averaged into one pose estimate (default 15, range 1..=1000).
     pub measure_frames: u32,
+    /// An estimate is only used when the means of the first and the second
+    /// half of its frames differ by at most this \[m\] (default 0.0005, about
+    /// 5 σ of that difference at the default noise): otherwise the object is
+    /// still sliding and the frames are measured again.
+    pub settle_drift: f64,
     /// Fault if no frame arrives for this long while one is needed \[s\]
     /// (default 0.3, range (0, 10]).
     pub vision_timeout: f64,
@@ -143,6 +148,7 @@ impl Default for Tuning {
             rot_extra_settle_ticks: 30,
             settle_ticks: 10,
             measure_frames: 15,
+            settle_drift: 0.0005,
             vision_timeout: 0.3,
             goal_margin: 0.005,
             goal_min_support: 0.2,
@@ -242,6 +248,7 @@ impl Tuning {
             1000.0,
         )?;
         check_range("tuning.vision_timeout [s]", self.vision_timeout, 1e-3, 10.0)?;
+        check_range("tuning.settle_drift [m]", self.settle_drift, 0.0, 1.0)?;
         check_range("tuning.goal_margin [m]", self.goal_margin, 0.0, 0.05)?;
         check_range(
             "tuning.goal_min_support [-]",
@@ -422,17 +429,37 @@ struct Accum {
     sy: f64,
     sdt: f64,
     ref_theta: f64,
+    /// sums of the first `half` frames, to tell a resting object from a moving one
+    half: u32,
+    hx: f64,
+    hy: f64,
 }
 
 impl Accum {
-    fn add(&mut self, o: &Observation) {
+    fn add(&mut self, o: &Observation, frames: u32) {
         if self.n == 0 {
             self.ref_theta = o.theta;
+            self.half = frames / 2;
         }
         self.n += 1;
         self.sx += o.x;
         self.sy += o.y;
         self.sdt += wrap_angle(o.theta - self.ref_theta);
+        if self.n <= self.half {
+            self.hx = self.sx;
+            self.hy = self.sy;
+        }
+    }
+
+    /// Distance between the mean of the first and of the second half \[m\].
+    fn drift(&self) -> f64 {
+        if self.half == 0 || self.n <= self.half {
+            return 0.0;
+        }
+        let (h, r) = (self.half as f64, (self.n - self.half) as f64);
+        let dx = (self.sx - self.hx) / r - self.hx / h;
+        let dy = (self.sy - self.hy) / r - self.hy / h;
+        libm::sqrt(dx * dx + dy * dy)
     }
     fn mean(&self) -> [f64; 3] {
         let n = self.n as f64;
@@ -809,7 +836,7 @@ impl Controller {
             && o.capture_tick >= self.measure_from
             && self.last_obs == Some(*o)
         {
-            self.acc.add(o);
+            self.acc.add(o, self.params.tuning.measure_frames);
         }
         let timeout = (self.params.tuning.vision_timeout / self.params.dt) as u64;
         let since = if self.last_obs_tick > self.wait_since {
@@ -825,7 +852,12 @@ impl Controller {
             return sp;
         }
         let est = self.acc.mean();
+        let drift = self.acc.drift();
         self.acc = Accum::default();
+        if drift > self.params.tuning.settle_drift {
+            // the object is still moving: measure again
+            return sp;
+        }
         self.estimate = Some(est);
         self.adapt_after_cycle(est);
         self.decide(goal, est, tick);
