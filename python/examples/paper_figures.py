@@ -44,11 +44,13 @@ def main() -> None:
     # Fig. 13: the paper reached 70.5 mm from 25.1 mm in 1.4 s.
     r13 = hp.run(model, hp.Goal.from_mm_deg(70.0, 0.0, 0.0), (0.0251, 0.0, 0.0), axes="x", duration=6.0)
     print(f"Fig. 13: {r13}")
+    print(f"  paper: 25.1 -> 70.5 mm in 1.4 s; here: 25.1 -> {r13.final[0] * 1e3:.1f} mm, inside 1 mm from {r13.settled_time} s")
     save(plot.fig13(r13, goal_x=0.070, title="Fig. 13 (simulated): x-directional motion"), "fig13_x_motion.png")
 
     # Fig. 15: the paper reached 20.9 mm from -30.1 mm in 1.0 s.
     r15 = hp.run(model, hp.Goal.from_mm_deg(50.0, 20.0, 0.0), (0.050, -0.0301, 0.0), axes="y", duration=6.0)
     print(f"Fig. 15: {r15}")
+    print(f"  paper: -30.1 -> 20.9 mm in 1.0 s; here: -30.1 -> {r15.final[1] * 1e3:.1f} mm, inside 1 mm from {r15.settled_time} s")
     save(plot.fig15(r15, goal_y=0.020, title="Fig. 15 (simulated): y-directional motion"), "fig15_y_motion.png")
 
     # Fig. 17: open loop, anti-phase X and Θ at 5 Hz.
@@ -62,6 +64,8 @@ def main() -> None:
     goal = hp.Goal.from_mm_deg(70.0, 20.0, 120.0)
     r19 = hp.run(model, goal, (0.040, -0.020, 0.0), duration=30.0)
     print(f"Fig. 19: {r19}")
+    spans = [(a, b, name) for a, b, name in plot.mode_phases(r19.mode_names, r19.t) if name in ("rotate", "x", "y")]
+    print("  paper: rotate 0-4.8 s, x 4.8-6.1 s, then y; here: " + ", ".join(f"{n} {a:.1f}-{b:.1f} s" for a, b, n in spans))
     save(plot.fig19(r19, goal=(goal.x, goal.y, goal.theta), title="Fig. 19 (simulated): goal set (70 mm, 20 mm, 120 deg)"), "fig19_goal_set.png")
     save(plot.top_view(r19, model.object.shape, model.plate, count=6, goal=(goal.x, goal.y, goal.theta),
                        title="goal-set run seen from above (cf. Fig. 18)"), "fig18_top_view.png")
