@@ -177,7 +177,8 @@ pub(crate) fn pressure_margin_n(
     let (cx, cy) = (sx / a, sy / a);
     let (cxx, cyy, cxy) = (sxx - a * cx * cx, syy - a * cy * cy, sxy - a * cx * cy);
     let det = cxx * cyy - cxy * cxy;
-    if !(det > 1e-30 * (cxx * cyy + 1e-300)) {
+    let tiny = 1e-30 * (cxx * cyy + 1e-300);
+    if det.is_nan() || det <= tiny {
         return -1.0;
     }
     let p0 = load / a;

@@ -581,7 +581,7 @@ pub(crate) fn design_rotation(
         }
         b_max *= 0.8;
     }
-    if !(b_max > 0.0) {
+    if b_max.is_nan() || b_max <= 0.0 {
         return None;
     }
     let nmax = t.rot_max_flat_periods.min(MAX_FLAT_PERIODS);
