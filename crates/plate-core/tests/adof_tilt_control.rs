@@ -9,6 +9,7 @@ use plate_core::adof::{TiltController, TiltMode, TiltParams, TiltRunResult, run_
 use plate_core::control::{
     Controller, ControllerParams, Goal, RunOptions, Sensor, SensorParams, run_closed_loop,
 };
+use plate_core::control::sensor::Rng;
 use plate_core::{Model, ModelParams, ObjectState};
 
 fn tilt_run(start: (f64, f64, f64), goal: (f64, f64, f64), ticks: u64, seed: u64) -> TiltRunResult {
@@ -120,6 +121,31 @@ fn tilt_plate_reaches_other_goals() {
         );
         assert_eq!(r.lift_off_ticks, 0);
     }
+}
+
+#[test]
+fn tilt_plate_reaches_random_goal_sets() {
+    // 16 random start/goal pairs over the plate's inner 50 mm x 50 mm, any
+    // headings, a seeded generator (the sensor's xoshiro), each with its
+    // own vision-noise seed: every one inside ±2 mm, ±3° within 8 s (the
+    // slowest seen is 5.7 s over 40 such goals) and without lift-off.
+    let mut rng = Rng::new(42);
+    let mut worst = 0.0f64;
+    for i in 0..16 {
+        let mut u = |a: f64, b: f64| a + (b - a) * rng.uniform();
+        let s = (u(25.0, 75.0), u(-25.0, 25.0), u(-180.0, 180.0));
+        let g = (u(25.0, 75.0), u(-25.0, 25.0), u(-180.0, 180.0));
+        let r = tilt_run(s, g, 10_000, i);
+        let t = r.settled_tick.map(|k| k as f64 * 1e-3);
+        assert!(
+            t.is_some_and(|t| t < 8.0),
+            "{s:?} -> {g:?}: settled {t:?}, final {:?}",
+            r.final_object
+        );
+        assert_eq!(r.lift_off_ticks, 0, "{s:?} -> {g:?}");
+        worst = worst.max(t.unwrap_or(f64::INFINITY));
+    }
+    println!("16 random goal sets: slowest settled at {worst:.2} s");
 }
 
 #[test]

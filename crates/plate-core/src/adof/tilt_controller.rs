@@ -79,6 +79,9 @@ pub struct TiltParams {
     pub tolerance_angle: f64,
     /// Fraction of the tolerances the controller aims inside (default 0.5).
     pub aim: f64,
+    /// Fraction of the tolerances beyond which a finished step is taken up
+    /// again (default 0.8; hysteresis against vision noise).
+    pub reenter: f64,
     /// Distance from the pivot within which the object is turned \[m\]
     /// (default 3 mm).
     pub centre_tolerance: f64,
@@ -117,6 +120,7 @@ impl TiltParams {
             tolerance_position: 2e-3,
             tolerance_angle: 3f64.to_radians(),
             aim: 0.5,
+            reenter: 0.8,
             centre_tolerance: 3e-3,
             tilt_margin: 5f64.to_radians(),
             max_hold: 0.25,
@@ -156,6 +160,13 @@ impl TiltParams {
             "(0, 1] rad",
         )?;
         positive("tilt aim", self.aim, 1.0, "a fraction in (0, 1]")?;
+        in_range(
+            "tilt reenter",
+            self.reenter,
+            self.aim,
+            1.0,
+            "a fraction in [aim, 1]",
+        )?;
         positive(
             "tilt centre_tolerance [m]",
             self.centre_tolerance,
@@ -406,9 +417,56 @@ pub struct TiltController {
     cycle: Option<(Cycle, u64)>,
     plan: Option<Plan>,
     latest: Option<Observation>,
+    mean: FrameMean,
+    done: [bool; 3],
     ready_tick: u64,
     last_end: u64,
     progress: TiltProgress,
+}
+
+/// Mean of the vision frames captured since a given tick (θ unwrapped about
+/// the first frame), to plan from a less noisy pose.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+struct FrameMean {
+    since: u64,
+    n: u32,
+    sum: [f64; 3],
+    theta0: f64,
+}
+
+impl FrameMean {
+    fn restart(&mut self, since: u64) {
+        *self = FrameMean {
+            since,
+            ..FrameMean::default()
+        };
+    }
+
+    fn add(&mut self, o: &Observation) {
+        if o.capture_tick < self.since {
+            return;
+        }
+        if self.n == 0 {
+            self.theta0 = o.theta;
+        }
+        self.n += 1;
+        self.sum[0] += o.x;
+        self.sum[1] += o.y;
+        self.sum[2] += math::wrap_angle(o.theta - self.theta0);
+    }
+
+    fn get(&self, latest: &Observation) -> Observation {
+        if self.n == 0 {
+            return *latest;
+        }
+        let n = self.n as f64;
+        Observation {
+            x: self.sum[0] / n,
+            y: self.sum[1] / n,
+            theta: math::wrap_angle(self.theta0 + self.sum[2] / n),
+            capture_tick: latest.capture_tick,
+        }
+    }
 }
 
 /// The wobble's turn on the paper's disk at the plate centre, measured on
@@ -461,6 +519,8 @@ impl TiltController {
             cycle: None,
             plan: None,
             latest: None,
+            mean: FrameMean::default(),
+            done: [false; 3],
             ready_tick: 0,
             last_end: 0,
             progress: TiltProgress {
@@ -526,6 +586,7 @@ impl TiltController {
             && o.theta.is_finite()
         {
             self.latest = Some(*o);
+            self.mean.add(o);
         }
         let dt = self.params.dt;
         if let Some((cycle, start)) = self.cycle {
@@ -540,11 +601,14 @@ impl TiltController {
             };
             self.ready_tick = tick + self.params.ticks(extra);
             self.last_end = tick;
+            // Average the frames of the second half of the pause.
+            self.mean.restart(tick + self.params.ticks(0.5 * extra));
         }
         if tick >= self.ready_tick
             && let (Some(goal), Some(o)) = (self.goal, self.latest)
             && o.capture_tick >= self.last_end
         {
+            let o = self.mean.get(&o);
             self.learn(&o);
             self.plan_next(goal, &o, tick);
             if let Some((cycle, start)) = self.cycle {
@@ -609,12 +673,24 @@ impl TiltController {
             goal.y - o.y,
             math::wrap_angle(goal.theta - o.theta),
         ];
-        let pos_tol = p.aim * p.tolerance_position;
-        let ang_tol = p.aim * p.tolerance_angle;
+        // A step is finished once inside `aim` of its tolerance and taken up
+        // again only beyond `reenter` of it.
+        let tol = [
+            p.tolerance_position,
+            p.tolerance_position,
+            p.tolerance_angle,
+        ];
+        for i in 0..3 {
+            let f = if self.done[i] { p.reenter } else { p.aim };
+            self.done[i] = math::abs(e[i]) <= f * tol[i];
+        }
         let c = p.mount.pivot;
         let d = [o.x - c[0], o.y - c[1]];
         let start = [o.x, o.y, o.theta];
-        if math::abs(e[2]) > ang_tol {
+        if !self.done[2] {
+            // Turning moves the object: x and y are aimed afresh after.
+            self.done[0] = false;
+            self.done[1] = false;
             if math::hypot(d[0], d[1]) > p.centre_tolerance {
                 // Centre the axis further off first.
                 let axis = if math::abs(d[0]) >= math::abs(d[1]) {
@@ -665,15 +741,16 @@ impl TiltController {
                 });
                 self.progress.cycles[2] += 1;
             }
-        } else if math::abs(e[0]) > pos_tol {
+        } else if !self.done[0] {
             self.mode = TiltMode::TranslateX;
             self.start_pulse(0, e[0], o, tick);
-        } else if math::abs(e[1]) > pos_tol {
+        } else if !self.done[1] {
             self.mode = TiltMode::TranslateY;
             self.start_pulse(1, e[1], o, tick);
         } else {
             self.mode = TiltMode::Done;
             self.ready_tick = tick + p.ticks(p.settle_time);
+            self.mean.restart(tick);
         }
     }
 
@@ -771,7 +848,7 @@ pub fn size_pulse(p: &TiltParams, axis: SlideAxis, dir: f64, s0: f64, target: f6
     if travel(&short) >= target {
         // Bisection on the tilt in (atan μ, full]: travel grows with it.
         let (mut lo, mut hi) = (base, full);
-        for _ in 0..30 {
+        for _ in 0..16 {
             let mid = 0.5 * (lo + hi);
             if travel(&make(mid, 0.0)) < target {
                 lo = mid;
@@ -785,7 +862,7 @@ pub fn size_pulse(p: &TiltParams, axis: SlideAxis, dir: f64, s0: f64, target: f6
     if travel(&make(full, hi)) <= target {
         return make(full, hi);
     }
-    for _ in 0..30 {
+    for _ in 0..16 {
         let mid = 0.5 * (lo + hi);
         if travel(&make(full, mid)) < target {
             lo = mid;
