@@ -98,6 +98,8 @@ pub struct RunArgs {
     pub rt_priority: i32,
     /// Pin the loop thread to this CPU.
     pub cpu: Option<usize>,
+    /// Sleep until this long before each deadline, then spin \[µs\].
+    pub spin_us: u64,
     /// Keep running for the whole duration even once the goal is held (bench).
     pub no_stop_at_goal: bool,
     /// Injected stall (tests).
@@ -115,6 +117,8 @@ pub struct RunOutcome {
     pub rt: String,
     /// The plant description.
     pub plant: String,
+    /// The spin before each deadline \[µs\].
+    pub spin_us: u64,
 }
 
 impl RunOutcome {
@@ -282,7 +286,7 @@ pub fn run(args: &RunArgs, stop: Arc<AtomicBool>) -> Result<RunOutcome, AppError
             (s.run.plant_timeout * 1e9) as u64
         },
         reply_wait: Duration::from_secs_f64(s.run.reply_wait),
-        spin_ns: 100_000,
+        spin_ns: args.spin_us * 1000,
         stall,
         limits: s.limits,
         goal: s.run.goal,
@@ -384,6 +388,7 @@ pub fn run(args: &RunArgs, stop: Arc<AtomicBool>) -> Result<RunOutcome, AppError
         messages: report.messages,
         rt: rt_line,
         plant: plant.describe(),
+        spin_us: args.spin_us,
     })
 }
 
@@ -519,7 +524,7 @@ pub fn bench_report(out: &RunOutcome) -> String {
     let j = &out.result.jitter;
     let o = &out.result.sleep_overshoot;
     format!(
-        "bench-rt: {ticks} ticks in {:.3} s wall ({}); quantiles at 1 µs resolution (upper bin edge)\n\
+        "bench-rt: {ticks} ticks in {:.3} s wall ({}; spin {} µs); quantiles at 1 µs resolution (upper bin edge)\n\
          tick compute:   p50 {}  p99 {}  max {}  (mean {})\n\
          wake-up jitter: p50 {}  p99 {}  p99.9 {}  max {}  (mean {})\n\
          misses (> 0.5 ms late): {} = {:.3} % of ticks; overruns: {}; skipped deadlines: {}\n\
@@ -527,6 +532,7 @@ pub fn bench_report(out: &RunOutcome) -> String {
          for reference, the clock_nanosleep return before the spin (no spin): p50 {}  p99 {}  p99.9 {}  max {}",
         s.wall_time_s,
         out.rt,
+        out.spin_us,
         us(s.compute_p50_ns),
         us(s.compute_p99_ns),
         us(s.compute_max_ns),

@@ -54,6 +54,9 @@ enum Cmd {
         /// Pin the loop thread to this CPU.
         #[arg(long)]
         cpu: Option<usize>,
+        /// Sleep until this long before each deadline, then spin [µs] (0..=900).
+        #[arg(long, default_value_t = 100, value_parser = clap::value_parser!(u64).range(0..=900))]
+        spin_us: u64,
         /// Testing: stall the loop thread inside the tick at this time [s] ...
         #[arg(long, requires = "inject_stall_ms", hide = true)]
         inject_stall_at_s: Option<f64>,
@@ -85,6 +88,9 @@ enum Cmd {
         /// Pin the loop thread to this CPU.
         #[arg(long)]
         cpu: Option<usize>,
+        /// Sleep until this long before each deadline, then spin [µs] (0..=900).
+        #[arg(long, default_value_t = 100, value_parser = clap::value_parser!(u64).range(0..=900))]
+        spin_us: u64,
     },
 }
 
@@ -111,6 +117,7 @@ fn main() -> ExitCode {
             quiet,
             rt_priority,
             cpu,
+            spin_us,
             inject_stall_at_s,
             inject_stall_ms,
         } => {
@@ -123,6 +130,7 @@ fn main() -> ExitCode {
                 progress: !quiet,
                 rt_priority,
                 cpu,
+                spin_us,
                 no_stop_at_goal: false,
                 stall: inject_stall_at_s.zip(inject_stall_ms),
             };
@@ -163,6 +171,7 @@ fn main() -> ExitCode {
             log,
             rt_priority,
             cpu,
+            spin_us,
         } => {
             let args = RunArgs {
                 config,
@@ -173,6 +182,7 @@ fn main() -> ExitCode {
                 progress: false,
                 rt_priority,
                 cpu,
+                spin_us,
                 no_stop_at_goal: true,
                 stall: None,
             };
