@@ -6,10 +6,10 @@
 //! Run: `cargo test --workspace --release --test adof_tilt_control -- --nocapture`.
 
 use plate_core::adof::{TiltController, TiltMode, TiltParams, TiltRunResult, run_tilt_closed_loop};
+use plate_core::control::sensor::Rng;
 use plate_core::control::{
     Controller, ControllerParams, Goal, RunOptions, Sensor, SensorParams, run_closed_loop,
 };
-use plate_core::control::sensor::Rng;
 use plate_core::{Model, ModelParams, ObjectState};
 
 fn tilt_run(start: (f64, f64, f64), goal: (f64, f64, f64), ticks: u64, seed: u64) -> TiltRunResult {
