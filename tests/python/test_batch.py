@@ -117,3 +117,28 @@ def test_batches_release_the_gil() -> None:
     worker.join()
     assert len(gaps) > 10
     assert max(gaps) < 0.5 * alone, (max(gaps), alone)
+
+
+def test_long_batches_can_be_interrupted() -> None:
+    # Ctrl-C (SIGINT) during a batch raises KeyboardInterrupt at the next
+    # block boundary (about half a million steps per thread) instead of
+    # after the whole batch. The batch here would take several seconds; the
+    # interrupt comes at 0.3 s, and 3 s is the bound (a few blocks on a
+    # busy machine).
+    import os
+    import signal
+    import threading
+    import time
+
+    model = hp.Model(object=hp.Model.paper_disk().object, cells_across=4)
+    motion = hp.Sinusoid(x_amplitude=0.008, theta_amplitude=-np.deg2rad(12.0), frequency=5.0)
+    init = np.tile([0.05, 0.0, 0.0], (4000, 1))
+    timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
+    t0 = time.perf_counter()
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            hp.simulate_batch(model, motion, init, steps=2000, keep_trajectories=False)
+    finally:
+        timer.cancel()
+    assert time.perf_counter() - t0 < 3.0

@@ -82,3 +82,45 @@ mod tests {
         assert!(map_indexed(0, 4, ok).unwrap().is_empty());
     }
 }
+
+/// [`map_indexed`] in blocks of `block` indices with the GIL released inside
+/// each block, checking for Python signals (Ctrl-C) between blocks, so a long
+/// batch can be interrupted. The blocks and the split inside each are fixed
+/// by `n`, `threads` and `block`, and every job is independent, so the
+/// result is the same as one [`map_indexed`] call.
+///
+/// The outer `Err` is a Python exception from a signal handler
+/// (`KeyboardInterrupt`); the inner one the first failing job.
+pub fn map_indexed_interruptible<T, F>(
+    py: pyo3::Python<'_>,
+    n: usize,
+    threads: usize,
+    block: usize,
+    job: F,
+) -> pyo3::PyResult<Result<Vec<T>, (usize, CoreFailure)>>
+where
+    T: Send,
+    F: Fn(usize) -> Result<T, CoreFailure> + Sync,
+{
+    let block = block.max(1);
+    let mut all = Vec::with_capacity(n);
+    let mut start = 0;
+    while start < n {
+        let len = block.min(n - start);
+        let part = py.detach(|| map_indexed(len, threads, |i| job(start + i)));
+        match part {
+            Ok(v) => all.extend(v),
+            Err((i, e)) => return Ok(Err((start + i, e))),
+        }
+        start += len;
+        py.check_signals()?;
+    }
+    Ok(Ok(all))
+}
+
+/// Indices per interruptible block: about half a million steps per thread
+/// (a fraction of a second to a second or two of work between signal checks).
+pub fn block_for(threads: usize, steps_per_job: u64) -> usize {
+    let per_thread = (500_000 / steps_per_job.max(1)).clamp(1, 1 << 16) as usize;
+    per_thread.saturating_mul(threads.max(1))
+}

@@ -12,7 +12,7 @@ use plate_core::{Model, ModelParams};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
-use crate::batch::map_indexed;
+use crate::batch::{block_for, map_indexed_interruptible};
 use crate::conv::{self, attr_f64, type_name};
 use crate::errors::{CoreFailure, guarded, type_error};
 use crate::sim::{MAX_THREADS, count, status_code};
@@ -416,13 +416,11 @@ pub fn run_batch<'py>(
     let proto = py
         .detach(|| guarded(|| prototype(&s, cmu)))
         .map_err(|e| e.to_py(py, ""))?;
-    let results = py
-        .detach(|| {
-            map_indexed(n, threads, |i| {
-                one_run(&s, &proto, starts[i], mus[i], seeds[i])
-            })
-        })
-        .map_err(|(i, e)| e.to_py(py, &format!("run {i}: ")))?;
+    let block = block_for(threads, s.options.max_ticks);
+    let results = map_indexed_interruptible(py, n, threads, block, |i| {
+        one_run(&s, &proto, starts[i], mus[i], seeds[i])
+    })?
+    .map_err(|(i, e)| e.to_py(py, &format!("run {i}: ")))?;
     let dt = s.controller.dt;
     let d = PyDict::new(py);
     let settled: Vec<i64> = results

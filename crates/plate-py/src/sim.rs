@@ -8,7 +8,7 @@ use plate_core::{ContactStatus, Model, ModelParams};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::batch::map_indexed;
+use crate::batch::{block_for, map_indexed_interruptible};
 use crate::conv::{self, Trajectory};
 use crate::errors::{CoreFailure, guarded, raise, type_error};
 
@@ -189,29 +189,28 @@ pub fn simulate_batch<'py>(
             .map_err(|e| CoreFailure::from(e).to_py(py, &format!("rollout {i}: ")))?;
     }
     type Kept = (Vec<f64>, Vec<[f64; 6]>, Vec<[f64; 6]>, Vec<u8>);
-    let results = py
-        .detach(|| {
-            map_indexed(n, threads, |i| -> Result<Kept, CoreFailure> {
-                let mut p = params.clone();
-                p.object.mu = mus[i];
-                let r = one_rollout(&p, &traj, starts[i], h, steps)?;
-                let st: Vec<u8> = r.status.iter().map(|s| status_code(*s)).collect();
-                let obj: Vec<[f64; 6]> = r.object.iter().map(conv::object_row).collect();
-                // Only rollout 0 hands back t and the plate (the same for all).
-                let (t, plate) = if i == 0 {
-                    (r.t, r.plate.iter().map(conv::plate_row).collect())
-                } else {
-                    (Vec::new(), Vec::new())
-                };
-                if keep {
-                    Ok((t, plate, obj, st))
-                } else {
-                    let last_o = obj.last().copied().into_iter().collect();
-                    let last_s = st.last().copied().into_iter().collect();
-                    Ok((t, plate, last_o, last_s))
-                }
-            })
-        })
+    let block = block_for(threads, steps as u64);
+    let results =
+        map_indexed_interruptible(py, n, threads, block, |i| -> Result<Kept, CoreFailure> {
+            let mut p = params.clone();
+            p.object.mu = mus[i];
+            let r = one_rollout(&p, &traj, starts[i], h, steps)?;
+            let st: Vec<u8> = r.status.iter().map(|s| status_code(*s)).collect();
+            let obj: Vec<[f64; 6]> = r.object.iter().map(conv::object_row).collect();
+            // Only rollout 0 hands back t and the plate (the same for all).
+            let (t, plate) = if i == 0 {
+                (r.t, r.plate.iter().map(conv::plate_row).collect())
+            } else {
+                (Vec::new(), Vec::new())
+            };
+            if keep {
+                Ok((t, plate, obj, st))
+            } else {
+                let last_o = obj.last().copied().into_iter().collect();
+                let last_s = st.last().copied().into_iter().collect();
+                Ok((t, plate, last_o, last_s))
+            }
+        })?
         .map_err(|(i, e)| e.to_py(py, &format!("rollout {i}: ")))?;
     let (t, plate) = match results.first() {
         Some((t, p, _, _)) => (t.clone(), p.clone()),
