@@ -58,31 +58,6 @@ where
     Ok(all)
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn order_and_first_failure_do_not_depend_on_threads() {
-        let job = |i: usize| -> Result<u64, CoreFailure> {
-            if i == 37 || i == 80 {
-                Err(CoreFailure::Plate(
-                    plate_core::PlateError::InvalidTrajectory { reason: "x" },
-                ))
-            } else {
-                Ok((i as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15))
-            }
-        };
-        let ok = |i: usize| job(i % 37);
-        let one = map_indexed(100, 1, ok).unwrap();
-        for t in [2, 3, 7, 100, 1000] {
-            assert_eq!(map_indexed(100, t, ok).unwrap(), one);
-            assert_eq!(map_indexed(100, t, job).unwrap_err().0, 37);
-        }
-        assert!(map_indexed(0, 4, ok).unwrap().is_empty());
-    }
-}
-
 /// [`map_indexed`] in blocks of `block` indices with the GIL released inside
 /// each block, checking for Python signals (Ctrl-C) between blocks, so a long
 /// batch can be interrupted. The blocks and the split inside each are fixed
@@ -123,4 +98,29 @@ where
 pub fn block_for(threads: usize, steps_per_job: u64) -> usize {
     let per_thread = (500_000 / steps_per_job.max(1)).clamp(1, 1 << 16) as usize;
     per_thread.saturating_mul(threads.max(1))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn order_and_first_failure_do_not_depend_on_threads() {
+        let job = |i: usize| -> Result<u64, CoreFailure> {
+            if i == 37 || i == 80 {
+                Err(CoreFailure::Plate(
+                    plate_core::PlateError::InvalidTrajectory { reason: "x" },
+                ))
+            } else {
+                Ok((i as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15))
+            }
+        };
+        let ok = |i: usize| job(i % 37);
+        let one = map_indexed(100, 1, ok).unwrap();
+        for t in [2, 3, 7, 100, 1000] {
+            assert_eq!(map_indexed(100, t, ok).unwrap(), one);
+            assert_eq!(map_indexed(100, t, job).unwrap_err().0, 37);
+        }
+        assert!(map_indexed(0, 4, ok).unwrap().is_empty());
+    }
 }
