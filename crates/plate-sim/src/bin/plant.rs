@@ -48,34 +48,34 @@ struct Args {
     /// Object outline.
     #[arg(long, value_enum, default_value_t = ShapeArg::Disk)]
     shape: ShapeArg,
-    /// Disk radius [mm].
+    /// Disk radius (mm).
     #[arg(long, default_value_t = 34.0)]
     radius_mm: f64,
-    /// Rectangle length [mm].
+    /// Rectangle length (mm).
     #[arg(long, default_value_t = 60.0)]
     length_mm: f64,
-    /// Rectangle width [mm].
+    /// Rectangle width (mm).
     #[arg(long, default_value_t = 30.0)]
     width_mm: f64,
-    /// Object mass [g].
+    /// Object mass (g).
     #[arg(long, default_value_t = 48.0)]
     mass_g: f64,
     /// Friction coefficient.
     #[arg(long, default_value_t = 0.6)]
     mu: f64,
-    /// Initial object x in Σm [mm] (a Reset overrides it).
+    /// Initial object x in Σm (mm) (a Reset overrides it).
     #[arg(long, default_value_t = 50.0)]
     x_mm: f64,
-    /// Initial object y [mm].
+    /// Initial object y (mm).
     #[arg(long, default_value_t = 0.0)]
     y_mm: f64,
-    /// Initial object heading [deg].
+    /// Initial object heading (deg).
     #[arg(long, default_value_t = 0.0)]
     theta_deg: f64,
     /// Number of contact balls.
     #[arg(long, default_value_t = plate_sim::layout::DEFAULT_BALLS)]
     balls: usize,
-    /// Largest rapier substep [µs].
+    /// Largest rapier substep (µs).
     #[arg(long, default_value_t = 125.0)]
     max_dt_us: f64,
     /// Exit after this many seconds without a datagram (0: never).

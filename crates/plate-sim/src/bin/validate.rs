@@ -33,7 +33,7 @@ struct Args {
     /// Number of contact balls of the default representation.
     #[arg(long, default_value_t = plate_sim::layout::DEFAULT_BALLS)]
     balls: usize,
-    /// Largest rapier step of the default representation [µs].
+    /// Largest rapier step of the default representation (µs).
     #[arg(long, default_value_t = 125.0)]
     max_dt_us: f64,
 }
