@@ -146,7 +146,11 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     Ok(())
 }
 
-/// The per-pair rows of a markdown table (drops the pattern summary).
+/// The per-pair table of [`TableI::to_markdown`] (drops the single-ADOF
+/// table and the pattern summary).
 fn rows_only(md: &str) -> String {
-    md.split("\n\n").next().unwrap_or(md).to_string()
+    md.split("\n\n")
+        .find(|t| t.starts_with("| Fig. 6 | ADOFs"))
+        .unwrap_or(md)
+        .to_string()
 }

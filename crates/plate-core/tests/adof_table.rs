@@ -110,6 +110,34 @@ fn d_and_f_make_no_moment_and_no_cross_force_by_symmetry() {
 }
 
 #[test]
+fn a_single_tilt_makes_no_moment_on_the_disk_against_fig_5c() {
+    // Fig. 5(c) credits one tilt DOF with the coupled u_XYn; the model finds
+    // the slope-wise force only (decoupled), no moment, no cross force
+    // (round-off: < 1e-12), while Θ_Z alone (Fig. 5(d)) turns the object
+    // both ways but never pushes it towards its axis (best inward rate
+    // 0 ± 1e-4 mm/s against > 10 mm/s outwards).
+    let t = table();
+    let single = |d: Dof| t.singles.iter().find(|s| s.dof == d).unwrap();
+    for (d, along, across) in [(Dof::ThetaX, 1, 0), (Dof::ThetaY, 0, 1)] {
+        let s = single(d);
+        assert!(s.generates[along] && s.decoupled[along], "{d:?}");
+        for i in [across, 2] {
+            assert!(
+                s.velocity_min[i].abs() < 1e-12 && s.velocity_max[i].abs() < 1e-12,
+                "{d:?}"
+            );
+        }
+    }
+    let z = single(Dof::ThetaZ);
+    assert!(z.generates[2]);
+    assert!(
+        z.radial_velocity[0] > -1e-7 && z.radial_velocity[1] > 0.01,
+        "{:?}",
+        z.radial_velocity
+    );
+}
+
+#[test]
 fn c_and_h_drive_x_and_y_decoupled_and_turn_both_ways() {
     for (a, b) in [
         (Dof::X, Dof::ThetaX),

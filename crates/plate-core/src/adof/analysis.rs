@@ -628,6 +628,44 @@ impl PairEvidence {
     }
 }
 
+/// The computed evidence for one ADOF alone (the paper's Fig. 5), from the
+/// single-DOF runs of the sweep. Object DOFs x = 0, y = 1, θ = 2.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DofEvidence {
+    /// The active DOF.
+    pub dof: Dof,
+    /// Motions tried.
+    pub runs: usize,
+    /// Runs discarded (lift-off, tipping or a fall within the first period).
+    pub discarded: usize,
+    /// Smallest mean velocity per object DOF (x, y \[m/s\], θ \[rad/s\]).
+    pub velocity_min: [f64; 3],
+    /// Largest mean velocity per object DOF.
+    pub velocity_max: [f64; 3],
+    /// f_X, f_Y, n_Z generated with reversibility.
+    pub generates: [bool; 3],
+    /// Smallest and largest rate of change of the distance from the Θ_Z
+    /// axis \[m/s\].
+    pub radial_velocity: [f64; 2],
+    /// Object DOFs driven decoupled, both ways.
+    pub decoupled: [bool; 3],
+}
+
+impl DofEvidence {
+    /// The paper's force vector for this ADOF alone (Fig. 5): u_X, u_Y, u_Z,
+    /// u_Y(u_XYn), u_X(u_XYn), u*_XYn.
+    pub fn paper_vector(&self) -> &'static str {
+        match self.dof {
+            Dof::X => "u_X",
+            Dof::Y => "u_Y",
+            Dof::Z => "u_Z",
+            Dof::ThetaX => "u_Y (u_XYn)",
+            Dof::ThetaY => "u_X (u_XYn)",
+            Dof::ThetaZ => "u*_XYn",
+        }
+    }
+}
+
 /// All motions of the sweep for one DOF alone.
 fn single_motions(cfg: &SweepConfig, dof: Dof, mu: f64, g: f64) -> Vec<MotionSpec> {
     let mut out = Vec::new();
@@ -724,6 +762,43 @@ fn evidence(
     rim: f64,
     th: &Thresholds,
 ) -> Result<PairEvidence> {
+    let c = caps(runs, rim, th);
+    let three_dofs = c.generates.iter().all(|&g| g) && c.radial_reversible;
+    let two_decoupled = three_dofs && c.decoupled.iter().filter(|&&d| d).count() >= 2;
+    Ok(PairEvidence {
+        pair,
+        pattern: Pattern::of(pair[0], pair[1])?,
+        runs: runs.len(),
+        discarded: c.discarded,
+        velocity_min: c.velocity_min,
+        velocity_max: c.velocity_max,
+        extreme_motions: c.extreme_motions,
+        generates: c.generates,
+        radial_velocity: c.radial_velocity,
+        radial_reversible: c.radial_reversible,
+        coupling: c.coupling,
+        coupling_motions: c.coupling_motions,
+        decoupled: c.decoupled,
+        three_dofs,
+        two_decoupled,
+    })
+}
+
+/// What a set of runs shows, before any pair-level decision.
+struct Caps {
+    discarded: usize,
+    velocity_min: [f64; 3],
+    velocity_max: [f64; 3],
+    extreme_motions: [[String; 2]; 3],
+    generates: [bool; 3],
+    radial_velocity: [f64; 2],
+    radial_reversible: bool,
+    coupling: [[f64; 2]; 3],
+    coupling_motions: [[String; 2]; 3],
+    decoupled: [bool; 3],
+}
+
+fn caps(runs: &[(&MotionSpec, &RunOutcome)], rim: f64, th: &Thresholds) -> Caps {
     let scale = [1.0, 1.0, rim];
     let mut vmin = [f64::INFINITY; 3];
     let mut vmax = [f64::NEG_INFINITY; 3];
@@ -782,12 +857,7 @@ fn evidence(
         (rmin, rmax) = (0.0, 0.0);
     }
     let radial_reversible = rmax >= th.velocity && rmin <= -th.velocity;
-    let three_dofs = generates.iter().all(|&g| g) && radial_reversible;
-    let two_decoupled = three_dofs && decoupled.iter().filter(|&&d| d).count() >= 2;
-    Ok(PairEvidence {
-        pair,
-        pattern: Pattern::of(pair[0], pair[1])?,
-        runs: runs.len(),
+    Caps {
         discarded,
         velocity_min: vmin,
         velocity_max: vmax,
@@ -798,9 +868,7 @@ fn evidence(
         coupling,
         coupling_motions: cmot,
         decoupled,
-        three_dofs,
-        two_decoupled,
-    })
+    }
 }
 
 /// What the members of one pattern show together.
@@ -833,6 +901,9 @@ impl PatternSummary {
 pub struct TableI {
     /// One row per pair, in [`all_pairs`] order (or the order asked).
     pub rows: Vec<PairEvidence>,
+    /// One row per DOF that occurs in the pairs, from its single-DOF runs
+    /// (in order of first use).
+    pub singles: Vec<DofEvidence>,
     /// The sweep used.
     pub config: SweepConfig,
     /// Total runs simulated (single-DOF runs are shared between pairs).
@@ -882,8 +953,26 @@ impl TableI {
             all.extend(joint.iter().zip(outs.iter()));
             rows.push(evidence(pair, &all, rim, &cfg.thresholds)?);
         }
+        let singles = singles
+            .iter()
+            .map(|(dof, specs, outs)| {
+                let all: Vec<(&MotionSpec, &RunOutcome)> = specs.iter().zip(outs.iter()).collect();
+                let c = caps(&all, rim, &cfg.thresholds);
+                DofEvidence {
+                    dof: *dof,
+                    runs: specs.len(),
+                    discarded: c.discarded,
+                    velocity_min: c.velocity_min,
+                    velocity_max: c.velocity_max,
+                    generates: c.generates,
+                    radial_velocity: c.radial_velocity,
+                    decoupled: c.decoupled,
+                }
+            })
+            .collect();
         Ok(TableI {
             rows,
+            singles,
             config: cfg.clone(),
             simulated_runs: simulated,
         })
@@ -932,6 +1021,38 @@ impl TableI {
     pub fn to_markdown(&self) -> String {
         let yes = |b: bool| if b { "○" } else { "×" };
         let mut s = String::new();
+        if !self.singles.is_empty() {
+            s.push_str("| one ADOF | runs (discarded) | v_x [mm/s] | v_y [mm/s] | ω [deg/s] | f_X | f_Y | n_Z | ρ̇ from Θ_Z axis [mm/s] | decoupled x / y / θ | paper (Fig. 5) |\n");
+            s.push_str("|---|---|---|---|---|---|---|---|---|---|---|\n");
+            for d in &self.singles {
+                let range = |i: usize, k: f64| {
+                    format!(
+                        "{:+.1} … {:+.1}",
+                        d.velocity_min[i] * k,
+                        d.velocity_max[i] * k
+                    )
+                };
+                s.push_str(&format!(
+                    "| {} | {} ({}) | {} | {} | {} | {} | {} | {} | {:+.1} … {:+.1} | {} / {} / {} | {} |\n",
+                    d.dof.name(),
+                    d.runs,
+                    d.discarded,
+                    range(0, 1e3),
+                    range(1, 1e3),
+                    range(2, 180.0 / PI),
+                    yes(d.generates[0]),
+                    yes(d.generates[1]),
+                    yes(d.generates[2]),
+                    d.radial_velocity[0] * 1e3,
+                    d.radial_velocity[1] * 1e3,
+                    yes(d.decoupled[0]),
+                    yes(d.decoupled[1]),
+                    yes(d.decoupled[2]),
+                    d.paper_vector(),
+                ));
+            }
+            s.push('\n');
+        }
         s.push_str("| Fig. 6 | ADOFs | runs (discarded) | v_x [mm/s] | v_y [mm/s] | ω [deg/s] | f_X | f_Y | n_Z | to/from Θ_Z axis, ρ̇ [mm/s] | decoupled x / y / θ (best coupling −,+) | Three DOFs | Two decoupled |\n");
         s.push_str("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
         for r in &self.rows {

@@ -17,8 +17,8 @@ pub mod motion;
 pub mod tilt_controller;
 
 pub use analysis::{
-    MotionSpec, PairEvidence, PaperRow, Pattern, PatternSummary, RunEnd, RunOutcome, SweepConfig,
-    TableI, Thresholds, all_pairs, run_motion,
+    DofEvidence, MotionSpec, PairEvidence, PaperRow, Pattern, PatternSummary, RunEnd, RunOutcome,
+    SweepConfig, TableI, Thresholds, all_pairs, run_motion,
 };
 pub use motion::{
     Dof, DofMotion, FromXTheta, Harmonic2, PlateMount, PlateState6, PlateTrajectory6,
