@@ -5,8 +5,16 @@
 //!   the recorded inputs of the paper's goal-set run (10 s: rotation, x and y
 //!   cycles, the holds between them and the planning ticks); the median is
 //!   the typical tick, target ≤ 1 µs;
-//! - `controller_plan/{x,y,rotation}`: designing one cycle of each primitive,
-//!   which is what the rare planning tick does on top (once per cycle);
+//!   (criterion reports the mean over batches; the bench also prints the
+//!   median, 99th percentile and maximum of single ticks timed one by one
+//!   over the same replay: planning ticks are the tail);
+//! - `open_loop_plan/{x,y,rotation}`: the public one-shot planners of
+//!   `control::primitives` (y runs its whole search, rotation includes the
+//!   per-unit burst data). Inside the controller a y search is spread over
+//!   ticks, one candidate per tick, and a rotation is planned in constant
+//!   time from data computed once in `Controller::new`;
+//! - `controller_new`: constructing a controller (validation, the rotation
+//!   burst data, the reachable region);
 //! - `closed_loop/one_second`: 1000 ticks of sensor + controller + plant
 //!   (the paper's disk, default patch resolution) from the goal-set start.
 
@@ -43,6 +51,27 @@ fn bench_tick(c: &mut Criterion) {
         model.step(&mut o, &sp, 1e-3).unwrap();
         measured = sp;
     }
+    // single ticks timed one by one (includes ~20-30 ns of clock overhead)
+    {
+        let mut ctrl = fresh.clone();
+        let mut ns: Vec<f64> = inputs
+            .iter()
+            .map(|(obs, m, t)| {
+                let t0 = std::time::Instant::now();
+                black_box(ctrl.update(obs.as_ref(), m, *t));
+                t0.elapsed().as_secs_f64() * 1e9
+            })
+            .collect();
+        ns.sort_by(f64::total_cmp);
+        let q = |f: f64| ns[((ns.len() - 1) as f64 * f) as usize];
+        println!(
+            "single controller ticks over the 10 s goal-set replay: median {:.0} ns, 99th percentile {:.0} ns, 99.9th {:.0} ns, max {:.0} ns",
+            q(0.5),
+            q(0.99),
+            q(0.999),
+            ns[ns.len() - 1]
+        );
+    }
     let mut g = c.benchmark_group("controller_tick");
     let mut ctrl = fresh.clone();
     let mut k = 0;
@@ -60,7 +89,7 @@ fn bench_tick(c: &mut Criterion) {
     g.finish();
 
     let cp = ControllerParams::for_model(&mp);
-    let mut g = c.benchmark_group("controller_plan");
+    let mut g = c.benchmark_group("open_loop_plan");
     g.bench_function("x", |b| {
         b.iter(|| black_box(x_translation(&cp, black_box(0.02)).unwrap()))
     });
@@ -71,6 +100,9 @@ fn bench_tick(c: &mut Criterion) {
         b.iter(|| black_box(rotation(&cp, black_box(1.0), 0.0).unwrap()))
     });
     g.finish();
+    c.bench_function("controller_new", |b| {
+        b.iter(|| black_box(Controller::new(black_box(cp)).unwrap()))
+    });
 
     let mut g = c.benchmark_group("closed_loop");
     g.sample_size(20);
