@@ -33,9 +33,28 @@
 //!   excursion of each other DOF stays within [`Thresholds::coupling`] times
 //!   that travel;
 //! - **three DOFs** (Table I's column): f_X, f_Y and n_Z all generated, and
-//!   the object movable both towards and away from the Θ_Z axis; **two decoupled DOFs** (its last column, which the
-//!   paper grants only to patterns that also have three DOFs): three DOFs and
-//!   at least two decoupled object DOFs.
+//!   the object movable both towards and away from the Θ_Z axis;
+//! - **two decoupled DOFs** (its last column, which the paper grants only to
+//!   patterns that also have three DOFs: (X, Y) drives x and y decoupled but
+//!   cannot turn the object, and is × there): three DOFs and at least two
+//!   decoupled object DOFs.
+//!
+//! The same decisions on the single-DOF runs alone give the one-ADOF table
+//! of the paper's Fig. 5 ([`DofEvidence`], [`TableI::singles`]).
+//!
+//! # Findings (the paper's disk, [`SweepConfig::standard`])
+//!
+//! Agreement with Table I on (a), (b), (c), (e), (g), (h), (i). On (d) and
+//! (f) the model finds no n_Z and no force across the slope, to round-off:
+//! with one tilt DOF (plus a translation along its slope direction, or
+//! along the normal) every non-contact force lies in the plane of the slope
+//! direction and the normal and varies along the slope direction only, so
+//! the problem is mirror-symmetric about the line through the centre of mass
+//! along the slope, and so is the disk: it can neither turn nor drift
+//! across. The paper's u_XYn for one tilt needs sliding ACROSS the pressure
+//! gradient its Θ̈ makes (eq. (6) is sliding along x under a y-gradient);
+//! a single tilt slides the object along it. An object without that mirror
+//! symmetry (a rectangle at 30°) does turn, see the `table1` example.
 //!
 //! The pair's pattern of Fig. 6 is its class under the 90° turn of the plate
 //! that maps x to y ([`Pattern::of`]); [`TableI::patterns`] checks that the

@@ -483,8 +483,9 @@ const TURN_TABLE: [(f64, f64, f64); 5] = [
 ];
 
 /// Predicted turn \[rad\] of a wobble of amplitude `b` \[rad\] and `n` held
-/// periods, from [`TURN_TABLE`] (linear in B between its rows, clamped to
-/// its ends).
+/// periods, for the paper's disk at the plate centre at 2.5 Hz: from a
+/// table measured on the model at B = 31°…35° (turn per held period 6.9° …
+/// 38.9°; linear in B between its rows, clamped to its ends).
 pub fn predicted_turn(b: f64, n: u32) -> f64 {
     let bd = b.to_degrees();
     let last = TURN_TABLE.len() - 1;
