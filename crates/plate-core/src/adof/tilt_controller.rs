@@ -44,8 +44,13 @@
 //! vision frame (or `None`) and the tick index; it returns the six-DOF plate
 //! set-point for the END of the tick (only Θ_X and Θ_Y move). It allocates
 //! nothing, reads no clock, draws no random numbers; the same inputs give
-//! bit-identical outputs. The commanded tilt never exceeds
-//! [`TiltParams::max_tilt`].
+//! bit-identical outputs (tested: `tests/adof_tilt_no_alloc.rs`,
+//! `tests/adof_tilt_control.rs`). The commanded tilt never exceeds
+//! [`TiltParams::max_tilt`]. A planning tick sizes a pulse with two
+//! 16-step bisections over the 1-D predictor (about 0.4 ms on this
+//! machine's release build); the other ticks evaluate a profile. Invalid
+//! (non-finite) frames are ignored. There is no fault mode: the plate only
+//! ever tilts within its limit and returns to level between cycles.
 
 use alloc::vec::Vec;
 use core::f64::consts::PI;
