@@ -209,7 +209,8 @@ class LogData:
 
         def pick(ch: Channel, name: str) -> NDArray[Any]:
             idx = np.searchsorted(ch["tick"], ticks)
-            return ch[name][idx]
+            out: NDArray[Any] = ch[name][idx]
+            return out
 
         mode = pick(status, "mode_name") if status is not None and len(status) else None
         return Series(
