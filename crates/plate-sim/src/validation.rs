@@ -679,6 +679,45 @@ pub fn exact_spin_deceleration(r: f64, m: f64, mu: f64, v: f64, omega: f64) -> f
     moment / (0.5 * m * r * r)
 }
 
+/// What rapier's per-contact friction converges to, as a model: each
+/// contact i (load m g / N, lever arm r_i from the centre of mass, on the
+/// contact plane) pushes with μ N_i along −K_i⁻¹ u_i / |K_i⁻¹ u_i|, where
+/// u_i is its slip velocity and K_i = I/m + r⊥ r⊥ᵀ / I_z its tangential
+/// effective-mass matrix (r⊥ = ẑ × r_i). That is the fixed point of
+/// rapier's capped 2×2 friction solve; exact Coulomb pushes along −u_i
+/// instead. Returns (ω̇ \[rad/s²\], ẍ \[m/s²\]) for the object sliding at
+/// `v` along x and spinning at `omega` on the balls of `layout`.
+pub fn projected_friction_model(
+    layout: &ContactLayout,
+    mass: f64,
+    i_z: f64,
+    mu: f64,
+    v: f64,
+    omega: f64,
+) -> (f64, f64) {
+    let n = layout.points.len() as f64;
+    let f = mu * mass * plate_core::STANDARD_GRAVITY / n;
+    let (mut moment, mut fx) = (0.0, 0.0);
+    for &[x, y] in &layout.points {
+        let (ux, uy) = (v - omega * y, omega * x);
+        // K = I/m + r⊥ r⊥ᵀ / I_z with r⊥ = (−y, x); solve K d = u.
+        let (k11, k12, k22) = (
+            1.0 / mass + y * y / i_z,
+            -x * y / i_z,
+            1.0 / mass + x * x / i_z,
+        );
+        let det = k11 * k22 - k12 * k12;
+        let (dx, dy) = ((k22 * ux - k12 * uy) / det, (k11 * uy - k12 * ux) / det);
+        let norm = dx.hypot(dy);
+        if norm > 0.0 {
+            let (px, py) = (-f * dx / norm, -f * dy / norm);
+            moment += x * py - y * px;
+            fx += px;
+        }
+    }
+    (moment / i_z, fx / mass)
+}
+
 /// The friction moment that resists spinning: the paper disk sliding at
 /// 0.05 m/s along x and spinning at 0.75 rad/s (the state at the end of
 /// each slide of the rotation experiment), plate at rest. ω̇ over the first
@@ -741,6 +780,9 @@ pub fn spin_study(rep: &Representation) -> Result<Vec<Row>, SimError> {
             let Shape::Disk { radius } = ob.shape else {
                 unreachable!("the paper's object is a disk")
             };
+            let layout = ContactLayout::for_shape(&ob.shape, rep.balls, rep.ball_radius)?;
+            let (model, _) =
+                projected_friction_model(&layout, ob.mass, ob.mass_properties().i_z, ob.mu, v, w);
             Ok(Row {
                 scenario: format!("spin friction: disk sliding {v} m/s and spinning {w} rad/s"),
                 quantity: "ω̇ over 1 ms [rad/s²]",
@@ -748,7 +790,9 @@ pub fn spin_study(rep: &Representation) -> Result<Vec<Row>, SimError> {
                 core,
                 rapier,
                 tolerance: Tolerance::Info,
-                note: "representation study".into(),
+                note: format!(
+                    "representation study; K⁻¹-projected friction model: {model:.1} rad/s²"
+                ),
                 known_gap: None,
             })
         })

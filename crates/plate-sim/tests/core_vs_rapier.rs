@@ -113,6 +113,49 @@ fn spin_friction_core_matches_exact_coulomb_rapier_is_weak() {
 }
 
 #[test]
+fn rapier_friction_follows_the_projected_model_not_max_dissipation() {
+    // The diagnosis behind the known gaps, checked: rapier's spin braking
+    // and sliding friction match the fixed point of its capped 2×2 friction
+    // solve (friction along −K⁻¹u, `projected_friction_model`) within 15 %
+    // (rapier's own transients over the 1 ms), not exact Coulomb, where the
+    // two differ by 25–35 %.
+    use plate_sim::traj::ConstantAcceleration;
+    use plate_sim::validation::{Case, projected_friction_model, run_rapier, scene_params};
+    let rep = rep();
+    let case0 = Case::paper_disk([0.05, 0.0, 0.0]);
+    let ob = &case0.object;
+    let layout = scene_params(ob, &rep).unwrap().layout;
+    let traj = ConstantAcceleration {
+        x_ddot: 0.0,
+        theta: 0.0,
+    };
+    for v in [0.025, 0.05, 0.1] {
+        let w = 0.75;
+        let mut case = case0.clone();
+        case.velocity = [v, 0.0, w];
+        let rapier = (run_rapier(&case, &rep, &traj, 1e-3).unwrap().omega[1] - w) / 1e-3;
+        let (model, _) =
+            projected_friction_model(&layout, ob.mass, ob.mass_properties().i_z, ob.mu, v, w);
+        let exact = validation::exact_spin_deceleration(0.034, ob.mass, ob.mu, v, w);
+        println!("v {v}: rapier {rapier:.1}, projected model {model:.1}, exact Coulomb {exact:.1}");
+        assert!(
+            (rapier - model).abs() < 0.15 * model.abs(),
+            "v {v}: {rapier} vs {model}"
+        );
+        assert!(
+            (model - exact).abs() > 0.2 * exact.abs(),
+            "v {v}: the model must differ from exact"
+        );
+    }
+    // Pure sliding: the same projection lowers the friction force ~3 %
+    // (rapier measured ~2 %, the thresholds' −2 %).
+    let (_, ax) =
+        projected_friction_model(&layout, ob.mass, ob.mass_properties().i_z, ob.mu, 0.3, 0.0);
+    let mu_eff = -ax / plate_core::STANDARD_GRAVITY;
+    assert!(mu_eff < 0.6 && mu_eff > 0.57, "{mu_eff}");
+}
+
+#[test]
 fn rectangle_rotation_same_direction_known_gap() {
     // KNOWN GAP (README validation section): rapier turns the 60 × 30 mm
     // rectangle ~40 % faster than plate-core (≈ 9.5 vs 6.9 deg/s), beyond
