@@ -31,6 +31,56 @@
 //! input latches a [`Mode::Fault`] that brings the plate back to level and rest
 //! within the limits.
 //!
+//! # Example
+//!
+//! ```
+//! use plate_core::control::{
+//!     Controller, ControllerParams, Goal, Mode, RunOptions, Sensor, SensorParams,
+//!     run_closed_loop,
+//! };
+//! use plate_core::{Model, ModelParams, ObjectState};
+//!
+//! let mp = ModelParams::paper_disk();
+//! let mut model = Model::new(mp.clone()).unwrap();
+//! let mut ctrl = Controller::new(ControllerParams::for_model(&mp)).unwrap();
+//! ctrl.set_goal(Goal::from_mm_deg(70.0, 0.0, 0.0)).unwrap();
+//! let mut camera = Sensor::new(SensorParams::default()).unwrap();
+//! let run = run_closed_loop(
+//!     &mut model,
+//!     &mut ctrl,
+//!     &mut camera,
+//!     ObjectState::at_rest(0.05, 0.0, 0.0),
+//!     &RunOptions { max_ticks: 5000, stop_after_done_ticks: Some(200), record: true },
+//! )
+//! .unwrap();
+//! assert!(run.settled_tick.is_some());
+//! assert_eq!(ctrl.mode(), Mode::Done);
+//! ```
+//!
+//! In a real-time loop, call [`Controller::update`] yourself once per tick
+//! with the camera's frame (if one arrived) and the encoders' plate state,
+//! and send the returned [`SetPoint`] to the drives.
+//!
+//! # How the scheme is run (and where it goes beyond the paper)
+//!
+//! - Each primitive is a *cycle*: a rest-to-rest plate trajectory (X = 0,
+//!   Θ = 0 at both ends) planned from the averaged pose at rest, played open
+//!   loop, then the pose is measured again (frames are only trusted when the
+//!   object has stopped). Amplitudes come from the remaining error times
+//!   [`Tuning::gain`], through a one-dimensional slide predictor.
+//! - Adaptive corrections: rotation and x scale their plan by the observed /
+//!   predicted change of the previous cycles; the y primitive, whose slides
+//!   near the threshold of eq. (2) depend steeply on μ, estimates μ online.
+//! - Rotations are done near the bar axis (the "rotation spot", by default
+//!   the plate's centre): away from it the Θ̈ y term of the pressure (eq. 3)
+//!   caps |Θ̈| and, correlated with Ẍ, drags the object along x during a
+//!   burst, so the object is first translated there. The paper rotates in
+//!   place; set [`Tuning::rot_spot_half_size`] large to do the same.
+//! - Every Θ̈ is capped by an overhang-aware lift-off check (the linear
+//!   pressure field over the supported part of the object stays positive),
+//!   and goals where the object would not rest with positive pressure
+//!   everywhere are refused ([`Controller::check_goal`]).
+//!
 //! # Signs
 //!
 //! θ, ω are counter-clockwise positive seen from +z_m (DESIGN.md). X and Θ in
