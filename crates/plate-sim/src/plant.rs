@@ -257,7 +257,8 @@ impl Plant {
                 self.measured = self.scene.measure();
                 self.last_seq = Some(seq);
                 self.last_tick = None;
-                self.fell = false;
+                // A pose off the plate is accepted (the reply says so).
+                self.fell = self.scene.fell(&self.measured);
                 self.lifted = false;
                 self.counters.resets += 1;
                 Ok(self.reply(seq))

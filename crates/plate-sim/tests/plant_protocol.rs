@@ -105,6 +105,19 @@ fn reset_places_the_object_and_restarts_the_tick() {
     assert_eq!((r.seq, r.tick), (77, 1));
     assert_eq!(p.counters().resets, 1);
     assert_eq!(p.counters().pings, 1);
+    // A reset off the plate is applied and reported as fallen, pose invalid.
+    let off = Command::Reset {
+        seq: 100,
+        object: ObjectPose {
+            x_m: 0.2,
+            y_m: 0.0,
+            theta_rad: 0.0,
+        },
+        plate_x_m: 0.0,
+        plate_theta_rad: 0.0,
+    };
+    let r = reply(p.handle_datagram(&off.encode().unwrap()));
+    assert!(r.fell && !r.object_pose_valid);
 }
 
 #[test]
