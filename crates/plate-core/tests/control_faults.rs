@@ -188,3 +188,38 @@ fn reachable_region_of_the_paper_disk() {
     // symmetric plate, symmetric region (1 µm: round-off of the 0.5 mm steps)
     assert!((x0 + x1 - 0.1).abs() < 1e-6 && (y0 + y1).abs() < 1e-6);
 }
+
+#[test]
+fn a_thin_stick_along_x_cannot_be_turned_and_is_reported_stalled() {
+    // paper footnote 1: a stick parallel to x_m has I_x ≈ 0, so eq. (6) gives
+    // no moment; the rotation cycles make no headway and progress says so
+    use plate_core::control::{RunOptions, run_closed_loop};
+    use plate_core::{ObjectParams, Shape};
+    let mp = ModelParams::with_object(
+        ObjectParams::new(Shape::rectangle(0.06, 0.002).unwrap(), 0.02, 0.6).unwrap(),
+    );
+    let mut model = Model::new(mp.clone()).unwrap();
+    let mut ctrl = Controller::new(ControllerParams::for_model(&mp)).unwrap();
+    ctrl.set_goal(Goal::from_mm_deg(50.0, 0.0, 90.0)).unwrap();
+    let mut s = Sensor::new(SensorParams::default()).unwrap();
+    let r = run_closed_loop(
+        &mut model,
+        &mut ctrl,
+        &mut s,
+        ObjectState::at_rest(0.05, 0.0, 0.0),
+        &RunOptions {
+            max_ticks: 8000,
+            record: false,
+            ..RunOptions::default()
+        },
+    )
+    .unwrap();
+    let p = ctrl.progress();
+    println!(
+        "stick: turned to {:.1}°, {p:?}",
+        r.final_object.theta.to_degrees()
+    );
+    // a few degrees at most (the 2 mm width gives a tiny I_x)
+    assert!(r.final_object.theta.abs() < 10f64.to_radians());
+    assert!(p.stalled_cycles >= 3, "{p:?}");
+}

@@ -420,6 +420,12 @@ pub struct Progress {
     /// predicted change of the last cycles; for y the estimated μ over the
     /// nominal μ (see the y primitive).
     pub adapt: [f64; 3],
+    /// Consecutive cycles whose observed change was below a fifth of the
+    /// predicted one (the step makes no headway: e.g. a thin stick parallel
+    /// to x_m, I_x ≈ 0, that the rotation cannot turn, paper footnote 1; or
+    /// μ above tan of the largest tilt). The controller keeps trying; a
+    /// supervisor may give up on a goal when this grows.
+    pub stalled_cycles: u32,
 }
 
 #[derive(Debug, Clone, Copy, Default)]
@@ -492,6 +498,7 @@ pub struct Controller {
     before: Option<[f64; 3]>,
     last_pred: Option<f64>,
     last_amp: f64,
+    stalled: u32,
     mu_y: f64,
     adapt: [f64; 3],
     cycles: u32,
@@ -567,6 +574,7 @@ impl Controller {
             before: None,
             last_pred: None,
             last_amp: 0.0,
+            stalled: 0,
             mu_y: params.mu,
             adapt: [1.0; 3],
             cycles: 0,
@@ -604,6 +612,7 @@ impl Controller {
         self.pending_y = None;
         self.planner.reset();
         self.cycles = 0;
+        self.stalled = 0;
         if self.fault.is_none() && self.cycle.is_none() {
             self.mode = Mode::Hold;
         }
@@ -705,6 +714,7 @@ impl Controller {
             error,
             cycles: self.cycles,
             adapt: self.adapt,
+            stalled_cycles: self.stalled,
         }
     }
 
@@ -881,6 +891,11 @@ impl Controller {
             Step::TranslateX => (1, est[0] - before[0], 0.5e-3),
             Step::TranslateY => (2, est[1] - before[1], 0.5e-3),
         };
+        if abs(pred) >= min && obs * pred < 0.2 * pred * pred {
+            self.stalled = self.stalled.saturating_add(1);
+        } else {
+            self.stalled = 0;
+        }
         if step == Step::TranslateY {
             self.adapt_mu_y(obs, pred);
             return;
