@@ -120,25 +120,33 @@ def test_batches_release_the_gil() -> None:
 
 
 def test_long_batches_can_be_interrupted() -> None:
-    # Ctrl-C (SIGINT) during a batch raises KeyboardInterrupt at the next
-    # block boundary (about half a million steps per thread) instead of
-    # after the whole batch. The batch here would take several seconds; the
-    # interrupt comes at 0.3 s, and 3 s is the bound (a few blocks on a
-    # busy machine).
-    import os
+    # A signal during a batch (Ctrl-C's SIGINT, or here a SIGALRM from a
+    # kernel interval timer, so that no helper thread has to be scheduled)
+    # runs its Python handler at the next block boundary (about half a
+    # million steps per thread) and its exception ends the batch, instead of
+    # after the whole batch. The batch here is 20 blocks (about 11 s on two
+    # idle cores, far more on a busy machine); the signal comes at 0.3 s, so
+    # it must end after the first block: 8 s is the bound (one block took
+    # about 2 s on this 2-core machine with other builds running).
     import signal
-    import threading
     import time
+
+    class Interrupted(Exception):
+        pass
+
+    def handler(signum, frame):  # noqa: ARG001
+        raise Interrupted()
 
     model = hp.Model(object=hp.Model.paper_disk().object, cells_across=4)
     motion = hp.Sinusoid(x_amplitude=0.008, theta_amplitude=-np.deg2rad(12.0), frequency=5.0)
-    init = np.tile([0.05, 0.0, 0.0], (4000, 1))
-    timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
+    init = np.tile([0.05, 0.0, 0.0], (10_000, 1))
+    old = signal.signal(signal.SIGALRM, handler)
     t0 = time.perf_counter()
-    timer.start()
     try:
-        with pytest.raises(KeyboardInterrupt):
+        signal.setitimer(signal.ITIMER_REAL, 0.3)
+        with pytest.raises(Interrupted):
             hp.simulate_batch(model, motion, init, steps=2000, keep_trajectories=False)
     finally:
-        timer.cancel()
-    assert time.perf_counter() - t0 < 3.0
+        signal.setitimer(signal.ITIMER_REAL, 0.0)
+        signal.signal(signal.SIGALRM, old)
+    assert time.perf_counter() - t0 < 8.0
