@@ -230,19 +230,39 @@ impl FrictionSolver {
             mass[2] * z_free[2],
         ];
         let mut iterations = 0;
-        let start = match self.slip_direction(cells, w, h, total, &mut iterations) {
-            None => {
-                self.last_slip = [0.0; 3];
-                return FrictionStep {
-                    z: [0.0; 3],
-                    stuck: true,
-                    converged: true,
-                    iterations,
-                };
+        // While sliding, the last slip velocity is the natural start: if it
+        // already beats f(0) = ½ z_freeᵀ M z_free, V = 0 is not the
+        // minimiser, so the object slips, and Newton goes on from there with
+        // the pass it has just made.
+        let f_zero = 0.5 * dot(w, z_free);
+        let mut start = None;
+        if self.last_slip != [0.0; 3] {
+            let parts = objective(cells, mass, z_free, h, self.last_slip);
+            iterations += 1;
+            if parts.0 < f_zero {
+                start = Some((self.last_slip, parts));
             }
-            Some((d, gd)) => ray_minimiser(mass, w, h, d, gd),
+        }
+        let (z0, parts) = match start {
+            Some(s) => s,
+            None => match self.slip_direction(cells, w, h, total, &mut iterations) {
+                None => {
+                    self.last_slip = [0.0; 3];
+                    return FrictionStep {
+                        z: [0.0; 3],
+                        stuck: true,
+                        converged: true,
+                        iterations,
+                    };
+                }
+                Some((d, gd)) => {
+                    let z0 = ray_minimiser(mass, w, h, d, gd);
+                    iterations += 1;
+                    (z0, objective(cells, mass, z_free, h, z0))
+                }
+            },
         };
-        let (z, converged, it) = self.newton(cells, mass, z_free, h, start);
+        let (z, converged, it) = self.newton(cells, mass, z_free, h, z0, parts);
         self.last_slip = z;
         FrictionStep {
             z,
@@ -263,15 +283,6 @@ impl FrictionSolver {
         total: f64,
         iterations: &mut u32,
     ) -> Option<([f64; 3], f64)> {
-        // Cheap try first, while sliding: keep sliding the way we slid. (From
-        // stick, the test below finds a slip as fast.)
-        let d = self.last_slip;
-        if d != [0.0; 3] {
-            let gd = dissipation(cells, d);
-            if dot(w, d) > h * gd {
-                return Some((d, gd));
-            }
-        }
         // Pure translation.
         let wt = math::hypot(w[0], w[1]);
         if wt > h * total {
@@ -347,9 +358,18 @@ impl FrictionSolver {
         };
         let (mut val, mut grad, mut hess, mut near, mut near_r) = phi(q);
         *iterations += 1;
+        // A rigorous stick certificate from any point q: Φ grows at least
+        // like A|q − ρ̄| − |M_c| with A = hΣc − |w_t| (Jensen), so the
+        // minimiser lies within R = (Φ(q) + |M_c|)/A of ρ̄, and convexity
+        // gives min Φ ≥ Φ(q) − |∇Φ(q)| (R + |q − ρ̄|).
+        let slack = h * total - wt;
+        let certified = |q: [f64; 2], val: f64, grad: [f64; 2]| -> bool {
+            let reach = (val + moment.abs()) / slack + math::hypot(q[0] - cx, q[1] - cy);
+            math::is_positive(slack) && val - math::hypot(grad[0], grad[1]) * reach >= 0.0
+        };
         let ridge = 1e-12 * h * total;
         for _ in 0..self.params.max_iterations {
-            if val < 0.0 {
+            if val < 0.0 || certified(q, val, grad) {
                 break;
             }
             // The minimum of a Weber-type function often sits exactly on a
@@ -419,7 +439,9 @@ impl FrictionSolver {
         }
     }
 
-    /// Damped Newton on the primal problem from `z0` (with f(z0) < f(0)).
+    /// Damped Newton on the primal problem from `z0` (with f(z0) < f(0)),
+    /// given the objective's parts there.
+    #[allow(clippy::too_many_arguments)]
     fn newton(
         &self,
         cells: &FrictionCells<'_>,
@@ -427,61 +449,12 @@ impl FrictionSolver {
         z_free: [f64; 3],
         h: f64,
         z0: [f64; 3],
+        parts: (f64, [f64; 3], [f64; 6]),
     ) -> ([f64; 3], bool, u32) {
-        let quadratic = |z: [f64; 3]| -> f64 {
-            let d = [z[0] - z_free[0], z[1] - z_free[1], z[2] - z_free[2]];
-            0.5 * (mass[0] * d[0] * d[0] + mass[1] * d[1] * d[1] + mass[2] * d[2] * d[2])
-        };
-        // The objective, its gradient and Hessian (upper triangle) in one
-        // branch-free pass; a cell sliding at exactly zero speed (a kink)
-        // contributes nothing to the derivatives.
-        let eval = |z: [f64; 3]| -> (f64, [f64; 3], [f64; 6]) {
-            let mut g = [0.0; LANES];
-            let (mut g0, mut g1, mut g2) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
-            let mut hh = [[0.0; LANES]; 6];
-            for_each_group(cells, |x, y, c| {
-                for l in 0..LANES {
-                    let (rx, ry) = (x[l], y[l]);
-                    let ux = z[0] - z[2] * ry;
-                    let uy = z[1] + z[2] * rx;
-                    let n = math::sqrt(ux * ux + uy * uy);
-                    g[l] += c[l] * n;
-                    let inv = if n > 1e-300 { 1.0 / n } else { 0.0 };
-                    let (nx, ny) = (ux * inv, uy * inv);
-                    g0[l] += c[l] * nx;
-                    g1[l] += c[l] * ny;
-                    g2[l] += c[l] * (rx * ny - ry * nx);
-                    // Curvature across the sliding direction t = (−ny, nx).
-                    let k = c[l] * inv;
-                    let a2 = rx * nx + ry * ny;
-                    hh[0][l] += k * ny * ny;
-                    hh[1][l] -= k * ny * nx;
-                    hh[2][l] -= k * ny * a2;
-                    hh[3][l] += k * nx * nx;
-                    hh[4][l] += k * nx * a2;
-                    hh[5][l] += k * a2 * a2;
-                }
-            });
-            let (g, g0, g1, g2) = (lane_sum(g), lane_sum(g0), lane_sum(g1), lane_sum(g2));
-            let [h0, h1, h2, h3, h4, h5] = hh.map(lane_sum);
-            let f = quadratic(z) + h * g;
-            let grad = [
-                mass[0] * (z[0] - z_free[0]) + h * g0,
-                mass[1] * (z[1] - z_free[1]) + h * g1,
-                mass[2] * (z[2] - z_free[2]) + h * g2,
-            ];
-            let hess = [
-                mass[0] + h * h0,
-                h * h1,
-                h * h2,
-                mass[1] + h * h3,
-                h * h4,
-                mass[2] + h * h5,
-            ];
-            (f, grad, hess)
-        };
+        let quadratic = |z: [f64; 3]| -> f64 { quadratic_part(mass, z_free, z) };
+        let eval = |z: [f64; 3]| objective(cells, mass, z_free, h, z);
         let mut z = z0;
-        let (mut f, mut grad, mut hess) = eval(z);
+        let (mut f, mut grad, mut hess) = parts;
         let mut iterations = 0;
         for _ in 0..self.params.max_iterations {
             iterations += 1;
@@ -538,6 +511,68 @@ impl FrictionSolver {
         }
         (z, false, iterations)
     }
+}
+
+/// ½ (z − z_free)ᵀ M (z − z_free).
+#[inline]
+fn quadratic_part(mass: [f64; 3], z_free: [f64; 3], z: [f64; 3]) -> f64 {
+    let d = [z[0] - z_free[0], z[1] - z_free[1], z[2] - z_free[2]];
+    0.5 * (mass[0] * d[0] * d[0] + mass[1] * d[1] * d[1] + mass[2] * d[2] * d[2])
+}
+
+/// The objective f(z) = ½|z − z_free|²_M + h Σ cᵢ|uᵢ(z)|, its gradient and
+/// Hessian (upper triangle), in one branch-free pass; a cell sliding at
+/// exactly zero speed (a kink) contributes nothing to the derivatives.
+fn objective(
+    cells: &FrictionCells<'_>,
+    mass: [f64; 3],
+    z_free: [f64; 3],
+    h: f64,
+    z: [f64; 3],
+) -> (f64, [f64; 3], [f64; 6]) {
+    let mut g = [0.0; LANES];
+    let (mut g0, mut g1, mut g2) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
+    let mut hh = [[0.0; LANES]; 6];
+    for_each_group(cells, |x, y, c| {
+        for l in 0..LANES {
+            let (rx, ry) = (x[l], y[l]);
+            let ux = z[0] - z[2] * ry;
+            let uy = z[1] + z[2] * rx;
+            let n = math::sqrt(ux * ux + uy * uy);
+            g[l] += c[l] * n;
+            let inv = if n > 1e-300 { 1.0 / n } else { 0.0 };
+            let (nx, ny) = (ux * inv, uy * inv);
+            g0[l] += c[l] * nx;
+            g1[l] += c[l] * ny;
+            g2[l] += c[l] * (rx * ny - ry * nx);
+            // Curvature across the sliding direction t = (−ny, nx).
+            let k = c[l] * inv;
+            let a2 = rx * nx + ry * ny;
+            hh[0][l] += k * ny * ny;
+            hh[1][l] -= k * ny * nx;
+            hh[2][l] -= k * ny * a2;
+            hh[3][l] += k * nx * nx;
+            hh[4][l] += k * nx * a2;
+            hh[5][l] += k * a2 * a2;
+        }
+    });
+    let (g, g0, g1, g2) = (lane_sum(g), lane_sum(g0), lane_sum(g1), lane_sum(g2));
+    let [h0, h1, h2, h3, h4, h5] = hh.map(lane_sum);
+    let f = quadratic_part(mass, z_free, z) + h * g;
+    let grad = [
+        mass[0] * (z[0] - z_free[0]) + h * g0,
+        mass[1] * (z[1] - z_free[1]) + h * g1,
+        mass[2] * (z[2] - z_free[2]) + h * g2,
+    ];
+    let hess = [
+        mass[0] + h * h0,
+        h * h1,
+        h * h2,
+        mass[1] + h * h3,
+        h * h4,
+        mass[2] + h * h5,
+    ];
+    (f, grad, hess)
 }
 
 #[inline]

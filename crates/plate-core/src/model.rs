@@ -272,15 +272,24 @@ impl Model {
         let l = self.length;
         let (s, c) = math::sin_cos(state.theta);
         let n = self.patch.len();
-        for i in 0..n {
-            let (bx, by) = (self.patch.x[i], self.patch.y[i]);
+        let inv_l = 1.0 / l;
+        let cells = self.patch.x[..n].iter().zip(&self.patch.y[..n]);
+        let out = self.rx[..n]
+            .iter_mut()
+            .zip(&mut self.ry[..n])
+            .zip(&mut self.sx[..n])
+            .zip(&mut self.sy[..n])
+            .zip(&mut self.on_plate[..n]);
+        let mut all_on = true;
+        for ((&bx, &by), ((((rx, ry), sx), sy), on)) in cells.zip(out) {
             let x = c * bx - s * by;
             let y = s * bx + c * by;
-            self.rx[i] = x;
-            self.ry[i] = y;
-            self.sx[i] = x / l;
-            self.sy[i] = y / l;
-            self.on_plate[i] = geometry.contains(state.x + x, state.y + y);
+            *rx = x;
+            *ry = y;
+            *sx = x * inv_l;
+            *sy = y * inv_l;
+            *on = geometry.contains(state.x + x, state.y + y);
+            all_on &= *on;
         }
         // The non-contact specific force is affine in the offset ρ (with the
         // point's velocity V_t + ω ẑ×ρ): sample it at ρ = 0, L x̂, L ŷ.
@@ -308,7 +317,7 @@ impl Model {
             &self.rx,
             &self.ry,
             &self.patch.area,
-            &self.on_plate,
+            if all_on { None } else { Some(&self.on_plate) },
             &mut self.limit,
         );
         // In-plane body force: F = m b_t(0); moment about the centre of mass

@@ -42,8 +42,8 @@ pub struct PressureSummary {
 }
 
 /// Fills `limit[i] = μ max(pᵢ, 0) Aᵢ` for cells at plate-frame offsets
-/// (`rx`, `ry`) from the centre of mass (`cx`, `cy`), given which cells are
-/// on the plate (`on_plate`), and returns the summary.
+/// (`rx`, `ry`) from the centre of mass, given which cells are on the plate
+/// (`on_plate`; `None` when all are), and returns the summary.
 #[allow(clippy::too_many_arguments)]
 pub fn friction_limits(
     field: NormalField,
@@ -53,20 +53,44 @@ pub fn friction_limits(
     rx: &[f64],
     ry: &[f64],
     cell_area: &[f64],
-    on_plate: &[bool],
+    on_plate: Option<&[bool]>,
     limit: &mut [f64],
 ) -> PressureSummary {
-    let n = rx.len();
+    let n = rx.len().min(ry.len()).min(cell_area.len()).min(limit.len());
     let normal_force = mass * field.alpha;
+    let k = mass / area;
+    let Some(on_plate) = on_plate else {
+        // Fully supported: p = (m/A) a_n, one vectorisable pass.
+        let (p0, px, py) = (k * field.alpha, k * field.beta_x, k * field.beta_y);
+        let mut min_p = [f64::INFINITY; 4];
+        let rows = rx[..n]
+            .iter()
+            .zip(&ry[..n])
+            .zip(&cell_area[..n])
+            .zip(&mut limit[..n]);
+        for (i, (((&x, &y), &a), l)) in rows.enumerate() {
+            let p = p0 + px * x + py * y;
+            min_p[i % 4] = min_p[i % 4].min(p);
+            *l = mu * p.max(0.0) * a;
+        }
+        let min_p = min_p[0].min(min_p[1]).min(min_p[2]).min(min_p[3]);
+        if !math::is_positive(normal_force) {
+            limit.iter_mut().for_each(|l| *l = 0.0);
+        }
+        return PressureSummary {
+            normal_force,
+            min_pressure: min_p,
+            supported_cells: n,
+            lift_off: !math::is_positive(normal_force) || min_p < 0.0,
+        };
+    };
     let supported = on_plate.iter().filter(|&&s| s).count();
     // Pressure coefficients p(ρ) = p0 + px ρx + py ρy.
     let (p0, px, py) = if supported == n {
-        let k = mass / area;
         (k * field.alpha, k * field.beta_x, k * field.beta_y)
     } else {
         // Match force and both moments of the full field over the patch:
         // Σ_S p Aᵢ [1, ρx, ρy] = Σ_all (m/A) a_n(ρᵢ) Aᵢ [1, ρx, ρy].
-        let k = mass / area;
         let mut s = [0.0; 6]; // S0, Sx, Sy, Sxx, Sxy, Syy over supported cells
         let mut t = [0.0; 3];
         for i in 0..n {
@@ -182,7 +206,7 @@ mod tests {
             &patch.x,
             &patch.y,
             &patch.area,
-            &on,
+            Some(&on),
             &mut limit,
         );
         assert!(!s.lift_off && s.supported_cells < patch.len());
