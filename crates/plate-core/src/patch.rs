@@ -19,15 +19,17 @@ use crate::shape::{Shape, area_centroid};
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct PatchResolution {
     /// Cells across the shape's largest extent (a disk's diameter: half as
-    /// many rings). Range 2..=200; default 12 (113 cells for a disk), where
-    /// the paper's rotation experiment has converged to better than 1 %
-    /// (see `tests/physics_rotation.rs`).
+    /// many rings). Range 2..=200; default 8 (50 cells for a disk). The
+    /// patch reproduces the exact second moments at every resolution, so the
+    /// paper's rotation experiment is within 0.15 % of its converged rate
+    /// already at the default (`cargo run --release -p plate-core --example
+    /// resolution_study`; `tests/physics_rotation.rs` checks < 2 %).
     pub cells_across: u32,
 }
 
 impl Default for PatchResolution {
     fn default() -> Self {
-        Self { cells_across: 12 }
+        Self { cells_across: 8 }
     }
 }
 
@@ -69,7 +71,10 @@ impl ContactPatch {
         };
         match shape {
             Shape::Disk { radius } => patch.cut_disk(*radius, resolution.cells_across),
-            _ => patch.cut_polygon(&shape.as_polygon_vertices(), resolution.cells_across),
+            _ => {
+                patch.cut_polygon(&shape.as_polygon_vertices(), resolution.cells_across);
+                patch.match_second_moments(shape.area_second_moments());
+            }
         }
         Ok(patch)
     }
@@ -119,6 +124,40 @@ impl ContactPatch {
         }
     }
 
+    /// Moves the cell points by the linear map T = E^½ S^−½ (S the cells'
+    /// second-moment matrix Σ Aᵢ ρᵢρᵢᵀ, E the shape's exact ∫ρρᵀ dA), so the
+    /// patch reproduces I_x(θ), I_y(θ), I_xy(θ) and I_z exactly: a point
+    /// quadrature otherwise drops each cell's own second moment, an error
+    /// O((cell/width)²). The map is linear, so the first moment stays zero;
+    /// it moves points by that same tiny relative amount. Skipped when the
+    /// cells are (nearly) collinear (a stick one cell wide), where no linear
+    /// map can help.
+    fn match_second_moments(&mut self, exact: (f64, f64, f64)) {
+        let (mut sxx, mut syy, mut sxy) = (0.0, 0.0, 0.0);
+        for i in 0..self.len() {
+            let (x, y, a) = (self.x[i], self.y[i], self.area[i]);
+            sxx += a * x * x;
+            syy += a * y * y;
+            sxy += a * x * y;
+        }
+        let s = [sxx, sxy, syy];
+        let e = [exact.0, exact.2, exact.1];
+        let det_s = sxx * syy - sxy * sxy;
+        if !math::is_positive(det_s - 1e-12 * (sxx + syy) * (sxx + syy)) {
+            return;
+        }
+        let (Some(s_half), Some(e_half)) = (sqrt_spd2(s), sqrt_spd2(e)) else {
+            return;
+        };
+        let s_inv_half = inv_sym2(s_half);
+        let t = mul_sym2(e_half, s_inv_half);
+        for i in 0..self.len() {
+            let (x, y) = (self.x[i], self.y[i]);
+            self.x[i] = t[0][0] * x + t[0][1] * y;
+            self.y[i] = t[1][0] * x + t[1][1] * y;
+        }
+    }
+
     fn cut_polygon(&mut self, poly: &[[f64; 2]], cells_across: u32) {
         let (mut xmin, mut xmax, mut ymin, mut ymax) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
         for v in poly {
@@ -153,6 +192,32 @@ impl ContactPatch {
             }
         }
     }
+}
+
+/// Square root of a symmetric positive definite 2×2 matrix [a, b; b, c]
+/// given as [a, b, c]: (M + √det I) / √(tr M + 2√det).
+fn sqrt_spd2(m: [f64; 3]) -> Option<[f64; 3]> {
+    let det = m[0] * m[2] - m[1] * m[1];
+    if !math::is_positive(det) {
+        return None;
+    }
+    let sd = math::sqrt(det);
+    let t = math::sqrt(m[0] + m[2] + 2.0 * sd);
+    Some([(m[0] + sd) / t, m[1] / t, (m[2] + sd) / t])
+}
+
+/// Inverse of a symmetric 2×2 matrix [a, b, c] (non-singular by construction).
+fn inv_sym2(m: [f64; 3]) -> [f64; 3] {
+    let det = m[0] * m[2] - m[1] * m[1];
+    [m[2] / det, -m[1] / det, m[0] / det]
+}
+
+/// Product of two symmetric 2×2 matrices, as a full matrix.
+fn mul_sym2(a: [f64; 3], b: [f64; 3]) -> [[f64; 2]; 2] {
+    [
+        [a[0] * b[0] + a[1] * b[1], a[0] * b[1] + a[1] * b[2]],
+        [a[1] * b[0] + a[2] * b[1], a[1] * b[1] + a[2] * b[2]],
+    ]
 }
 
 /// Sutherland–Hodgman: clips `subject` (in place) by the convex
@@ -220,35 +285,57 @@ mod tests {
     }
 
     #[test]
-    fn patch_sums_converge_to_exact_mass_properties() {
+    fn patch_sums_match_the_exact_mass_properties_at_every_resolution() {
         let shapes = [
             Shape::disk(0.034).unwrap(),
             Shape::rectangle(0.06, 0.02).unwrap(),
             Shape::polygon(&[[0.0, 0.0], [0.05, 0.01], [0.03, 0.04], [-0.01, 0.03]]).unwrap(),
         ];
         for s in &shapes {
-            let mut last_iz = f64::MAX;
             for &n in &[4u32, 8, 16, 32, 64] {
                 let (ea, em, eiz, eix) = patch_errors(s, n);
-                // Areas are exact pieces: only rounding error.
+                // Areas are exact pieces and the second moments are matched
+                // (disk: RMS ring radii; grids: the map T), so all are exact
+                // up to rounding; the first moment vanishes.
                 assert!(ea < 1e-12, "{s:?} n={n}: area error {ea}");
                 assert!(em < 1e-12, "{s:?} n={n}: centroid error {em}");
-                // Point-centroid quadrature drops each cell's own second
-                // moment, an error O((h/r)^2): falls as n grows.
                 assert!(
-                    eiz <= last_iz * 1.0001 || eiz < 1e-3,
-                    "{s:?} n={n}: {eiz} after {last_iz}"
+                    eiz < 1e-12 && eix < 1e-12,
+                    "{s:?} n={n}: I_z err {eiz}, I_x err {eix}"
                 );
-                last_iz = eiz;
-                if n == 64 {
-                    // O((cell/width)^2): the 20 mm side of the rectangle is
-                    // 21 cells across at n = 64, so 0.2 %.
-                    assert!(
-                        eiz < 3e-3 && eix < 3e-3,
-                        "{s:?}: I_z err {eiz}, I_x err {eix}"
-                    );
-                }
             }
+        }
+    }
+
+    #[test]
+    fn matched_grid_points_stay_inside_their_shape() {
+        let verts = [[0.0, 0.0], [0.05, 0.01], [0.01, 0.04]];
+        let tri = Shape::polygon(&verts).unwrap();
+        let outline = tri.outline();
+        let r = tri.bounding_radius();
+        // Largest outward distance of p beyond the (convex, CCW) outline.
+        let outside = |p: [f64; 2]| {
+            (0..outline.len())
+                .map(|i| {
+                    let (a, b) = (outline[i], outline[(i + 1) % outline.len()]);
+                    let (ex, ey) = (b[0] - a[0], b[1] - a[1]);
+                    let len = math::hypot(ex, ey);
+                    // Outward normal of a CCW edge is (ey, -ex)/len.
+                    ((p[0] - a[0]) * ey - (p[1] - a[1]) * ex) / len
+                })
+                .fold(f64::MIN, f64::max)
+        };
+        for n in [4, 12, 40] {
+            let p = ContactPatch::new(&tri, PatchResolution { cells_across: n }).unwrap();
+            // The map moves points by O((cell/size)^2) of the size: a sliver
+            // at a vertex may poke out by that much, no more.
+            let worst = (0..p.len())
+                .map(|i| outside([p.x[i], p.y[i]]))
+                .fold(f64::MIN, f64::max);
+            assert!(
+                worst < 0.01 * r,
+                "n {n}: a cell point lies {worst} m outside"
+            );
         }
     }
 

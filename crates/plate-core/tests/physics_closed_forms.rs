@@ -38,8 +38,9 @@ fn check(shape: Shape, cells_across: u32, heading_deg: f64, vx: f64, y: f64) {
     let f_expected = -sgn * 0.6 * 0.048 * (STANDARD_GRAVITY + y * dd);
     let n_err = (w[2] - n_expected).abs() / n_expected.abs();
     let f_err = (w[0] - f_expected).abs() / f_expected.abs();
-    // 1 %: the bound. The patch is a point quadrature whose error in
-    // I_x is O((cell / width)²), which sets the resolution used below.
+    // 1 %: the bound. For pure sliding every cell slides along x,
+    // so the patch sums are exactly μ Σ pᵢAᵢ ρᵢy = μ Θ̈ I_x (matched second
+    // moments): only rounding separates them from the closed forms.
     assert!(
         n_err < 0.01,
         "eq. (6) at {heading_deg} deg, vx {vx}: {} vs {} ({n_err})",
@@ -73,17 +74,20 @@ fn disk_matches_eq6_and_eq8_at_the_default_resolution() {
 
 #[test]
 fn rectangle_matches_eq6_and_eq8_at_several_headings() {
-    // A 60 mm × 20 mm plate-like object; 64 cells across its length puts
-    // 21 cells across its width (I_x error ≈ (1/21)² ≈ 0.2 %).
-    for heading in [0.0, 30.0, 45.0, 90.0, 135.0] {
-        for vx in [0.2, -0.2] {
-            check(
-                Shape::rectangle(0.06, 0.02).unwrap(),
-                64,
-                heading,
-                vx,
-                0.005,
-            );
+    // A 60 mm × 20 mm plate-like object, at the default resolution and a
+    // coarse one: the patch's second moments are matched to the exact ones,
+    // so eq. (6) holds to rounding at any resolution.
+    for cells in [PatchResolution::default().cells_across, 4] {
+        for heading in [0.0, 30.0, 45.0, 90.0, 135.0] {
+            for vx in [0.2, -0.2] {
+                check(
+                    Shape::rectangle(0.06, 0.02).unwrap(),
+                    cells,
+                    heading,
+                    vx,
+                    0.005,
+                );
+            }
         }
     }
 }

@@ -914,20 +914,27 @@ impl Controller {
     /// displacement r scales that force, so μ ≈ (s − r (s − μ̂ c)) / c with
     /// s, c = sin, cos Θ_p; the estimate moves 60 % of the way there, within
     /// [0.5, 1.5] × the nominal μ.
+    ///
+    /// A short slide says little: its ratio r carries the camera noise
+    /// (σ ≈ 0.2 mm) divided by a small prediction, so the step towards the
+    /// new estimate shrinks in proportion below a 5 mm prediction.
     fn adapt_mu_y(&mut self, obs: f64, pred: f64) {
         let mu0 = self.params.mu;
         let tilt = self.last_amp;
         let (sn, cs) = (libm::sin(tilt), libm::cos(tilt));
-        let target = if abs(pred) >= 0.3e-3 {
+        let (target, gain) = if abs(pred) >= 0.3e-3 {
             let r = (obs / pred).clamp(0.0, 5.0);
-            (sn - r * (sn - self.mu_y * cs)) / cs
+            (
+                (sn - r * (sn - self.mu_y * cs)) / cs,
+                0.6 * (abs(pred) / 5e-3).min(1.0),
+            )
         } else if abs(obs) >= 0.5e-3 {
             // slid although none was predicted: μ is lower
-            self.mu_y - 0.05 * mu0
+            (self.mu_y - 0.05 * mu0, 0.6)
         } else {
             return;
         };
-        self.mu_y = (self.mu_y + 0.6 * (target - self.mu_y)).clamp(0.5 * mu0, 1.5 * mu0);
+        self.mu_y = (self.mu_y + gain * (target - self.mu_y)).clamp(0.5 * mu0, 1.5 * mu0);
         self.adapt[2] = self.mu_y / mu0;
     }
 
