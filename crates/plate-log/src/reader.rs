@@ -1,7 +1,9 @@
 //! The reader: a log into per-channel columns (for numpy), or typed messages.
 //!
 //! Reads complete logs and logs cut short (a killed run): it keeps every
-//! message up to the last complete chunk and says why it stopped.
+//! message of the complete chunks, and of a chunk cut short whatever
+//! decodes whole (a zstd stream cut mid-way still yields its first frames'
+//! records), and says why it stopped.
 
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -226,8 +228,9 @@ fn scan(path: &Path, v: &mut dyn Visitor) -> Result<ScanState, LogError> {
 
 /// Reads a log into per-channel columns.
 ///
-/// A log cut short by a crash is read up to its last complete chunk;
-/// [`LogData::complete`] is then false and [`LogData::stopped_early`] says
+/// A log cut short by a crash is read up to its last complete chunk, plus
+/// any whole messages that decode from a chunk cut short (every one of them
+/// intact: records are length-prefixed); [`LogData::complete`] is then false and [`LogData::stopped_early`] says
 /// where reading stopped. A file that is not MCAP at all is an error.
 pub fn read_log(path: &Path) -> Result<LogData, LogError> {
     struct V(LogData);
