@@ -47,7 +47,7 @@ pub enum ControlError {
     /// The goal's centre is off the plate or outside the region the limits can
     /// reach (the plate shrunk by [`crate::control::Tuning::goal_margin`]).
     #[error(
-        "goal centre ({x} m, {y} m) is outside the reachable region x in [{x_min}, {x_max}] m, y in [{y_min}, {y_max}] m"
+        "goal centre ({x:.4} m, {y:.4} m) is outside the reachable region x in [{x_min:.4}, {x_max:.4}] m, y in [{y_min:.4}, {y_max:.4}] m"
     )]
     GoalUnreachable {
         /// Goal x \[m\].
