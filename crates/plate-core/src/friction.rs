@@ -214,7 +214,14 @@ impl FrictionSolver {
         z_free: [f64; 3],
         h: f64,
     ) -> FrictionStep {
-        let total: f64 = cells.limit.iter().sum();
+        // Σcᵢ and the first moments of the limits (the pressure centroid the
+        // stick test needs), in one pass.
+        let (mut total, mut mx, mut my) = (0.0, 0.0, 0.0);
+        for ((&c, &x), &y) in cells.limit.iter().zip(cells.x).zip(cells.y) {
+            total += c;
+            mx += c * x;
+            my += c * y;
+        }
         if !math::is_positive(total) {
             self.last_slip = z_free;
             return FrictionStep {
@@ -245,7 +252,14 @@ impl FrictionSolver {
         }
         let (z0, parts) = match start {
             Some(s) => s,
-            None => match self.slip_direction(cells, w, h, total, &mut iterations) {
+            None => match self.slip_direction(
+                cells,
+                w,
+                h,
+                total,
+                [mx / total, my / total],
+                &mut iterations,
+            ) {
                 None => {
                     self.last_slip = [0.0; 3];
                     return FrictionStep {
@@ -274,13 +288,14 @@ impl FrictionSolver {
 
     /// None if the wrench `w` (times 1/h) lies inside the limit surface
     /// (stick); otherwise a direction d with `w·d > h g(d)` (descent from
-    /// 0), with g(d).
+    /// 0), with g(d). `total` is Σcᵢ, `centroid` the pressure centroid.
     fn slip_direction(
         &mut self,
         cells: &FrictionCells<'_>,
         w: [f64; 3],
         h: f64,
         total: f64,
+        centroid: [f64; 2],
         iterations: &mut u32,
     ) -> Option<([f64; 3], f64)> {
         // Pure translation.
@@ -290,13 +305,7 @@ impl FrictionSolver {
         }
         // Rotation about a centre q: only the sign of the moment about the
         // pressure centroid can fail (Jensen bound, module docs).
-        let (mut cx, mut cy) = (0.0, 0.0);
-        for i in 0..cells.limit.len() {
-            cx += cells.limit[i] * cells.x[i];
-            cy += cells.limit[i] * cells.y[i];
-        }
-        cx /= total;
-        cy /= total;
+        let [cx, cy] = centroid;
         let moment = w[2] + w[0] * cy - w[1] * cx;
         if moment == 0.0 {
             return None;

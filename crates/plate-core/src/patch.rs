@@ -72,7 +72,7 @@ impl ContactPatch {
         match shape {
             Shape::Disk { radius } => patch.cut_disk(*radius, resolution.cells_across),
             _ => {
-                patch.cut_polygon(&shape.as_polygon_vertices(), resolution.cells_across);
+                patch.cut_polygon(&shape.outline(), resolution.cells_across);
                 patch.match_second_moments(shape.area_second_moments());
             }
         }

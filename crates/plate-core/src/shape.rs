@@ -269,7 +269,8 @@ impl Shape {
     }
 
     /// Boundary points, counter-clockwise, in the body frame \[m\] (a disk is
-    /// drawn with 64 points), for drawing.
+    /// drawn with 64 points), for drawing; rectangles and polygons are also
+    /// cut into patch cells along it.
     pub fn outline(&self) -> Vec<[f64; 2]> {
         match self {
             Shape::Disk { radius } => (0..64)
@@ -284,12 +285,6 @@ impl Shape {
             }
             Shape::Polygon(p) => p.vertices().to_vec(),
         }
-    }
-
-    /// The outline as a convex polygon (a disk becomes a 64-gon), used to
-    /// clip grid cells.
-    pub(crate) fn as_polygon_vertices(&self) -> Vec<[f64; 2]> {
-        self.outline()
     }
 }
 
