@@ -229,6 +229,15 @@ impl Model {
         self.fallen
     }
 
+    /// Sets the friction coefficient μ without re-cutting the patch
+    /// (allocation-free; for a controller that re-plans with its estimate).
+    /// μ must be finite and in \[0, 5\], as for [`ObjectParams`].
+    pub fn set_mu(&mut self, mu: f64) -> Result<()> {
+        in_range("friction coefficient mu [-]", mu, 0.0, 5.0, "mu in [0, 5]")?;
+        self.params.object.mu = mu;
+        Ok(())
+    }
+
     /// Forgets the solver's warm starts and the fall flag (for a new run).
     pub fn reset(&mut self) {
         self.solver.reset();

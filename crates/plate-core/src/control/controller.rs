@@ -10,7 +10,8 @@
 //! per step (observed change / predicted change of the previous cycles).
 
 use super::error::{ControlError, check_range};
-use super::limits::{ActuatorLimits, return_to_rest};
+use super::limits::{ActuatorLimits, rest_setpoint};
+use super::monitor::InputMonitor;
 use super::planner::{Planner, Step};
 use super::primitives::{
     Ctx, Cycle, MAX_FLAT_PERIODS, RotUnit, YSearch, design_rotation, design_x,
@@ -426,6 +427,9 @@ pub struct Progress {
     /// μ above tan of the largest tilt). The controller keeps trying; a
     /// supervisor may give up on a goal when this grows.
     pub stalled_cycles: u32,
+    /// The controller's current estimate of μ (the paper's scheme estimates
+    /// it from its y cycles; the predictive controller from every segment).
+    pub mu_estimate: f64,
 }
 
 #[derive(Debug, Clone, Copy, Default)]
@@ -488,9 +492,7 @@ pub struct Controller {
     cycle: Option<(Cycle, u64)>,
     last_step: Option<Step>,
     last_sp: SetPoint,
-    last_tick: Option<u64>,
-    last_obs: Option<Observation>,
-    last_obs_tick: u64,
+    monitor: InputMonitor,
     wait_since: u64,
     acc: Accum,
     measure_from: u64,
@@ -512,7 +514,7 @@ pub struct Controller {
 /// side moved in (0.5 mm steps) until the object resting at that side's
 /// middle keeps [`Tuning::goal_min_support`] (the corners of the rectangle
 /// need not: [`Controller::check_goal`] tests each goal itself).
-fn reachable(p: &ControllerParams) -> (f64, f64, f64, f64) {
+pub(crate) fn reachable(p: &ControllerParams) -> (f64, f64, f64, f64) {
     let pl = &p.plate;
     let t = &p.tuning;
     let m = t.goal_margin;
@@ -564,9 +566,7 @@ impl Controller {
             cycle: None,
             last_step: None,
             last_sp: SetPoint::default(),
-            last_tick: None,
-            last_obs: None,
-            last_obs_tick: 0,
+            monitor: InputMonitor::default(),
             wait_since: 0,
             acc: Accum::default(),
             measure_from: 0,
@@ -624,43 +624,7 @@ impl Controller {
     /// keeps [`Tuning::goal_min_support`] (otherwise
     /// [`ControlError::ParamOutOfRange`] names the support margin).
     pub fn check_goal(&self, goal: &Goal) -> Result<(), ControlError> {
-        if !(goal.x.is_finite() && goal.y.is_finite() && goal.theta.is_finite()) {
-            return Err(ControlError::GoalNotFinite {
-                x: goal.x,
-                y: goal.y,
-                theta: goal.theta,
-            });
-        }
-        let (x_min, x_max, y_min, y_max) = self.reachable_region();
-        if goal.x < x_min || goal.x > x_max || goal.y < y_min || goal.y > y_max {
-            return Err(ControlError::GoalUnreachable {
-                x: goal.x,
-                y: goal.y,
-                x_min,
-                x_max,
-                y_min,
-                y_max,
-            });
-        }
-        let p = &self.params;
-        let support = super::predict::pressure_margin_n(
-            goal.x,
-            goal.y,
-            p.object_radius,
-            &p.plate,
-            p.gravity,
-            0.0,
-            48,
-        );
-        if support < p.tuning.goal_min_support {
-            return Err(ControlError::ParamOutOfRange {
-                name: "goal: contact support at rest there (min / mean pressure; the object overhangs the plate edges too far) [-]",
-                value: support,
-                min: p.tuning.goal_min_support,
-                max: 1.0,
-            });
-        }
-        Ok(())
+        check_goal_in(&self.params, self.region, goal)
     }
 
     /// Drops the goal: the plate is held level at rest (after a running cycle).
@@ -681,7 +645,7 @@ impl Controller {
     pub fn clear_fault(&mut self) {
         if self.fault.take().is_some() {
             self.planner.reset();
-            self.last_obs = None;
+            self.monitor.last_obs = None;
             self.acc = Accum::default();
             self.mode = if self.goal.is_some() {
                 Mode::Hold
@@ -715,6 +679,7 @@ impl Controller {
             cycles: self.cycles,
             adapt: self.adapt,
             stalled_cycles: self.stalled,
+            mu_estimate: self.mu_y,
         }
     }
 
@@ -728,66 +693,13 @@ impl Controller {
     }
 
     fn rest_law(&self) -> SetPoint {
-        let l = &self.params.limits;
-        let f = self.params.tuning.fault_decel_fraction;
-        let dt = self.params.dt;
-        let s = &self.last_sp;
-        let (x, xd, xdd) = return_to_rest(s.x, s.x_dot, l.x.speed, f * l.x.accel, dt);
-        let (t, td, tdd) =
-            return_to_rest(s.theta, s.theta_dot, l.theta.speed, f * l.theta.accel, dt);
-        SetPoint {
-            x,
-            x_dot: xd,
-            x_ddot: xdd,
-            theta: t,
-            theta_dot: td,
-            theta_ddot: tdd,
-        }
-    }
-
-    fn check_inputs(&mut self, obs: Option<&Observation>, plate: &PlateState, tick: u64) {
-        if let Some(lt) = self.last_tick
-            && tick <= lt
-        {
-            self.enter_fault(FaultReason::BadTiming);
-        }
-        let finite = plate.x.is_finite()
-            && plate.x_dot.is_finite()
-            && plate.x_ddot.is_finite()
-            && plate.theta.is_finite()
-            && plate.theta_dot.is_finite()
-            && plate.theta_ddot.is_finite();
-        let t = self.params.tuning;
-        if !finite {
-            self.enter_fault(FaultReason::NonFinitePlate);
-        } else if abs(plate.x - self.last_sp.x) > t.tracking_tolerance_x
-            || abs(plate.theta - self.last_sp.theta) > t.tracking_tolerance_theta
-        {
-            self.enter_fault(FaultReason::PlateTracking);
-        }
-        if let Some(o) = obs {
-            let p = self.params.plate;
-            if !(o.x.is_finite() && o.y.is_finite() && o.theta.is_finite()) {
-                self.enter_fault(FaultReason::NonFiniteObservation);
-            } else if o.capture_tick > tick {
-                self.enter_fault(FaultReason::BadTiming);
-            } else if o.x < p.x_min || o.x > p.x_max || o.y < p.y_min || o.y > p.y_max {
-                self.enter_fault(FaultReason::ObjectOffPlate);
-            } else {
-                if let Some(prev) = self.last_obs {
-                    let gap = o.capture_tick.saturating_sub(prev.capture_tick) as f64;
-                    let allowed = t.jump_slack + t.max_object_speed * gap * self.params.dt;
-                    let (dx, dy) = (o.x - prev.x, o.y - prev.y);
-                    if o.capture_tick < prev.capture_tick {
-                        self.enter_fault(FaultReason::BadTiming);
-                    } else if dx * dx + dy * dy > allowed * allowed {
-                        self.enter_fault(FaultReason::ObservationJump);
-                    }
-                }
-                self.last_obs = Some(*o);
-                self.last_obs_tick = tick;
-            }
-        }
+        let t = &self.params.tuning;
+        rest_setpoint(
+            &self.last_sp,
+            &self.params.limits,
+            t.fault_decel_fraction,
+            self.params.dt,
+        )
     }
 
     /// One tick: the set-point for the end of tick `tick`, from the latest
@@ -798,8 +710,12 @@ impl Controller {
     /// no randomness; bit-identical outputs for identical input sequences.
     /// Never returns a set-point outside the limits.
     pub fn update(&mut self, obs: Option<&Observation>, plate: &PlateState, tick: u64) -> SetPoint {
-        self.check_inputs(obs, plate, tick);
-        self.last_tick = Some(tick);
+        if let Some(f) = self
+            .monitor
+            .check(obs, plate, tick, &self.last_sp, &self.params)
+        {
+            self.enter_fault(f);
+        }
         if self.fault.is_some() {
             let sp = self.rest_law();
             self.last_sp = sp;
@@ -844,13 +760,13 @@ impl Controller {
         }
         if let Some(o) = obs
             && o.capture_tick >= self.measure_from
-            && self.last_obs == Some(*o)
+            && self.monitor.last_obs == Some(*o)
         {
             self.acc.add(o, self.params.tuning.measure_frames);
         }
         let timeout = (self.params.tuning.vision_timeout / self.params.dt) as u64;
-        let since = if self.last_obs_tick > self.wait_since {
-            self.last_obs_tick
+        let since = if self.monitor.last_obs_tick > self.wait_since {
+            self.monitor.last_obs_tick
         } else {
             self.wait_since
         };
@@ -1045,4 +961,49 @@ impl Controller {
             }
         }
     }
+}
+
+/// The goal check of [`Controller::check_goal`] for any controller with
+/// these parameters and this reachable region.
+pub(crate) fn check_goal_in(
+    p: &ControllerParams,
+    region: (f64, f64, f64, f64),
+    goal: &Goal,
+) -> Result<(), ControlError> {
+    if !(goal.x.is_finite() && goal.y.is_finite() && goal.theta.is_finite()) {
+        return Err(ControlError::GoalNotFinite {
+            x: goal.x,
+            y: goal.y,
+            theta: goal.theta,
+        });
+    }
+    let (x_min, x_max, y_min, y_max) = region;
+    if goal.x < x_min || goal.x > x_max || goal.y < y_min || goal.y > y_max {
+        return Err(ControlError::GoalUnreachable {
+            x: goal.x,
+            y: goal.y,
+            x_min,
+            x_max,
+            y_min,
+            y_max,
+        });
+    }
+    let support = super::predict::pressure_margin_n(
+        goal.x,
+        goal.y,
+        p.object_radius,
+        &p.plate,
+        p.gravity,
+        0.0,
+        48,
+    );
+    if support < p.tuning.goal_min_support {
+        return Err(ControlError::ParamOutOfRange {
+            name: "goal: contact support at rest there (min / mean pressure; the object overhangs the plate edges too far) [-]",
+            value: support,
+            min: p.tuning.goal_min_support,
+            max: 1.0,
+        });
+    }
+    Ok(())
 }

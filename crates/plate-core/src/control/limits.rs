@@ -136,6 +136,39 @@ pub(crate) fn return_to_rest(p: f64, v: f64, speed: f64, accel: f64, dt: f64) ->
     (p_new, v_new, a_eff.clamp(-accel, accel))
 }
 
+/// One tick of the return-to-rest law on both axes from the last set-point,
+/// braking at `fraction` of the acceleration limits: the fault and hold
+/// behaviour of every controller.
+pub(crate) fn rest_setpoint(
+    last: &SetPoint,
+    limits: &ActuatorLimits,
+    fraction: f64,
+    dt: f64,
+) -> SetPoint {
+    let (x, xd, xdd) = return_to_rest(
+        last.x,
+        last.x_dot,
+        limits.x.speed,
+        fraction * limits.x.accel,
+        dt,
+    );
+    let (t, td, tdd) = return_to_rest(
+        last.theta,
+        last.theta_dot,
+        limits.theta.speed,
+        fraction * limits.theta.accel,
+        dt,
+    );
+    SetPoint {
+        x,
+        x_dot: xd,
+        x_ddot: xdd,
+        theta: t,
+        theta_dot: td,
+        theta_ddot: tdd,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

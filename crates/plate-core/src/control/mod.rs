@@ -89,9 +89,12 @@
 
 pub mod controller;
 pub mod error;
+pub mod goal_controller;
 pub mod limits;
+mod monitor;
 pub mod planner;
 pub mod predict;
+pub mod predictive;
 pub mod primitives;
 pub mod profile;
 pub mod runner;
@@ -100,8 +103,10 @@ mod util;
 
 pub use controller::{Controller, ControllerParams, Progress, Tuning};
 pub use error::ControlError;
+pub use goal_controller::{AnyController, GoalController};
 pub use limits::ActuatorLimits;
 pub use planner::Step;
+pub use predictive::{PredictiveController, PredictiveTuning};
 pub use runner::{Event, EventKind, RunOptions, RunResult, TickRecord, run_closed_loop};
 pub use sensor::{Observation, Sensor, SensorParams};
 

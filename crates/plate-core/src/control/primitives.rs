@@ -129,7 +129,7 @@ impl Cycle {
     }
 }
 
-fn ticks_for(duration: f64, dt: f64) -> u64 {
+pub(crate) fn ticks_for(duration: f64, dt: f64) -> u64 {
     let n = libm::ceil(duration / dt - 1e-9);
     if n < 1.0 { 1 } else { n as u64 }
 }
@@ -138,7 +138,14 @@ fn ticks_for(duration: f64, dt: f64) -> u64 {
 /// `a1` (speeding up) and `a2` (slowing down), peak speed at most `vmax`,
 /// every segment a whole number of ticks (so the sampled accelerations
 /// integrate exactly to the sampled velocities).
-fn push_move_ticks(b: &mut BangProfile, distance: f64, a1: f64, a2: f64, vmax: f64, dt: f64) {
+pub(crate) fn push_move_ticks(
+    b: &mut BangProfile,
+    distance: f64,
+    a1: f64,
+    a2: f64,
+    vmax: f64,
+    dt: f64,
+) {
     let d = abs(distance);
     if d <= 0.0 {
         return;
@@ -171,7 +178,7 @@ fn push_move_ticks(b: &mut BangProfile, distance: f64, a1: f64, a2: f64, vmax: f
 }
 
 /// x-translation (eq. 13). `dir` = +1 moves the object towards +x.
-fn build_x(ctx: &Ctx, dir: f64, v: f64) -> (Cycle, f64) {
+pub(crate) fn build_x(ctx: &Ctx, dir: f64, v: f64) -> (Cycle, f64) {
     let dt = ctx.dt;
     let t = ctx.tuning;
     let mug = ctx.mu * ctx.g;

@@ -18,7 +18,7 @@ use super::util::{cos, sin};
 use core::f64::consts::PI;
 
 /// Largest number of constant-acceleration segments of a [`BangProfile`].
-pub const MAX_SEGMENTS: usize = 8;
+pub const MAX_SEGMENTS: usize = 32;
 
 /// Position, velocity and acceleration of one axis at one instant.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

@@ -9,8 +9,8 @@
 //!    set-point (ideal actuators: the plate state IS the set-point, which is
 //!    also what the controller measures next tick).
 
-use super::controller::Controller;
 use super::error::ControlError;
+use super::goal_controller::GoalController;
 use super::sensor::{Observation, Sensor};
 use super::util::{abs, wrap_angle};
 use super::{FaultReason, Mode, SetPoint};
@@ -113,7 +113,7 @@ impl RunResult {
     }
 }
 
-fn within(ctrl: &Controller, o: &ObjectState) -> bool {
+fn within<C: GoalController + ?Sized>(ctrl: &C, o: &ObjectState) -> bool {
     let Some(g) = ctrl.goal() else {
         return false;
     };
@@ -128,9 +128,9 @@ fn within(ctrl: &Controller, o: &ObjectState) -> bool {
 /// a fall, or (if set) `stop_after_done_ticks` of being done and inside the
 /// tolerance. Starts at tick 0 with the plate level at rest. Errors only on
 /// an initial state off the plate or a plant error.
-pub fn run_closed_loop(
+pub fn run_closed_loop<C: GoalController + ?Sized>(
     model: &mut Model,
-    controller: &mut Controller,
+    controller: &mut C,
     sensor: &mut Sensor,
     initial: ObjectState,
     options: &RunOptions,

@@ -1,0 +1,812 @@
+//! The predictive goal-set controller: it chooses each plate segment by
+//! playing candidates on its own copy of the plant model, from its pose
+//! estimate and its own estimate of μ, and chains the segments without
+//! stopping to measure.
+//!
+//! # How it runs
+//!
+//! - **Observer** ([`observer`]): the model, stepped with the commanded
+//!   plate motion, is the pose estimate; each camera frame pulls it towards
+//!   what the camera saw at the frame's capture tick (latency is allowed
+//!   for). No frame is ever trusted alone.
+//! - **Planning** ([`search`]): while a segment runs, the next one is
+//!   planned from where the model predicts the running one to leave the
+//!   object. Candidates are rotation bursts, x-sawtooths and tilts
+//!   ([`segments`]), each sized by one strength and a count. Planning is
+//!   budgeted in model steps per tick ([`PredictiveTuning::steps_per_tick`]),
+//!   never by a clock, so real time, `--fast` and reruns give the same bits.
+//! - **μ** ([`mu`]): every segment is also played at μ̂ (1 ± ε) from its
+//!   start; the frames pick the μ that explains them best. The plan's
+//!   safety is checked at both ends of a band around μ̂ that narrows as
+//!   segments confirm the estimate.
+//! - **Safety**: a segment is only started if, at the nominal μ̂ and at
+//!   both ends of the band, the predicted contact pressure stays above
+//!   [`PredictiveTuning::min_support`] of its mean and the centre stays
+//!   inside the plate shrunk by [`crate::control::Tuning::goal_margin`];
+//!   every set-point is inside the actuator limits and brakeable by the
+//!   fault law. When the estimate at a segment's end is far from what the
+//!   plan assumed, the plan is dropped and made again from the estimate.
+//!
+//! The controller knows the nominal object (shape, mass), the plate, the
+//! limits, the camera frames and the plate's encoders. It never sees the
+//! plant's μ.
+
+pub(crate) mod mu;
+pub(crate) mod observer;
+pub(crate) mod rollout;
+pub(crate) mod search;
+pub(crate) mod segments;
+
+use super::controller::{check_goal_in, reachable};
+use super::error::{ControlError, check_range};
+use super::limits::rest_setpoint;
+use super::monitor::InputMonitor;
+use super::planner::Step;
+use super::primitives::Cycle;
+use super::util::{abs, wrap_angle};
+use super::{ControllerParams, FaultReason, Goal, Mode, Observation, Progress, SetPoint};
+use crate::{Model, ModelParams, PlateGeometry, PlateState};
+use mu::MuFit;
+use observer::Observer;
+use rollout::Checks;
+use search::{Job, MuBand, Outcome, Plan};
+use segments::SegmentCtx;
+
+/// Tuning of the predictive controller. The defaults are what its
+/// closed-loop tests on the paper's disk were run with.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PredictiveTuning {
+    /// Model steps of planning per tick (default 32, range 1..=1000): the
+    /// tick's compute budget (about 1.7 µs a step for the paper's disk).
+    pub steps_per_tick: u32,
+    /// Rotation: frequency of the X and Θ sinusoids \[Hz\] (default 5, range (0, 20]).
+    pub rot_frequency: f64,
+    /// Rotation: X amplitude \[m\] (default 0.012, range (0, stroke]).
+    pub rot_x_amplitude: f64,
+    /// Rotation: largest Θ amplitude \[rad\] (default 14°, range (0, stroke]).
+    pub rot_theta_max: f64,
+    /// Rotation: lag of Θ behind the anti-phase sinusoid \[rad\] (default
+    /// −0.8, range [−π, π]): the slip lags the plate, and the friction moment
+    /// (paper eq. 6) follows the slip.
+    pub rot_phase: f64,
+    /// Rotation: window ramps in periods (default 0.5, range [0.5, 4]).
+    pub rot_ramp_periods: f64,
+    /// Rotation: most flat periods of one burst (default 8, range 0..=16).
+    pub rot_max_flat_periods: u32,
+    /// Rotation is done with |y| at most this \[m\] (default 0.006, range [0, 0.05]);
+    /// further from the bar axis the object is slid towards it first.
+    pub rot_spot_half_width: f64,
+    /// x: the sawtooth's stroke at full strength, as a fraction of the full
+    /// X travel 2·stroke (default 0.9, range (0, 1)).
+    pub x_travel_max_fraction: f64,
+    /// x: speed of the slow stroke as a fraction of the X speed limit
+    /// (default 0.6, range (0, 1)).
+    pub x_slow_speed_fraction: f64,
+    /// x: errors below this \[m\] are corrected with the paper's x cycle
+    /// instead of the sawtooth (default 0.008, range [0, 0.1]).
+    pub x_fine_below: f64,
+    /// x: |Ẍ| of every stroke as a fraction of the X acceleration limit
+    /// (default 0.95, range (0, 1]).
+    pub x_accel_fraction: f64,
+    /// y: largest tilt as a fraction of the Θ stroke (default 0.9, range (0, 1]).
+    pub y_tilt_max_fraction: f64,
+    /// y: longest hold at the largest tilt \[s\] (default 0.3, range [0, 2]).
+    pub y_hold_max: f64,
+    /// y: |Θ̈| · (reach of the object from the bar axis) at most this
+    /// fraction of g cos Θ (default 0.5, range (0, 1)).
+    pub y_liftoff_fraction: f64,
+    /// Smallest predicted contact pressure over a segment, relative to the
+    /// mean at rest (default 0.05, range [0, 1)).
+    pub min_support: f64,
+    /// Half-width of the μ band at the start, relative (default 0.35,
+    /// range [0, 0.9)).
+    pub mu_band_initial: f64,
+    /// ... its floor once confirmed (default 0.12, range [0, mu_band_initial]).
+    pub mu_band_min: f64,
+    /// ... and the factor it shrinks by with each informative segment
+    /// (default 0.6, range (0, 1]).
+    pub mu_band_shrink: f64,
+    /// The μ fit's copies run at μ̂ (1 ± this) (default 0.1, range (0, 0.5]).
+    pub mu_fit_spread: f64,
+    /// Fraction of the way to a fitted μ an estimate moves (default 0.8, range (0, 1]).
+    pub mu_fit_gain: f64,
+    /// Camera noise the μ fit assumes \[m\] (default 0.2 mm, range (0, 0.01]).
+    pub sigma_position: f64,
+    /// Observer: fraction of a frame's position residual taken (default 0.05, range (0, 1]).
+    pub observer_gain_position: f64,
+    /// Observer: the same for the heading (default 0.05, range (0, 1]).
+    pub observer_gain_angle: f64,
+    /// Frames averaged into the first estimate (default 10, range 1..=1000).
+    pub initial_frames: u32,
+    /// A prepared plan is dropped when the estimate at its start is further
+    /// than this from what it assumed \[m\] (default 0.002, range (0, 0.05]).
+    pub replan_position: f64,
+    /// ... or the heading further than this \[rad\] (default 3°, range (0, 0.5]).
+    pub replan_angle: f64,
+    /// Longest coast after a segment's motion that a prediction waits for
+    /// the object to stop \[ticks\] (default 300, range 1..=5000).
+    pub tail_max_ticks: u64,
+    /// A segment starts when the error exceeds this fraction of the
+    /// tolerance (default 0.5, range (0, 1]).
+    pub aim_fraction: f64,
+    /// Once at the goal, only an error beyond this fraction restarts (default
+    /// 0.8, range [aim_fraction, 1]).
+    pub reenter_fraction: f64,
+    /// What an x-slide does per second \[m/s\], for choosing which translation
+    /// goes first (default 0.08, range (0, 10]).
+    pub x_speed_estimate: f64,
+    /// The same for a y-slide \[m/s\] (default 0.1, range (0, 10]).
+    pub y_speed_estimate: f64,
+}
+
+impl Default for PredictiveTuning {
+    fn default() -> Self {
+        PredictiveTuning {
+            steps_per_tick: 32,
+            rot_frequency: 5.0,
+            rot_x_amplitude: 0.012,
+            rot_theta_max: 14.0_f64.to_radians(),
+            rot_phase: -0.8,
+            rot_ramp_periods: 0.5,
+            rot_max_flat_periods: 8,
+            rot_spot_half_width: 0.006,
+            x_travel_max_fraction: 0.9,
+            x_slow_speed_fraction: 0.6,
+            x_accel_fraction: 0.95,
+            x_fine_below: 0.008,
+            y_tilt_max_fraction: 0.9,
+            y_hold_max: 0.3,
+            y_liftoff_fraction: 0.5,
+            min_support: 0.05,
+            mu_band_initial: 0.35,
+            mu_band_min: 0.12,
+            mu_band_shrink: 0.6,
+            mu_fit_spread: 0.1,
+            mu_fit_gain: 0.8,
+            sigma_position: 0.2e-3,
+            observer_gain_position: 0.05,
+            observer_gain_angle: 0.05,
+            initial_frames: 10,
+            replan_position: 0.002,
+            replan_angle: 3.0_f64.to_radians(),
+            tail_max_ticks: 300,
+            aim_fraction: 0.5,
+            reenter_fraction: 0.8,
+            x_speed_estimate: 0.08,
+            y_speed_estimate: 0.1,
+        }
+    }
+}
+
+fn check_count(name: &'static str, v: u64, min: u64, max: u64) -> Result<(), ControlError> {
+    if v < min || v > max {
+        return Err(ControlError::ParamOutOfRange {
+            name,
+            value: v as f64,
+            min: min as f64,
+            max: max as f64,
+        });
+    }
+    Ok(())
+}
+
+impl PredictiveTuning {
+    /// Checks every field's range (see the field docs) against `p`'s limits.
+    pub fn validate(&self, p: &ControllerParams) -> Result<(), ControlError> {
+        check_count(
+            "predictive.steps_per_tick",
+            self.steps_per_tick.into(),
+            1,
+            1000,
+        )?;
+        check_range(
+            "predictive.rot_frequency [Hz]",
+            self.rot_frequency,
+            1e-3,
+            20.0,
+        )?;
+        check_range(
+            "predictive.rot_x_amplitude [m]",
+            self.rot_x_amplitude,
+            1e-6,
+            p.limits.x.stroke,
+        )?;
+        check_range(
+            "predictive.rot_theta_max [rad]",
+            self.rot_theta_max,
+            1e-6,
+            p.limits.theta.stroke,
+        )?;
+        check_range(
+            "predictive.rot_phase [rad]",
+            self.rot_phase,
+            -core::f64::consts::PI,
+            core::f64::consts::PI,
+        )?;
+        check_range(
+            "predictive.rot_ramp_periods",
+            self.rot_ramp_periods,
+            0.5,
+            4.0,
+        )?;
+        check_count(
+            "predictive.rot_max_flat_periods",
+            self.rot_max_flat_periods.into(),
+            0,
+            16,
+        )?;
+        check_range(
+            "predictive.rot_spot_half_width [m]",
+            self.rot_spot_half_width,
+            0.0,
+            0.05,
+        )?;
+        check_range(
+            "predictive.x_travel_max_fraction",
+            self.x_travel_max_fraction,
+            1e-3,
+            0.999,
+        )?;
+        check_range(
+            "predictive.x_slow_speed_fraction",
+            self.x_slow_speed_fraction,
+            1e-3,
+            0.999,
+        )?;
+        check_range(
+            "predictive.x_accel_fraction",
+            self.x_accel_fraction,
+            1e-3,
+            1.0,
+        )?;
+        check_range("predictive.x_fine_below [m]", self.x_fine_below, 0.0, 0.1)?;
+        check_range(
+            "predictive.y_tilt_max_fraction",
+            self.y_tilt_max_fraction,
+            1e-3,
+            1.0,
+        )?;
+        check_range("predictive.y_hold_max [s]", self.y_hold_max, 0.0, 2.0)?;
+        check_range(
+            "predictive.y_liftoff_fraction",
+            self.y_liftoff_fraction,
+            1e-3,
+            0.999,
+        )?;
+        check_range("predictive.min_support", self.min_support, 0.0, 0.999)?;
+        check_range(
+            "predictive.mu_band_initial",
+            self.mu_band_initial,
+            0.0,
+            0.899,
+        )?;
+        check_range(
+            "predictive.mu_band_min",
+            self.mu_band_min,
+            0.0,
+            self.mu_band_initial,
+        )?;
+        check_range("predictive.mu_band_shrink", self.mu_band_shrink, 1e-3, 1.0)?;
+        check_range("predictive.mu_fit_spread", self.mu_fit_spread, 1e-3, 0.5)?;
+        check_range("predictive.mu_fit_gain", self.mu_fit_gain, 1e-3, 1.0)?;
+        check_range(
+            "predictive.sigma_position [m]",
+            self.sigma_position,
+            1e-7,
+            0.01,
+        )?;
+        check_range(
+            "predictive.observer_gain_position",
+            self.observer_gain_position,
+            1e-4,
+            1.0,
+        )?;
+        check_range(
+            "predictive.observer_gain_angle",
+            self.observer_gain_angle,
+            1e-4,
+            1.0,
+        )?;
+        check_count(
+            "predictive.initial_frames",
+            self.initial_frames.into(),
+            1,
+            1000,
+        )?;
+        check_range(
+            "predictive.replan_position [m]",
+            self.replan_position,
+            1e-6,
+            0.05,
+        )?;
+        check_range(
+            "predictive.replan_angle [rad]",
+            self.replan_angle,
+            1e-6,
+            0.5,
+        )?;
+        check_count("predictive.tail_max_ticks", self.tail_max_ticks, 1, 5000)?;
+        check_range("predictive.aim_fraction", self.aim_fraction, 1e-3, 1.0)?;
+        check_range(
+            "predictive.reenter_fraction",
+            self.reenter_fraction,
+            self.aim_fraction,
+            1.0,
+        )?;
+        check_range(
+            "predictive.x_speed_estimate [m/s]",
+            self.x_speed_estimate,
+            1e-6,
+            10.0,
+        )?;
+        check_range(
+            "predictive.y_speed_estimate [m/s]",
+            self.y_speed_estimate,
+            1e-6,
+            10.0,
+        )?;
+        Ok(())
+    }
+}
+
+/// The running segment.
+#[derive(Debug, Clone, Copy)]
+struct Running {
+    cycle: Cycle,
+    start_tick: u64,
+}
+
+/// The model-predictive goal-set controller (see the module docs). Same
+/// 1 kHz contract as [`crate::control::Controller`].
+#[derive(Debug, Clone)]
+pub struct PredictiveController {
+    params: ControllerParams,
+    tuning: PredictiveTuning,
+    goal: Option<Goal>,
+    mode: Mode,
+    fault: Option<FaultReason>,
+    monitor: InputMonitor,
+    last_sp: SetPoint,
+    observer: Observer,
+    mu_fit: MuFit,
+    planner: Model,
+    job: Option<Job>,
+    running: Option<Running>,
+    mu: f64,
+    band: f64,
+    init: ([f64; 4], u32),
+    segments: u32,
+    stuck: u32,
+    region: (f64, f64, f64, f64),
+    checks: Checks,
+    per_count: [f64; 2],
+    done: bool,
+    goal_since: u64,
+    plan_steps: u64,
+}
+
+impl PredictiveController {
+    /// A controller for the nominal object and plate of `model` (its μ is
+    /// ignored: the controller starts from `params.mu` and estimates μ
+    /// itself), with `params` and `tuning`. No goal (mode Idle).
+    pub fn new(
+        model: &ModelParams,
+        params: ControllerParams,
+        tuning: PredictiveTuning,
+    ) -> Result<PredictiveController, ControlError> {
+        params.validate()?;
+        tuning.validate(&params)?;
+        let mut mp = model.clone();
+        mp.object.mu = params.mu;
+        mp.plate = params.plate;
+        mp.gravity = params.gravity;
+        let planner = Model::new(mp)?;
+        let mass = planner.mass_properties();
+        let mean_pressure = mass.mass * params.gravity / mass.area;
+        let m = params.tuning.goal_margin;
+        let pl = params.plate;
+        let checks = Checks {
+            limits: params.limits,
+            brake: [
+                0.9 * params.tuning.fault_decel_fraction * params.limits.x.accel,
+                0.9 * params.tuning.fault_decel_fraction * params.limits.theta.accel,
+            ],
+            safe: PlateGeometry {
+                x_min: pl.x_min + m,
+                x_max: pl.x_max - m,
+                y_min: pl.y_min + m,
+                y_max: pl.y_max - m,
+            },
+            mean_pressure,
+        };
+        let ctl = PredictiveController {
+            observer: Observer::new(
+                planner.clone(),
+                tuning.observer_gain_position,
+                tuning.observer_gain_angle,
+            ),
+            mu_fit: MuFit::new(&planner, tuning.mu_fit_spread, params.object_radius),
+            planner,
+            region: reachable(&params),
+            params,
+            tuning,
+            goal: None,
+            mode: Mode::Idle,
+            fault: None,
+            monitor: InputMonitor::default(),
+            last_sp: SetPoint::default(),
+            job: None,
+            running: None,
+            mu: params.mu,
+            band: tuning.mu_band_initial,
+            init: ([0.0; 4], 0),
+            segments: 0,
+            stuck: 0,
+            checks,
+            per_count: [0.3, 0.02],
+            done: false,
+            goal_since: 0,
+            plan_steps: 0,
+        };
+        // the rotation burst must fit the limits and be brakeable at all
+        if params.axes.theta {
+            let ctx = SegmentCtx::of(&ctl.params, &ctl.tuning);
+            let c = segments::rotation(&ctx, 1.0, 1.0, 0);
+            let l = &params.limits;
+            for k in 1..=c.motion_ticks {
+                let sp = c.sample(k, params.dt);
+                if !l.x.contains(sp.x, sp.x_dot, sp.x_ddot)
+                    || super::limits::braking_excursion(sp.x, sp.x_dot, checks.brake[0])
+                        > l.x.stroke
+                {
+                    return Err(ControlError::ParamOutOfRange {
+                        name: "predictive.rot_x_amplitude [m] (the rotation burst must fit the X limits and be brakeable by the fault law)",
+                        value: tuning.rot_x_amplitude,
+                        min: 0.0,
+                        max: l.x.stroke,
+                    });
+                }
+            }
+        }
+        Ok(ctl)
+    }
+
+    /// Parameters matching a nominal plant model: [`ControllerParams::for_model`]
+    /// with fault braking at 0.9 of the acceleration limits (the predictive
+    /// segments use more of the stroke than the paper's cycles).
+    pub fn for_model(model: &ModelParams) -> Result<PredictiveController, ControlError> {
+        let mut p = ControllerParams::for_model(model);
+        p.tuning.fault_decel_fraction = 0.9;
+        PredictiveController::new(model, p, PredictiveTuning::default())
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &ControllerParams {
+        &self.params
+    }
+
+    /// The tuning.
+    pub fn tuning(&self) -> &PredictiveTuning {
+        &self.tuning
+    }
+
+    /// The current estimate of μ.
+    pub fn mu_estimate(&self) -> f64 {
+        self.mu
+    }
+
+    /// Model steps spent on planning so far.
+    pub fn planning_steps(&self) -> u64 {
+        self.plan_steps
+    }
+
+    /// The reachable rectangle of goal centres (as
+    /// [`crate::control::Controller::reachable_region`]).
+    pub fn reachable_region(&self) -> (f64, f64, f64, f64) {
+        self.region
+    }
+
+    /// Whether [`PredictiveController::set_goal`] would accept `goal`.
+    pub fn check_goal(&self, goal: &Goal) -> Result<(), ControlError> {
+        check_goal_in(&self.params, self.region, goal)
+    }
+
+    /// Sets the goal (refused as by [`PredictiveController::check_goal`]). A
+    /// running segment finishes; planning restarts from the estimate.
+    pub fn set_goal(&mut self, goal: Goal) -> Result<(), ControlError> {
+        self.check_goal(&goal)?;
+        self.goal = Some(goal);
+        self.job = None;
+        self.done = false;
+        self.stuck = 0;
+        if self.fault.is_none() && self.running.is_none() {
+            self.mode = Mode::Hold;
+        }
+        Ok(())
+    }
+
+    /// Drops the goal: the plate is held level at rest (after a running segment).
+    pub fn clear_goal(&mut self) {
+        self.goal = None;
+        self.job = None;
+    }
+
+    /// The goal, if any.
+    pub fn goal(&self) -> Option<Goal> {
+        self.goal
+    }
+
+    /// Clears a latched fault; the estimate starts again from fresh frames.
+    pub fn clear_fault(&mut self) {
+        if self.fault.take().is_some() {
+            self.monitor.last_obs = None;
+            self.observer.initialised = false;
+            self.init = ([0.0; 4], 0);
+            self.mode = if self.goal.is_some() {
+                Mode::Hold
+            } else {
+                Mode::Idle
+            };
+        }
+    }
+
+    /// The current mode.
+    pub fn mode(&self) -> Mode {
+        self.mode
+    }
+
+    /// The last set-point returned by [`PredictiveController::update`].
+    pub fn last_setpoint(&self) -> SetPoint {
+        self.last_sp
+    }
+
+    /// Progress: the estimate is the observer's pose; `adapt` holds
+    /// \[μ̂ / μ₀, band half-width, 0\].
+    pub fn progress(&self) -> Progress {
+        let estimate = self.observer.initialised.then(|| {
+            let s = &self.observer.state;
+            [s.x, s.y, wrap_angle(s.theta)]
+        });
+        let error = match (estimate, self.goal) {
+            (Some(e), Some(g)) => Some([g.x - e[0], g.y - e[1], wrap_angle(g.theta - e[2])]),
+            _ => None,
+        };
+        Progress {
+            mode: self.mode,
+            step: self.running.map(|r| r.cycle.step),
+            estimate,
+            error,
+            cycles: self.segments,
+            adapt: [self.mu / self.params.mu, self.band, 0.0],
+            stalled_cycles: self.stuck,
+            mu_estimate: self.mu,
+        }
+    }
+
+    fn enter_fault(&mut self, why: FaultReason) {
+        if self.fault.is_none() {
+            self.fault = Some(why);
+        }
+        self.running = None;
+        self.job = None;
+        self.mode = Mode::Fault(self.fault.unwrap_or(why));
+    }
+
+    fn rest(&self) -> SetPoint {
+        rest_setpoint(
+            &self.last_sp,
+            &self.params.limits,
+            self.params.tuning.fault_decel_fraction,
+            self.params.dt,
+        )
+    }
+
+    fn band(&self) -> MuBand {
+        MuBand {
+            nominal: self.mu,
+            low: self.mu * (1.0 - self.band),
+            high: self.mu * (1.0 + self.band),
+        }
+    }
+
+    fn start_job(&mut self, prefix: Option<Cycle>) {
+        let Some(goal) = self.goal else {
+            return;
+        };
+        self.job = Some(Job::new(
+            self.observer.state,
+            prefix,
+            goal,
+            self.band(),
+            self.done,
+            self.per_count,
+            self.tuning.tail_max_ticks,
+        ));
+    }
+
+    fn advance_job(&mut self) {
+        let Some(job) = self.job.as_mut() else {
+            return;
+        };
+        let ctx = SegmentCtx::of(&self.params, &self.tuning);
+        let before = job.steps;
+        let aim = [self.tuning.aim_fraction, self.tuning.reenter_fraction];
+        job.advance(
+            &mut self.planner,
+            self.tuning.steps_per_tick,
+            &ctx,
+            &self.checks,
+            &self.params.tolerance,
+            self.params.axes,
+            aim,
+        );
+        self.plan_steps += job.steps - before;
+        self.per_count = job.per_count;
+    }
+
+    /// Ends the μ fit of the segment that just ended.
+    fn fit_mu(&mut self) {
+        if let Some(m) = self.mu_fit.finish(self.tuning.sigma_position) {
+            let lo = 0.4 * self.params.mu;
+            let hi = (2.0 * self.params.mu).min(2.0);
+            let m = m.clamp(lo, hi);
+            self.mu = (self.mu + self.tuning.mu_fit_gain * (m - self.mu)).clamp(lo, hi);
+            self.band = (self.band * self.tuning.mu_band_shrink).max(self.tuning.mu_band_min);
+            let _ = self.observer.model.set_mu(self.mu);
+        }
+    }
+
+    /// Starts a planned segment now if its assumed start matches the estimate.
+    fn try_start(&mut self, plan: Plan, tick: u64) -> bool {
+        let s = &self.observer.state;
+        let a = &plan.start;
+        let t = &self.tuning;
+        let dv = abs(s.vx - a.vx) + abs(s.vy - a.vy);
+        if abs(s.x - a.x) > t.replan_position
+            || abs(s.y - a.y) > t.replan_position
+            || abs(wrap_angle(s.theta - a.theta)) > t.replan_angle
+            || dv > 0.05
+        {
+            return false;
+        }
+        self.running = Some(Running {
+            cycle: plan.cycle,
+            start_tick: tick,
+        });
+        self.segments += 1;
+        self.mode = match plan.cycle.step {
+            Step::Rotate => Mode::Rotate,
+            Step::TranslateX => Mode::TranslateX,
+            Step::TranslateY => Mode::TranslateY,
+        };
+        self.mu_fit.start(self.observer.state, self.mu, tick);
+        self.start_job(Some(plan.cycle));
+        true
+    }
+
+    /// One tick (the contract of [`crate::control::Controller::update`]).
+    pub fn update(&mut self, obs: Option<&Observation>, plate: &PlateState, tick: u64) -> SetPoint {
+        if let Some(f) = self
+            .monitor
+            .check(obs, plate, tick, &self.last_sp, &self.params)
+        {
+            self.enter_fault(f);
+        }
+        let accepted = obs.filter(|o| self.monitor.last_obs == Some(**o));
+        if self.fault.is_none() && self.goal.is_some() {
+            let timeout = (self.params.tuning.vision_timeout / self.params.dt) as u64;
+            let since = self.monitor.last_obs_tick.max(self.goal_since);
+            if tick.saturating_sub(since) > timeout {
+                self.enter_fault(FaultReason::VisionLost);
+            }
+        } else {
+            self.goal_since = tick;
+        }
+        if self.fault.is_some() {
+            let sp = self.rest();
+            self.last_sp = sp;
+            self.track(sp, tick);
+            return sp;
+        }
+        // the first estimate: frames averaged with the plate at rest
+        if !self.observer.initialised {
+            if let Some(o) = accepted {
+                let (s, n) = &mut self.init;
+                if *n == 0 {
+                    s[3] = o.theta;
+                }
+                s[0] += o.x;
+                s[1] += o.y;
+                s[2] += wrap_angle(o.theta - s[3]);
+                *n += 1;
+            }
+            let (s, n) = self.init;
+            let sp = self.rest();
+            if n >= self.tuning.initial_frames && sp == SetPoint::default() {
+                let k = n as f64;
+                self.observer
+                    .reset_to([s[0] / k, s[1] / k, wrap_angle(s[3] + s[2] / k)], tick);
+            } else {
+                self.last_sp = sp;
+                self.mode = if self.goal.is_some() {
+                    Mode::Hold
+                } else {
+                    Mode::Idle
+                };
+                return sp;
+            }
+        }
+        self.observer.record(tick);
+        if let Some(o) = accepted {
+            self.observer.correct(o, tick);
+            self.mu_fit.add(o, tick);
+        }
+        let sp = self.choose_setpoint(tick);
+        self.last_sp = sp;
+        self.track(sp, tick);
+        sp
+    }
+
+    fn track(&mut self, sp: SetPoint, tick: u64) {
+        if self.observer.initialised {
+            self.observer.predict(&sp, self.params.dt);
+        }
+        self.mu_fit.step(&sp, self.params.dt, tick);
+    }
+
+    fn choose_setpoint(&mut self, tick: u64) -> SetPoint {
+        if let Some(r) = self.running {
+            let k = tick - r.start_tick + 1;
+            if k < r.cycle.motion_ticks {
+                self.advance_job();
+                return r.cycle.sample(k, self.params.dt);
+            }
+            self.running = None;
+            self.fit_mu();
+            self.mode = Mode::Hold;
+        }
+        if self.goal.is_none() {
+            self.job = None;
+            self.mode = Mode::Idle;
+            return self.rest();
+        }
+        let rest = self.rest();
+        if rest != SetPoint::default() {
+            return rest;
+        }
+        if self.job.is_none() {
+            self.start_job(None);
+        }
+        self.advance_job();
+        match self.job.and_then(|j| j.outcome()) {
+            Some(Outcome::Move(plan)) => {
+                self.job = None;
+                self.done = false;
+                if self.try_start(plan, tick) {
+                    self.stuck = 0;
+                    if let Some(r) = self.running {
+                        return r.cycle.sample(1, self.params.dt);
+                    }
+                }
+                // the estimate moved away from the plan's start: plan again
+                self.start_job(None);
+            }
+            Some(Outcome::AtGoal) => {
+                self.job = None;
+                self.done = true;
+                self.mode = Mode::Done;
+            }
+            Some(Outcome::Stuck) => {
+                self.job = None;
+                self.stuck = self.stuck.saturating_add(1);
+                self.mode = Mode::Hold;
+            }
+            None => {
+                if !self.done {
+                    self.mode = Mode::Hold;
+                }
+            }
+        }
+        rest
+    }
+}

@@ -1,0 +1,149 @@
+//! One candidate segment played on the controller's own copy of the model,
+//! a budgeted number of steps at a time.
+
+use crate::control::limits::braking_excursion;
+use crate::control::primitives::Cycle;
+use crate::control::{ActuatorLimits, SetPoint};
+use crate::{ContactStatus, Model, ObjectState, PlateGeometry};
+
+/// What every rollout is checked against.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Checks {
+    /// Actuator limits (every commanded set-point inside them).
+    pub limits: ActuatorLimits,
+    /// Fault braking decelerations \[m/s², rad/s²\]: every set-point must be
+    /// brakeable to rest inside the stroke.
+    pub brake: [f64; 2],
+    /// The region the centre must stay in.
+    pub safe: PlateGeometry,
+    /// The mean contact pressure at rest on the level plate \[Pa\].
+    pub mean_pressure: f64,
+}
+
+/// What a rollout predicts.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Prediction {
+    /// The object when the plate motion ends (it may still slide).
+    pub at_motion_end: ObjectState,
+    /// The object once it has stopped on the level plate (or the tail ran out).
+    pub at_rest: ObjectState,
+    /// Smallest contact pressure over the run, relative to the mean pressure
+    /// at rest (negative: lift-off).
+    pub min_support: f64,
+    /// The centre stayed inside the safe region and the model never failed.
+    pub inside: bool,
+    /// Every set-point was inside the limits and brakeable.
+    pub feasible: bool,
+}
+
+impl Prediction {
+    /// Whether the run is safe: no loss of support beyond `min_support`, never
+    /// outside the safe region.
+    pub fn safe(&self, min_support: f64) -> bool {
+        self.feasible && self.inside && self.min_support >= min_support
+    }
+}
+
+/// A rollout in progress.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Rollout {
+    pub cycle: Cycle,
+    k: u64,
+    state: ObjectState,
+    at_motion_end: ObjectState,
+    min_support: f64,
+    inside: bool,
+    feasible: bool,
+    tail_max: u64,
+    /// Stop at the end of the motion (no tail): a prefix prediction.
+    motion_only: bool,
+}
+
+impl Rollout {
+    pub fn new(cycle: Cycle, start: ObjectState, tail_max: u64, motion_only: bool) -> Rollout {
+        Rollout {
+            cycle,
+            k: 0,
+            state: start,
+            at_motion_end: start,
+            min_support: f64::INFINITY,
+            inside: true,
+            feasible: true,
+            tail_max,
+            motion_only,
+        }
+    }
+
+    /// Advances by at most `*budget` model steps (decremented); returns the
+    /// prediction once the rollout is over.
+    pub fn advance(
+        &mut self,
+        model: &mut Model,
+        budget: &mut u32,
+        dt: f64,
+        checks: &Checks,
+    ) -> Option<Prediction> {
+        let motion = self.cycle.motion_ticks;
+        while *budget > 0 {
+            if self.k >= motion {
+                if self.k == motion {
+                    self.at_motion_end = self.state;
+                }
+                let s = &self.state;
+                let resting = s.vx == 0.0 && s.vy == 0.0 && s.omega == 0.0;
+                if self.motion_only || resting || self.k >= motion + self.tail_max {
+                    return Some(self.prediction());
+                }
+            }
+            if !self.inside || !self.feasible {
+                return Some(self.prediction());
+            }
+            *budget -= 1;
+            self.k += 1;
+            let sp: SetPoint = self.cycle.sample(self.k, dt);
+            let l = &checks.limits;
+            if !l.contains(&sp)
+                || braking_excursion(sp.x, sp.x_dot, checks.brake[0]) > l.x.stroke
+                || braking_excursion(sp.theta, sp.theta_dot, checks.brake[1]) > l.theta.stroke
+            {
+                self.feasible = false;
+                continue;
+            }
+            match model.step(&mut self.state, &sp, dt) {
+                Ok(r) => {
+                    let support = if r.status == ContactStatus::LiftOff {
+                        r.min_pressure.min(-1e-9) / checks.mean_pressure
+                    } else {
+                        r.min_pressure / checks.mean_pressure
+                    };
+                    if support < self.min_support {
+                        self.min_support = support;
+                    }
+                    if r.status == ContactStatus::Fell
+                        || !checks.safe.contains(self.state.x, self.state.y)
+                    {
+                        self.inside = false;
+                    }
+                }
+                Err(_) => self.inside = false,
+            }
+        }
+        None
+    }
+}
+
+impl Rollout {
+    fn prediction(&self) -> Prediction {
+        Prediction {
+            at_motion_end: if self.k >= self.cycle.motion_ticks {
+                self.at_motion_end
+            } else {
+                self.state
+            },
+            at_rest: self.state,
+            min_support: self.min_support,
+            inside: self.inside,
+            feasible: self.feasible,
+        }
+    }
+}

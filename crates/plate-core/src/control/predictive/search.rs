@@ -1,0 +1,472 @@
+//! The planning job: from a start state (where the running segment is
+//! predicted to leave the object), choose the next segment and size it on
+//! the model, a budgeted number of model steps per tick.
+//!
+//! 1. **Prefix**: play the running segment's motion from the current
+//!    estimate: the start state of the next one.
+//! 2. **Coast**: let the object come to rest on the level plate from there:
+//!    the pose the next segment's effect is measured from, and the pose the
+//!    choice of segment is made at.
+//! 3. **Size**: the strongest candidate first; weaker ones by regula falsi
+//!    on the strength until the predicted change meets the remaining error.
+//!    An unsafe or infeasible candidate lowers the strongest allowed.
+//! 4. **Band**: the chosen candidate again at the two ends of the μ band;
+//!    unsafe at either end lowers the strongest allowed and sizes again.
+
+use super::PredictiveTuning;
+use super::rollout::{Checks, Prediction, Rollout};
+use super::segments::{MAX_X_STROKES, SegmentCtx, rotation, slide_x, slide_y, step_x};
+use crate::control::planner::Step;
+use crate::control::primitives::Cycle;
+use crate::control::profile::AxisProfile;
+use crate::control::util::{abs, sign, wrap_angle};
+use crate::control::{Axes, Goal, Tolerance};
+use crate::{Model, ObjectState};
+
+/// A sized segment and what the model predicts of it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Plan {
+    pub cycle: Cycle,
+    /// The state the plan was made from.
+    pub start: ObjectState,
+    /// The nominal prediction.
+    pub prediction: Prediction,
+}
+
+/// What a finished job found.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Outcome {
+    /// The object comes to rest inside the tolerance: nothing to do.
+    AtGoal,
+    /// The next segment.
+    Move(Plan),
+    /// No safe segment found from here.
+    Stuck,
+}
+
+/// What the job is doing.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Phase {
+    Prefix,
+    Coast,
+    Max,
+    Bisect,
+    BandLow,
+    BandHigh,
+    Done(Outcome),
+}
+
+/// The μ values a job plans with.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct MuBand {
+    pub nominal: f64,
+    pub low: f64,
+    pub high: f64,
+}
+
+/// One planning job.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Job {
+    phase: Phase,
+    rollout: Option<Rollout>,
+    start: ObjectState,
+    rest: ObjectState,
+    step: Step,
+    dir: f64,
+    target: f64,
+    count: u32,
+    s_max: f64,
+    lo: (f64, f64),
+    hi: (f64, f64),
+    iterations: u32,
+    restarts: u32,
+    best: Option<(f64, f64, Prediction)>,
+    goal: Goal,
+    mu: MuBand,
+    was_done: bool,
+    fresh: bool,
+    /// Model steps spent so far.
+    pub steps: u64,
+    /// Learned effect of one count at full strength: \[rad per flat period, m per x stroke\].
+    pub per_count: [f64; 2],
+}
+
+/// How close the sizing must come: this fraction of the target, or the
+/// absolute floor (\[m\] for slides; the rotation's is in rad).
+const SIZE_TOLERANCE: f64 = 0.04;
+const MAX_ITERATIONS: u32 = 6;
+const MAX_RESTARTS: u32 = 8;
+
+impl Job {
+    /// A job from `start`; `prefix` is the running segment (if any) and the
+    /// estimate at its start, `was_done` whether the controller was at the goal.
+    pub fn new(
+        start: ObjectState,
+        prefix: Option<Cycle>,
+        goal: Goal,
+        mu: MuBand,
+        was_done: bool,
+        per_count: [f64; 2],
+        tail: u64,
+    ) -> Job {
+        let (phase, rollout) = match prefix {
+            Some(c) => (Phase::Prefix, Some(Rollout::new(c, start, 0, true))),
+            None => (
+                Phase::Coast,
+                Some(Rollout::new(rest_cycle(), start, tail, false)),
+            ),
+        };
+        Job {
+            phase,
+            rollout,
+            start,
+            rest: start,
+            step: Step::Rotate,
+            dir: 1.0,
+            target: 0.0,
+            count: 0,
+            s_max: 1.0,
+            lo: (0.0, 0.0),
+            hi: (1.0, 0.0),
+            iterations: 0,
+            restarts: 0,
+            best: None,
+            goal,
+            mu,
+            was_done,
+            fresh: true,
+            steps: 0,
+            per_count,
+        }
+    }
+
+    /// The finished result, if any.
+    pub fn outcome(&self) -> Option<Outcome> {
+        match self.phase {
+            Phase::Done(o) => Some(o),
+            _ => None,
+        }
+    }
+
+    /// Works for at most `budget` model steps.
+    #[allow(clippy::too_many_arguments)]
+    pub fn advance(
+        &mut self,
+        model: &mut Model,
+        mut budget: u32,
+        ctx: &SegmentCtx,
+        checks: &Checks,
+        tol: &Tolerance,
+        axes: Axes,
+        aim: [f64; 2],
+    ) {
+        let t = ctx.tuning;
+        while budget > 0 {
+            if self.fresh {
+                // every rollout starts from a clean model at its μ
+                let mu = match self.phase {
+                    Phase::BandLow => self.mu.low,
+                    Phase::BandHigh => self.mu.high,
+                    _ => self.mu.nominal,
+                };
+                let _ = model.set_mu(mu);
+                model.reset();
+                self.fresh = false;
+            }
+            let Some(r) = self.rollout.as_mut() else {
+                return;
+            };
+            let before = budget;
+            let done = r.advance(model, &mut budget, ctx.dt, checks);
+            self.steps += u64::from(before - budget);
+            let Some(pred) = done else {
+                return;
+            };
+            let cycle = r.cycle;
+            self.rollout = None;
+            self.on_result(pred, cycle, ctx, tol, axes, aim, t);
+            if self.rollout.is_none() {
+                return;
+            }
+            self.fresh = true;
+        }
+    }
+
+    fn change(&self, p: &Prediction) -> f64 {
+        match self.step {
+            Step::Rotate => p.at_rest.theta - self.rest.theta,
+            Step::TranslateX => p.at_rest.x - self.rest.x,
+            Step::TranslateY => p.at_rest.y - self.rest.y,
+        }
+    }
+
+    fn candidate(&self, ctx: &SegmentCtx, s: f64) -> Cycle {
+        match self.step {
+            Step::Rotate => rotation(ctx, self.dir, s, self.count),
+            Step::TranslateX if self.count == 0 => step_x(ctx, self.dir, s, self.mu.nominal),
+            Step::TranslateX => slide_x(ctx, self.dir, s, self.count),
+            Step::TranslateY => {
+                slide_y(ctx, self.dir, s, self.rest.y, self.target, self.mu.nominal)
+            }
+        }
+    }
+
+    fn launch(&mut self, ctx: &SegmentCtx, s: f64, phase: Phase) {
+        let c = self.candidate(ctx, s);
+        self.phase = phase;
+        self.rollout = Some(Rollout::new(
+            c,
+            self.start,
+            ctx.tuning.tail_max_ticks,
+            false,
+        ));
+    }
+
+    fn finish(&mut self, o: Outcome) {
+        self.phase = Phase::Done(o);
+        self.rollout = None;
+    }
+
+    /// Lowers the strongest allowed strength and sizes again.
+    fn restart(&mut self, ctx: &SegmentCtx, s: f64) {
+        self.restarts += 1;
+        self.s_max = 0.75 * s;
+        self.best = None;
+        if self.restarts > MAX_RESTARTS || self.s_max < 0.02 {
+            self.finish(Outcome::Stuck);
+        } else {
+            self.launch(ctx, self.s_max, Phase::Max);
+        }
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn on_result(
+        &mut self,
+        pred: Prediction,
+        cycle: Cycle,
+        ctx: &SegmentCtx,
+        tol: &Tolerance,
+        axes: Axes,
+        aim: [f64; 2],
+        t: &PredictiveTuning,
+    ) {
+        let min_support = t.min_support;
+        match self.phase {
+            Phase::Prefix => {
+                self.start = pred.at_motion_end;
+                self.phase = Phase::Coast;
+                self.rollout = Some(Rollout::new(
+                    rest_cycle(),
+                    self.start,
+                    t.tail_max_ticks,
+                    false,
+                ));
+            }
+            Phase::Coast => {
+                self.rest = pred.at_rest;
+                match choose(&self.rest, &self.goal, tol, axes, aim, self.was_done, t) {
+                    None => self.finish(Outcome::AtGoal),
+                    Some((step, dir, target)) => {
+                        self.step = step;
+                        self.dir = dir;
+                        self.target = target;
+                        self.count = match step {
+                            Step::Rotate => {
+                                let per = self.per_count[0].max(1e-3);
+                                let n = libm::ceil(target / per - 1.0).max(0.0);
+                                (n as u32).min(t.rot_max_flat_periods)
+                            }
+                            Step::TranslateX if target < t.x_fine_below => 0,
+                            Step::TranslateX => {
+                                let per = self.per_count[1].max(1e-4);
+                                (libm::ceil(target / per) as u32).clamp(1, MAX_X_STROKES)
+                            }
+                            Step::TranslateY => 0,
+                        };
+                        self.launch(ctx, 1.0, Phase::Max);
+                    }
+                }
+            }
+            Phase::Max => {
+                let s = cycle.amplitude;
+                if !pred.safe(min_support) {
+                    // the count first: a long burst may drift out of the safe region
+                    if !pred.inside && self.count > 1 && self.step != Step::TranslateY {
+                        self.count -= 1;
+                        self.restarts += 1;
+                        if self.restarts > MAX_RESTARTS {
+                            self.finish(Outcome::Stuck);
+                        } else {
+                            self.launch(ctx, s, Phase::Max);
+                        }
+                        return;
+                    }
+                    self.restart(ctx, s);
+                    return;
+                }
+                let f = self.dir * self.change(&pred);
+                if s >= 1.0 {
+                    match self.step {
+                        Step::Rotate => self.per_count[0] = f / (self.count as f64 + 1.0),
+                        Step::TranslateX if self.count > 0 => {
+                            self.per_count[1] = f / self.count as f64
+                        }
+                        Step::TranslateX => {}
+                        Step::TranslateY => {}
+                    }
+                }
+                // too short even at full strength: more periods or strokes
+                let room = match self.step {
+                    Step::Rotate => self.count < t.rot_max_flat_periods,
+                    Step::TranslateX => self.count > 0 && self.count < MAX_X_STROKES,
+                    Step::TranslateY => false,
+                };
+                if f < 0.9 * self.target && room && self.restarts < MAX_RESTARTS && f > 0.0 {
+                    let per = f / (self.count as f64 + 1.0);
+                    let more = libm::ceil((self.target - f) / per.max(1e-6)).max(1.0) as u32;
+                    let cap = match self.step {
+                        Step::Rotate => t.rot_max_flat_periods,
+                        _ => MAX_X_STROKES,
+                    };
+                    self.count = (self.count + more).min(cap);
+                    self.restarts += 1;
+                    self.launch(ctx, s, Phase::Max);
+                    return;
+                }
+                self.best = Some((s, f, pred));
+                if f <= self.target * (1.0 + SIZE_TOLERANCE) {
+                    self.launch(ctx, s, Phase::BandLow);
+                } else {
+                    self.lo = (0.0, 0.0);
+                    self.hi = (s, f);
+                    self.iterations = 0;
+                    self.bisect(ctx);
+                }
+            }
+            Phase::Bisect => {
+                let s = cycle.amplitude;
+                self.iterations += 1;
+                if !pred.safe(min_support) {
+                    self.hi = (s, f64::INFINITY);
+                } else {
+                    let f = self.dir * self.change(&pred);
+                    let better = match self.best {
+                        Some((_, fb, _)) => abs(f - self.target) < abs(fb - self.target),
+                        None => true,
+                    };
+                    if better {
+                        self.best = Some((s, f, pred));
+                    }
+                    if f > self.target {
+                        self.hi = (s, f);
+                    } else {
+                        self.lo = (s, f);
+                    }
+                }
+                let close = self
+                    .best
+                    .map(|(_, f, _)| abs(f - self.target) <= SIZE_TOLERANCE * self.target)
+                    .unwrap_or(false);
+                if close || self.iterations >= MAX_ITERATIONS {
+                    match self.best {
+                        Some((s, _, _)) => self.launch(ctx, s, Phase::BandLow),
+                        None => self.restart(ctx, s),
+                    }
+                } else {
+                    self.bisect(ctx);
+                }
+            }
+            Phase::BandLow | Phase::BandHigh => {
+                let s = cycle.amplitude;
+                if !pred.safe(min_support) {
+                    self.restart(ctx, s);
+                } else if self.phase == Phase::BandLow {
+                    self.launch(ctx, s, Phase::BandHigh);
+                } else if let Some((_, _, nominal)) = self.best {
+                    let c = self.candidate(ctx, s);
+                    self.finish(Outcome::Move(Plan {
+                        cycle: c,
+                        start: self.start,
+                        prediction: nominal,
+                    }));
+                } else {
+                    self.finish(Outcome::Stuck);
+                }
+            }
+            Phase::Done(_) => {}
+        }
+    }
+
+    fn bisect(&mut self, ctx: &SegmentCtx) {
+        let (s0, f0) = self.lo;
+        let (s1, f1) = self.hi;
+        let w = s1 - s0;
+        let s = if f1.is_finite() && f1 > f0 {
+            s0 + (self.target - f0) * w / (f1 - f0)
+        } else {
+            s0 + 0.5 * w
+        };
+        let s = s.clamp(s0 + 0.1 * w, s1 - 0.1 * w);
+        self.launch(ctx, s, Phase::Bisect);
+    }
+}
+
+/// The plate at rest: the coast from a moving start.
+fn rest_cycle() -> Cycle {
+    Cycle {
+        step: Step::Rotate,
+        x: AxisProfile::Rest,
+        theta: AxisProfile::Rest,
+        motion_ticks: 0,
+        total_ticks: 0,
+        predicted: 0.0,
+        amplitude: 0.0,
+    }
+}
+
+/// Which segment comes next from the resting pose `rest`, in which
+/// direction and by how much (a magnitude); None when the pose is inside
+/// the tolerance. Rotations are done near the bar axis, where the Θ̈ y term
+/// of the normal force (paper eq. 3) lets them be fastest, so an object far
+/// from it is first slid towards it. `aim` is \[entry, re-entry\] as
+/// fractions of the tolerance: once at the goal, only an error beyond the
+/// re-entry fraction starts a new segment.
+pub(crate) fn choose(
+    rest: &ObjectState,
+    goal: &Goal,
+    tol: &Tolerance,
+    axes: Axes,
+    aim: [f64; 2],
+    was_done: bool,
+    t: &PredictiveTuning,
+) -> Option<(Step, f64, f64)> {
+    let f = if was_done { aim[1] } else { aim[0] };
+    let e = [
+        goal.x - rest.x,
+        goal.y - rest.y,
+        wrap_angle(goal.theta - rest.theta),
+    ];
+    let need = [
+        axes.x && abs(e[0]) > f * tol.position,
+        axes.y && abs(e[1]) > f * tol.position,
+        axes.theta && abs(e[2]) > f * tol.angle,
+    ];
+    if need[2] {
+        if axes.y && abs(rest.y) > t.rot_spot_half_width {
+            let h = 0.5 * t.rot_spot_half_width;
+            let d = goal.y.clamp(-h, h) - rest.y;
+            return Some((Step::TranslateY, sign(d), abs(d)));
+        }
+        return Some((Step::Rotate, sign(e[2]), abs(e[2])));
+    }
+    // the larger translation first (in units of what a segment does per second)
+    let wx = abs(e[0]) / t.x_speed_estimate;
+    let wy = abs(e[1]) / t.y_speed_estimate;
+    if need[1] && (!need[0] || wy >= wx) {
+        return Some((Step::TranslateY, sign(e[1]), abs(e[1])));
+    }
+    if need[0] {
+        return Some((Step::TranslateX, sign(e[0]), abs(e[0])));
+    }
+    None
+}

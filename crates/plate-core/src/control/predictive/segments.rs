@@ -1,0 +1,165 @@
+//! The rest-to-rest plate segments the predictive controller chooses among,
+//! each sized by one number `s` in (0, 1] (its strength) plus a count.
+//!
+//! - **rotation**: X and Θ as windowed sinusoids, Θ in anti-phase with X
+//!   (shifted by a phase lag) for a counter-clockwise turn, in phase for a
+//!   clockwise one (paper eq. 15 and after eq. 12); `s` scales the Θ
+//!   amplitude, the count is the number of flat periods.
+//! - **x-slide**: a velocity sawtooth along X, slow one way and fast the
+//!   other, repeated; the object lags the fast strokes and follows the slow
+//!   ones, so it creeps towards the slow stroke's direction (paper eq. 13,
+//!   repeated without stopping); `s` scales the stroke, the count is the
+//!   number of strokes.
+//! - **y-slide**: a tilt beyond the friction angle, held, then back (paper
+//!   eq. 14); `s` up to ½ grows the tilt from just under the friction angle
+//!   to the largest, beyond ½ it lengthens the hold.
+
+use super::PredictiveTuning;
+use crate::control::planner::Step;
+use crate::control::primitives::{Ctx, Cycle, build_x, push_move_ticks, ticks_for};
+use crate::control::profile::{AxisProfile, BangProfile, BurstProfile};
+use crate::control::util::{abs, atan, cos};
+use crate::control::{ActuatorLimits, ControllerParams};
+
+/// What the builders need from the controller's parameters.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct SegmentCtx<'a> {
+    pub params: &'a ControllerParams,
+    pub limits: &'a ActuatorLimits,
+    pub dt: f64,
+    pub g: f64,
+    pub radius: f64,
+    pub tuning: &'a PredictiveTuning,
+}
+
+impl<'a> SegmentCtx<'a> {
+    pub(crate) fn of(p: &'a ControllerParams, t: &'a PredictiveTuning) -> SegmentCtx<'a> {
+        SegmentCtx {
+            params: p,
+            limits: &p.limits,
+            dt: p.dt,
+            g: p.gravity,
+            radius: p.object_radius,
+            tuning: t,
+        }
+    }
+}
+
+fn cycle(step: Step, x: AxisProfile, theta: AxisProfile, dt: f64, s: f64) -> Cycle {
+    let motion = ticks_for(x.duration().max(theta.duration()), dt) + 1;
+    Cycle {
+        step,
+        x,
+        theta,
+        motion_ticks: motion,
+        total_ticks: motion,
+        predicted: 0.0,
+        amplitude: s,
+    }
+}
+
+/// A rotation burst: `dir` +1 counter-clockwise, strength `s`, `flat` flat periods.
+pub(crate) fn rotation(c: &SegmentCtx, dir: f64, s: f64, flat: u32) -> Cycle {
+    let t = c.tuning;
+    let f = t.rot_frequency;
+    let x = BurstProfile {
+        amplitude: t.rot_x_amplitude,
+        frequency: f,
+        phase: 0.0,
+        ramp: t.rot_ramp_periods / f,
+        flat: flat as f64 / f,
+    };
+    let th = BurstProfile {
+        amplitude: -dir * s * t.rot_theta_max,
+        phase: t.rot_phase,
+        ..x
+    };
+    cycle(
+        Step::Rotate,
+        AxisProfile::Burst(x),
+        AxisProfile::Burst(th),
+        c.dt,
+        s,
+    )
+}
+
+/// An x-slide: `dir` +1 towards +x, strength `s`, `strokes` slow strokes (≥ 1).
+pub(crate) fn slide_x(c: &SegmentCtx, dir: f64, s: f64, strokes: u32) -> Cycle {
+    let t = c.tuning;
+    let l = &c.limits.x;
+    let travel = s * t.x_travel_max_fraction * 2.0 * l.stroke;
+    let a = t.x_accel_fraction * l.accel;
+    let fast = 0.95 * l.speed;
+    let slow = t.x_slow_speed_fraction * l.speed;
+    let mut b = BangProfile::empty();
+    push_move_ticks(&mut b, -dir * 0.5 * travel, a, a, fast, c.dt);
+    for k in 0..strokes {
+        push_move_ticks(&mut b, dir * travel, a, a, slow, c.dt);
+        if k + 1 < strokes {
+            push_move_ticks(&mut b, -dir * travel, a, a, fast, c.dt);
+        }
+    }
+    push_move_ticks(&mut b, -dir * 0.5 * travel, a, a, fast, c.dt);
+    cycle(
+        Step::TranslateX,
+        AxisProfile::Bang(b),
+        AxisProfile::Rest,
+        c.dt,
+        s,
+    )
+}
+
+/// A fine x-step: the paper's x cycle (eq. 13: a slow move with the
+/// object sticking, a hard pull that leaves it behind, a gentle stop and a
+/// slow return), whose creep grows from zero with the pull's peak speed
+/// `s` × the largest that fits; for the last millimetres, where the
+/// sawtooth's response is not monotonic.
+pub(crate) fn step_x(c: &SegmentCtx, dir: f64, s: f64, mu: f64) -> Cycle {
+    let mut ctx = Ctx::of(c.params);
+    ctx.mu = mu;
+    let a_f = ctx.tuning.x_pull_accel_fraction * c.limits.x.accel;
+    let a_d = ctx.tuning.x_stop_accel_mu * mu * c.g;
+    let v_stroke = libm::sqrt(2.0 * 1.8 * c.limits.x.stroke / (1.0 / a_f + 1.0 / a_d)) * 0.95;
+    let v = s * v_stroke.min(0.95 * c.limits.x.speed);
+    let (mut cy, _) = build_x(&ctx, dir, v);
+    cy.total_ticks = cy.motion_ticks;
+    cy.amplitude = s;
+    cy
+}
+
+/// Most slow strokes of an x-slide (each stroke adds six bang segments).
+pub(crate) const MAX_X_STROKES: u32 = 4;
+
+/// A y-slide: `dir` +1 towards +y (the plate tilts Θ < 0), strength `s`,
+/// for an object whose centre starts at `y0` and should move by about
+/// `distance` (sizes the cap on Θ̈: the Θ̈·y term of the normal force,
+/// paper eq. 3, must not lift the far edge), with friction `mu`.
+pub(crate) fn slide_y(c: &SegmentCtx, dir: f64, s: f64, y0: f64, distance: f64, mu: f64) -> Cycle {
+    let t = c.tuning;
+    let l = &c.limits.theta;
+    let hi = t.y_tilt_max_fraction * l.stroke;
+    let lo = (atan(mu) - 2.0_f64.to_radians()).clamp(0.0, hi);
+    let u = 2.0 * s;
+    let (tilt, hold) = if u <= 1.0 {
+        (lo + u * (hi - lo), 0.0)
+    } else {
+        (hi, (u - 1.0) * t.y_hold_max)
+    };
+    let reach = abs(y0).max(abs(y0 + dir * distance)) + c.radius;
+    let cap = t.y_liftoff_fraction * c.g * cos(tilt) / reach.max(1e-3);
+    let accel = cap.min(0.9 * l.accel);
+    let speed = 0.9 * l.speed;
+    let mut b = BangProfile::empty();
+    push_move_ticks(&mut b, -dir * tilt, accel, accel, speed, c.dt);
+    if hold > 0.0 {
+        b.push(libm::round(hold / c.dt) * c.dt, 0.0);
+    }
+    push_move_ticks(&mut b, dir * tilt, accel, accel, speed, c.dt);
+    cycle(
+        Step::TranslateY,
+        AxisProfile::Rest,
+        AxisProfile::Bang(b),
+        c.dt,
+        s,
+    )
+}
