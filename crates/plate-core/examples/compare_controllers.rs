@@ -84,6 +84,13 @@ fn run(
             let t0 = Instant::now();
             let sp = ctrl.update(obs.as_ref(), &measured, tick);
             compute_ns.push(t0.elapsed().as_nanos() as u64);
+            if std::env::var("PT_SLOW").is_ok() && t0.elapsed().as_micros() > 500 {
+                println!(
+                    "slow tick {tick}: {} us, mode {:?}",
+                    t0.elapsed().as_micros(),
+                    ctrl.mode()
+                );
+            }
             model.step(&mut object, &sp, 1e-3).unwrap();
             measured = sp;
         }

@@ -73,3 +73,26 @@ fn update_allocates_nothing_over_a_goal_set_run() {
     // the run exercised planning: several rotation, x and y cycles were designed
     assert!(cycles_seen >= 5, "only {cycles_seen} cycles");
 }
+
+#[test]
+fn predictive_update_allocates_nothing_over_a_goal_set_run() {
+    let mp = ModelParams::paper_disk();
+    let mut model = Model::new(mp.clone()).unwrap();
+    let mut ctrl = plate_core::control::PredictiveController::for_model(&mp).unwrap();
+    let dt = ctrl.params().dt;
+    ctrl.set_goal(Goal::from_mm_deg(70.0, 20.0, 120.0)).unwrap();
+    let mut sensor = Sensor::new(SensorParams::default()).unwrap();
+    let mut o = ObjectState::at_rest(0.03, -0.02, 0.0);
+    let mut measured = SetPoint::default();
+    COUNT.store(0, Ordering::SeqCst);
+    for tick in 0..5_000u64 {
+        COUNTING.store(tick >= 50, Ordering::SeqCst);
+        let obs = sensor.sample(tick, &o);
+        let sp = ctrl.update(obs.as_ref(), &measured, tick);
+        COUNTING.store(false, Ordering::SeqCst);
+        model.step(&mut o, &sp, dt).unwrap();
+        measured = sp;
+    }
+    assert!(ctrl.progress().cycles >= 3, "planned and ran segments");
+    assert_eq!(COUNT.load(Ordering::SeqCst), 0, "allocations inside update");
+}

@@ -76,6 +76,12 @@ pub struct PredictiveTuning {
     /// Rotation is done with |y| at most this \[m\] (default 0.006, range [0, 0.05]);
     /// further from the bar axis the object is slid towards it first.
     pub rot_spot_half_width: f64,
+    /// Rotation is done with x at most this far from the plate's middle \[m\]
+    /// (default 0.008, range [0, 0.05]): the burst swings the object along x.
+    pub rot_spot_half_length: f64,
+    /// The plate's x extent \[m\] (set from the controller's parameters at
+    /// construction; the value given is ignored).
+    pub plate_x: [f64; 2],
     /// x: the sawtooth's stroke at full strength, as a fraction of the full
     /// X travel 2·stroke (default 0.9, range (0, 1)).
     pub x_travel_max_fraction: f64,
@@ -88,7 +94,8 @@ pub struct PredictiveTuning {
     /// x: |Ẍ| of every stroke as a fraction of the X acceleration limit
     /// (default 0.95, range (0, 1]).
     pub x_accel_fraction: f64,
-    /// y: largest tilt as a fraction of the Θ stroke (default 0.9, range (0, 1]).
+    /// y: largest tilt as a fraction of the Θ stroke (default 0.97, range (0, 1]):
+    /// far beyond the friction angle the slide depends less on μ.
     pub y_tilt_max_fraction: f64,
     /// y: longest hold at the largest tilt \[s\] (default 0.3, range [0, 2]).
     pub y_hold_max: f64,
@@ -150,11 +157,13 @@ impl Default for PredictiveTuning {
             rot_ramp_periods: 0.5,
             rot_max_flat_periods: 8,
             rot_spot_half_width: 0.006,
+            rot_spot_half_length: 0.008,
+            plate_x: [0.0, 0.1],
             x_travel_max_fraction: 0.9,
             x_slow_speed_fraction: 0.6,
             x_accel_fraction: 0.95,
             x_fine_below: 0.008,
-            y_tilt_max_fraction: 0.9,
+            y_tilt_max_fraction: 0.97,
             y_hold_max: 0.3,
             y_liftoff_fraction: 0.5,
             min_support: 0.05,
@@ -238,6 +247,12 @@ impl PredictiveTuning {
         check_range(
             "predictive.rot_spot_half_width [m]",
             self.rot_spot_half_width,
+            0.0,
+            0.05,
+        )?;
+        check_range(
+            "predictive.rot_spot_half_length [m]",
+            self.rot_spot_half_length,
             0.0,
             0.05,
         )?;
@@ -396,6 +411,8 @@ impl PredictiveController {
     ) -> Result<PredictiveController, ControlError> {
         params.validate()?;
         tuning.validate(&params)?;
+        let mut tuning = tuning;
+        tuning.plate_x = [params.plate.x_min, params.plate.x_max];
         let mut mp = model.clone();
         mp.object.mu = params.mu;
         mp.plate = params.plate;

@@ -74,7 +74,8 @@ impl Rollout {
         }
     }
 
-    /// Advances by at most `*budget` model steps (decremented); returns the
+    /// Advances by at most `*budget` model steps (decremented by one per step
+    /// and by one more per eight friction iterations); returns the
     /// prediction once the rollout is over.
     pub fn advance(
         &mut self,
@@ -111,6 +112,9 @@ impl Rollout {
             }
             match model.step(&mut self.state, &sp, dt) {
                 Ok(r) => {
+                    // a step that needed many friction iterations costs more
+                    // of the tick's budget (counted, never timed)
+                    *budget = budget.saturating_sub(r.iterations / 8);
                     let support = if r.status == ContactStatus::LiftOff {
                         r.min_pressure.min(-1e-9) / checks.mean_pressure
                     } else {

@@ -289,6 +289,13 @@ impl Job {
             }
             Phase::Max => {
                 let s = cycle.amplitude;
+                if !pred.safe(min_support) && self.step == Step::TranslateX && self.count > 0 {
+                    // the sawtooth swings too far here: the fine step instead
+                    self.count = 0;
+                    self.restarts += 1;
+                    self.launch(ctx, 1.0, Phase::Max);
+                    return;
+                }
                 if !pred.safe(min_support) {
                     // the count first: a long burst may drift out of the safe region
                     if !pred.inside && self.count > 1 && self.step != Step::TranslateY {
@@ -456,6 +463,13 @@ pub(crate) fn choose(
             let h = 0.5 * t.rot_spot_half_width;
             let d = goal.y.clamp(-h, h) - rest.y;
             return Some((Step::TranslateY, sign(d), abs(d)));
+        }
+        // the burst swings the object along x: near an x edge it would overhang
+        let xc = 0.5 * (t.plate_x[0] + t.plate_x[1]);
+        if axes.x && abs(rest.x - xc) > t.rot_spot_half_length {
+            let h = 0.5 * t.rot_spot_half_length;
+            let d = (goal.x - xc).clamp(-h, h) + xc - rest.x;
+            return Some((Step::TranslateX, sign(d), abs(d)));
         }
         return Some((Step::Rotate, sign(e[2]), abs(e[2])));
     }

@@ -1,0 +1,334 @@
+//! The predictive controller in closed loop on the model, next to the
+//! paper's scheme: the paper's goal set, the single-axis experiments,
+//! seeded random start/goal pairs at the nominal μ and with the plant's μ
+//! drawn from [0.40, 0.80] while the controller starts from 0.6, the μ
+//! estimate, determinism, the actuator limits and bad tuning.
+//!
+//! `cargo test --release -p plate-core --test control_predictive -- --nocapture`
+
+use plate_core::control::sensor::Rng;
+use plate_core::control::{
+    ActuatorLimits, AnyController, Axes, ControlError, Controller, ControllerParams, EventKind,
+    Goal, GoalController, PredictiveController, PredictiveTuning, RunOptions, RunResult, Sensor,
+    SensorParams, run_closed_loop,
+};
+use plate_core::{Model, ModelParams, ObjectState};
+
+fn params(mp: &ModelParams, axes: Axes, pos: f64, ang_deg: f64) -> ControllerParams {
+    let mut cp = ControllerParams::for_model(mp);
+    cp.mu = 0.6;
+    cp.axes = axes;
+    cp.tolerance.position = pos;
+    cp.tolerance.angle = ang_deg.to_radians();
+    cp
+}
+
+fn predictive(mp: &ModelParams, cp: ControllerParams) -> AnyController {
+    let mut cp = cp;
+    cp.tuning.fault_decel_fraction = 0.9;
+    AnyController::Predictive(
+        PredictiveController::new(mp, cp, PredictiveTuning::default()).unwrap(),
+    )
+}
+
+/// One closed-loop run of `ctrl` on the plant `mp` with its μ replaced.
+fn run(
+    mut ctrl: AnyController,
+    mp: &ModelParams,
+    plant_mu: f64,
+    start: (f64, f64, f64),
+    goal: (f64, f64, f64),
+    seed: u64,
+    max_ticks: u64,
+) -> (RunResult, AnyController) {
+    let mut plant = mp.clone();
+    plant.object.mu = plant_mu;
+    let mut model = Model::new(plant).unwrap();
+    ctrl.set_goal(Goal::from_mm_deg(goal.0, goal.1, goal.2))
+        .unwrap();
+    let mut sensor = Sensor::new(SensorParams {
+        seed,
+        ..SensorParams::default()
+    })
+    .unwrap();
+    let r = run_closed_loop(
+        &mut model,
+        &mut ctrl,
+        &mut sensor,
+        ObjectState::at_rest(start.0 * 1e-3, start.1 * 1e-3, start.2.to_radians()),
+        &RunOptions {
+            max_ticks,
+            stop_after_done_ticks: Some(300),
+            record: true,
+        },
+    )
+    .unwrap();
+    (r, ctrl)
+}
+
+fn assert_within_limits(r: &RunResult, l: &ActuatorLimits) {
+    for rec in &r.records {
+        assert!(
+            l.contains(&rec.setpoint),
+            "set-point beyond the limits at tick {}",
+            rec.tick
+        );
+    }
+}
+
+#[test]
+fn goal_set_single_axes_and_limits_next_to_the_paper_scheme() {
+    let mp = ModelParams::paper_disk();
+    let cp = params(&mp, Axes::ALL, 2e-3, 3.0);
+    let (pr, pc) = run(
+        predictive(&mp, cp),
+        &mp,
+        0.6,
+        (30.0, -20.0, 0.0),
+        (70.0, 20.0, 120.0),
+        1,
+        12_000,
+    );
+    let (sr, _) = run(
+        AnyController::Paper(Controller::new(cp).unwrap()),
+        &mp,
+        0.6,
+        (30.0, -20.0, 0.0),
+        (70.0, 20.0, 120.0),
+        1,
+        12_000,
+    );
+    let t = |r: &RunResult| r.settled_tick.map(|k| k as f64 * 1e-3);
+    println!(
+        "goal set (30, -20, 0) -> (70, 20, 120) +-2 mm +-3 deg: predictive {:?} s, paper scheme {:?} s; mu estimate {:.3}",
+        t(&pr),
+        t(&sr),
+        pc.progress().mu_estimate
+    );
+    let tp = t(&pr).expect("the predictive controller never settled");
+    // measured 4.2 s on the model (the paper's scheme 7.2 s); 6 s leaves room
+    // for the camera noise of other seeds
+    assert!(tp < 6.0, "settled at {tp} s");
+    assert!(!pr.has(EventKind::Fell) && !pr.has(EventKind::LiftOff));
+    assert_within_limits(&pr, &cp.limits);
+
+    let cx = params(&mp, Axes::X_ONLY, 1e-3, 2.0);
+    let (xr, _) = run(
+        predictive(&mp, cx),
+        &mp,
+        0.6,
+        (25.1, 0.0, 0.0),
+        (70.0, 0.0, 0.0),
+        2,
+        5000,
+    );
+    let cy = params(&mp, Axes::Y_ONLY, 1e-3, 2.0);
+    let (yr, _) = run(
+        predictive(&mp, cy),
+        &mp,
+        0.6,
+        (50.0, -30.1, 0.0),
+        (50.0, 20.0, 0.0),
+        3,
+        8000,
+    );
+    println!(
+        "x 25.1 -> 70 mm: {:?} s (paper 1.4 s); y -30.1 -> 20 mm: {:?} s (paper 1.0 s)",
+        t(&xr),
+        t(&yr)
+    );
+    // x: the sawtooth moves about 20 mm per 0.4 s; 1.2 s is the target
+    assert!(t(&xr).expect("x never settled") <= 1.2);
+    // y: tilt slides, sized inside the μ band; measured 2.7 s
+    assert!(t(&yr).expect("y never settled") <= 4.0);
+    assert_within_limits(&xr, &cx.limits);
+    assert_within_limits(&yr, &cy.limits);
+}
+
+#[test]
+fn reruns_are_bit_identical() {
+    let mp = ModelParams::paper_disk();
+    let cp = params(&mp, Axes::ALL, 2e-3, 3.0);
+    let go = || {
+        run(
+            predictive(&mp, cp),
+            &mp,
+            0.55,
+            (30.0, -20.0, 0.0),
+            (70.0, 20.0, 120.0),
+            9,
+            3000,
+        )
+        .0
+    };
+    let (a, b) = (go(), go());
+    assert_eq!(a.records.len(), b.records.len());
+    for (p, q) in a.records.iter().zip(&b.records) {
+        assert_eq!(p.setpoint.x.to_bits(), q.setpoint.x.to_bits());
+        assert_eq!(p.setpoint.theta.to_bits(), q.setpoint.theta.to_bits());
+        assert_eq!(p.object.x.to_bits(), q.object.x.to_bits());
+    }
+}
+
+/// Seeded pairs over the reachable region (any heading), plant μ from `mu`.
+fn pairs(
+    n: usize,
+    seed: u64,
+    mu: Option<(f64, f64)>,
+) -> Vec<((f64, f64, f64), (f64, f64, f64), f64)> {
+    let mp = ModelParams::paper_disk();
+    let probe = Controller::new(ControllerParams::for_model(&mp)).unwrap();
+    let (x0, x1, y0, y1) = probe.reachable_region();
+    let mut rng = Rng::new(seed);
+    (0..n)
+        .map(|_| {
+            let mut pose = || loop {
+                let p = (
+                    (x0 + (x1 - x0) * rng.uniform()) * 1e3,
+                    (y0 + (y1 - y0) * rng.uniform()) * 1e3,
+                    -180.0 + 360.0 * rng.uniform(),
+                );
+                if probe.check_goal(&Goal::from_mm_deg(p.0, p.1, p.2)).is_ok() {
+                    break p;
+                }
+            };
+            let (s, g) = (pose(), pose());
+            let m = mu
+                .map(|(lo, hi)| lo + (hi - lo) * rng.uniform())
+                .unwrap_or(0.6);
+            (s, g, m)
+        })
+        .collect()
+}
+
+struct Tally {
+    ok: usize,
+    falls: usize,
+    lift_offs: usize,
+    times: Vec<f64>,
+    mu_err: Vec<f64>,
+}
+
+fn tally(kind: &str, tasks: &[((f64, f64, f64), (f64, f64, f64), f64)], horizon_s: f64) -> Tally {
+    let mp = ModelParams::paper_disk();
+    let cp = params(&mp, Axes::ALL, 2e-3, 3.0);
+    let mut t = Tally {
+        ok: 0,
+        falls: 0,
+        lift_offs: 0,
+        times: vec![],
+        mu_err: vec![],
+    };
+    for (i, (s, g, mu)) in tasks.iter().enumerate() {
+        let c = if kind == "paper" {
+            AnyController::Paper(Controller::new(cp).unwrap())
+        } else {
+            predictive(&mp, cp)
+        };
+        let ticks = (horizon_s * 1000.0) as u64 + 500;
+        let (r, c) = run(c, &mp, *mu, *s, *g, 100 + i as u64, ticks);
+        assert_within_limits(&r, &cp.limits);
+        t.falls += r.has(EventKind::Fell) as usize;
+        t.lift_offs += r.has(EventKind::LiftOff) as usize;
+        t.mu_err.push((c.progress().mu_estimate / mu - 1.0).abs());
+        if let Some(k) = r.settled_tick
+            && (k as f64) * 1e-3 <= horizon_s
+        {
+            t.ok += 1;
+            t.times.push(k as f64 * 1e-3);
+        }
+    }
+    t.times.sort_by(f64::total_cmp);
+    t.mu_err.sort_by(f64::total_cmp);
+    let q = |v: &[f64], p: f64| {
+        if v.is_empty() {
+            f64::NAN
+        } else {
+            v[((v.len() - 1) as f64 * p) as usize]
+        }
+    };
+    println!(
+        "{kind:>10}: {}/{} within {horizon_s} s, median {:.2} s, p90 {:.2} s, falls {}, lift-offs {}, |mu error| median {:.3}",
+        t.ok,
+        tasks.len(),
+        q(&t.times, 0.5),
+        q(&t.times, 0.9),
+        t.falls,
+        t.lift_offs,
+        q(&t.mu_err, 0.5)
+    );
+    t
+}
+
+#[test]
+fn random_pairs_at_the_nominal_mu() {
+    let tasks = pairs(30, 11, None);
+    let p = tally("predictive", &tasks, 10.0);
+    tally("paper", &tasks, 10.0);
+    // measured 93 % over 60 pairs (seed 7); falls are never acceptable
+    assert_eq!(p.falls, 0);
+    assert_eq!(p.lift_offs, 0);
+    assert!(
+        p.ok * 100 >= 80 * tasks.len(),
+        "{} of {}",
+        p.ok,
+        tasks.len()
+    );
+}
+
+#[test]
+fn random_pairs_with_the_plant_mu_in_0_4_to_0_8_never_drop_the_object() {
+    let tasks = pairs(30, 12, Some((0.4, 0.8)));
+    let p = tally("predictive", &tasks, 15.0);
+    let s = tally("paper", &tasks, 15.0);
+    println!("falls: predictive {}, paper scheme {}", p.falls, s.falls);
+    // the μ band around the estimate covers the plant's μ: no fall, no lift-off
+    assert_eq!(p.falls, 0);
+    assert_eq!(p.lift_offs, 0);
+    assert!(
+        p.ok * 100 >= 75 * tasks.len(),
+        "{} of {}",
+        p.ok,
+        tasks.len()
+    );
+    // the estimate: within 5 % for most runs (measured median 2 %)
+    assert!(p.mu_err[p.mu_err.len() / 2] < 0.05);
+}
+
+#[test]
+fn bad_tuning_is_refused_with_its_name() {
+    let mp = ModelParams::paper_disk();
+    let cp = params(&mp, Axes::ALL, 2e-3, 3.0);
+    let bad = [
+        PredictiveTuning {
+            steps_per_tick: 0,
+            ..PredictiveTuning::default()
+        },
+        PredictiveTuning {
+            rot_x_amplitude: 0.05,
+            ..PredictiveTuning::default()
+        },
+        PredictiveTuning {
+            mu_band_initial: f64::NAN,
+            ..PredictiveTuning::default()
+        },
+        PredictiveTuning {
+            reenter_fraction: 0.1,
+            ..PredictiveTuning::default()
+        },
+    ];
+    for t in bad {
+        match PredictiveController::new(&mp, cp, t) {
+            Err(ControlError::ParamOutOfRange { name, .. }) => {
+                assert!(name.starts_with("predictive."))
+            }
+            other => panic!("expected an out-of-range error, got {other:?}"),
+        }
+    }
+    // a goal off the plate is refused as by the paper's scheme
+    let mut c = PredictiveController::new(&mp, cp, PredictiveTuning::default()).unwrap();
+    assert!(matches!(
+        c.set_goal(Goal::from_mm_deg(150.0, 0.0, 0.0)),
+        Err(ControlError::GoalUnreachable { .. })
+    ));
+}
