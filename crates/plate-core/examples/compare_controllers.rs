@@ -75,7 +75,7 @@ fn run(
     let mut sensor = Sensor::new(s.sensor).unwrap();
     let init = ObjectState::at_rest(start.0 * 1e-3, start.1 * 1e-3, start.2.to_radians());
     let mut compute_ns = Vec::new();
-    let res = if timed {
+    let res = if timed || std::env::var("PT_MUTRACE").is_ok() {
         // tick by tick, timing the controller alone
         let mut object = init;
         let mut measured = plate_core::PlateState::default();
@@ -84,6 +84,10 @@ fn run(
             let t0 = Instant::now();
             let sp = ctrl.update(obs.as_ref(), &measured, tick);
             compute_ns.push(t0.elapsed().as_nanos() as u64);
+            if std::env::var("PT_MUTRACE").is_ok() && tick % 50 == 0 {
+                let p = ctrl.progress();
+                println!("  mu t={:.3} {:?} est {:.4} band {:.3} obj ({:.2},{:.2},{:.1})", tick as f64 * 1e-3, p.mode, p.mu_estimate, p.adapt[1], object.x*1e3, object.y*1e3, object.theta.to_degrees());
+            }
             if std::env::var("PT_SLOW").is_ok() && t0.elapsed().as_micros() > 500 {
                 println!(
                     "slow tick {tick}: {} us, mode {:?}",
@@ -186,6 +190,15 @@ fn main() {
                 i += 1;
             }
             "--trace" => trace = true,
+            "--task" => {
+                let v: Vec<f64> = (1..=7).map(|j| args[i + j].parse().unwrap()).collect();
+                i += 7;
+                let base = Setup { model: ModelParams::paper_disk(), sensor: SensorParams::default(), axes: Axes::ALL, pos_tol: 2e-3, ang_tol: 3f64.to_radians() };
+                let o = run(only.as_deref().unwrap_or("predictive"), &base, v[6], (v[0], v[1], v[2]), (v[3], v[4], v[5]), 10_000, false);
+                println!("settled {:?} fell {}", o.settled, o.fell);
+                print_trace(&o.res);
+                return;
+            }
             a => panic!("unknown argument {a}"),
         }
         i += 1;

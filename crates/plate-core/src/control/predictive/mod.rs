@@ -61,7 +61,7 @@ pub struct PredictiveTuning {
     pub steps_per_tick: u32,
     /// Rotation: frequency of the X and Θ sinusoids \[Hz\] (default 5, range (0, 20]).
     pub rot_frequency: f64,
-    /// Rotation: X amplitude \[m\] (default 0.012, range (0, stroke]).
+    /// Rotation: X amplitude \[m\] at full strength (default 0.014, range (0, stroke]).
     pub rot_x_amplitude: f64,
     /// Rotation: largest Θ amplitude \[rad\] (default 14°, range (0, stroke]).
     pub rot_theta_max: f64,
@@ -108,12 +108,12 @@ pub struct PredictiveTuning {
     /// Half-width of the μ band at the start, relative (default 0.35,
     /// range [0, 0.9)).
     pub mu_band_initial: f64,
-    /// ... its floor once confirmed (default 0.12, range [0, mu_band_initial]).
+    /// ... its floor once confirmed (default 0.06, range [0, mu_band_initial]).
     pub mu_band_min: f64,
     /// ... and the factor it shrinks by with each informative segment
-    /// (default 0.6, range (0, 1]).
+    /// (default 0.5, range (0, 1]).
     pub mu_band_shrink: f64,
-    /// The μ fit's copies run at μ̂ (1 ± this) (default 0.1, range (0, 0.5]).
+    /// The μ fit's copies run at μ̂ (1 ± this) (default 0.04, range (0, 0.5]).
     pub mu_fit_spread: f64,
     /// Fraction of the way to a fitted μ an estimate moves (default 0.8, range (0, 1]).
     pub mu_fit_gain: f64,
@@ -151,7 +151,7 @@ impl Default for PredictiveTuning {
         PredictiveTuning {
             steps_per_tick: 32,
             rot_frequency: 5.0,
-            rot_x_amplitude: 0.012,
+            rot_x_amplitude: 0.014,
             rot_theta_max: 14.0_f64.to_radians(),
             rot_phase: -0.8,
             rot_ramp_periods: 0.5,
@@ -168,9 +168,9 @@ impl Default for PredictiveTuning {
             y_liftoff_fraction: 0.5,
             min_support: 0.05,
             mu_band_initial: 0.35,
-            mu_band_min: 0.12,
-            mu_band_shrink: 0.6,
-            mu_fit_spread: 0.1,
+            mu_band_min: 0.06,
+            mu_band_shrink: 0.5,
+            mu_fit_spread: 0.04,
             mu_fit_gain: 0.8,
             sigma_position: 0.2e-3,
             observer_gain_position: 0.05,
@@ -636,6 +636,7 @@ impl PredictiveController {
             goal,
             self.band(),
             self.done,
+            self.stuck,
             self.per_count,
             self.tuning.tail_max_ticks,
         ));

@@ -84,6 +84,7 @@ pub(crate) struct Job {
     goal: Goal,
     mu: MuBand,
     was_done: bool,
+    stuck: u32,
     fresh: bool,
     /// Model steps spent so far.
     pub steps: u64,
@@ -106,6 +107,7 @@ impl Job {
         goal: Goal,
         mu: MuBand,
         was_done: bool,
+        stuck: u32,
         per_count: [f64; 2],
         tail: u64,
     ) -> Job {
@@ -134,6 +136,7 @@ impl Job {
             goal,
             mu,
             was_done,
+            stuck,
             fresh: true,
             steps: 0,
             per_count,
@@ -264,7 +267,12 @@ impl Job {
             }
             Phase::Coast => {
                 self.rest = pred.at_rest;
-                match choose(&self.rest, &self.goal, tol, axes, aim, self.was_done, t) {
+                let choice = if self.stuck % 2 == 1 {
+                    probe(&self.rest, &self.goal, t)
+                } else {
+                    choose(&self.rest, &self.goal, tol, axes, aim, self.was_done, t)
+                };
+                match choice {
                     None => self.finish(Outcome::AtGoal),
                     Some((step, dir, target)) => {
                         self.step = step;
@@ -276,7 +284,7 @@ impl Job {
                                 let n = libm::ceil(target / per - 1.0).max(0.0);
                                 (n as u32).min(t.rot_max_flat_periods)
                             }
-                            Step::TranslateX if target < t.x_fine_below => 0,
+                            Step::TranslateX if target < t.x_fine_below || self.stuck % 2 == 1 => 0,
                             Step::TranslateX => {
                                 let per = self.per_count[1].max(1e-4);
                                 (libm::ceil(target / per) as u32).clamp(1, MAX_X_STROKES)
@@ -483,4 +491,19 @@ pub(crate) fn choose(
         return Some((Step::TranslateX, sign(e[0]), abs(e[0])));
     }
     None
+}
+
+/// After a job found no safe segment (the μ band is still wide and every
+/// candidate is unsafe at one of its ends): a fine x step, which is safe
+/// across the band and slides enough to tell μ, towards the goal's x (or,
+/// when x is nearly done, towards the plate's middle).
+pub(crate) fn probe(rest: &ObjectState, goal: &Goal, t: &PredictiveTuning) -> Option<(Step, f64, f64)> {
+    // long enough to slide measurably: the fine step's full creep
+    let ex = goal.x - rest.x;
+    if abs(ex) > 0.5 * t.x_fine_below {
+        return Some((Step::TranslateX, sign(ex), abs(ex).min(t.x_fine_below)));
+    }
+    let xc = 0.5 * (t.plate_x[0] + t.plate_x[1]);
+    let d = if xc >= rest.x { 1.0 } else { -1.0 };
+    Some((Step::TranslateX, d, 0.5 * t.x_fine_below))
 }

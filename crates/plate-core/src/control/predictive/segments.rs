@@ -58,12 +58,15 @@ fn cycle(step: Step, x: AxisProfile, theta: AxisProfile, dt: f64, s: f64) -> Cyc
     }
 }
 
-/// A rotation burst: `dir` +1 counter-clockwise, strength `s`, `flat` flat periods.
+/// A rotation burst: `dir` +1 counter-clockwise, strength `s` (the Θ
+/// amplitude, and the X amplitude from 0.6 to 1 of its largest), `flat`
+/// flat periods.
 pub(crate) fn rotation(c: &SegmentCtx, dir: f64, s: f64, flat: u32) -> Cycle {
     let t = c.tuning;
     let f = t.rot_frequency;
+    // weaker bursts shake less too: safe while the μ band is still wide
     let x = BurstProfile {
-        amplitude: t.rot_x_amplitude,
+        amplitude: t.rot_x_amplitude * (0.6 + 0.4 * s),
         frequency: f,
         phase: 0.0,
         ramp: t.rot_ramp_periods / f,
