@@ -75,7 +75,7 @@ def test_eq2_slope_sliding_starts_above_atan_mu(model: hp.Model, sign: float) ->
 
     theta = sign * (crit + np.deg2rad(1.0))
     above = hp.simulate(model, hp.ConstantPlate(theta=theta), (0.05, 0.0, 0.0), duration=duration)
-    # Gravity along the tilted plate is -g sin Θ in y (DESIGN.md), so
+    # Gravity along the tilted plate is -g sin Θ in y (docs/CONVENTIONS.md), so
     # Θ > 0 slides the object towards -y, resisted by μ g cos Θ.
     accel = -np.sign(theta) * G * (np.sin(abs(theta)) - MU * np.cos(abs(theta)))
     expected = 0.5 * accel * duration**2

@@ -4,7 +4,7 @@
 //! Each cell i (offset ρᵢ from the centre of mass, in Σm) carries a friction
 //! limit cᵢ = μ pᵢ Aᵢ and slides at uᵢ(V) = (ẋ − ω ρᵢy, ẏ + ω ρᵢx) for the
 //! object's velocity V = (ẋ, ẏ, ω). Over a step of length h the velocity
-//! after friction is (DESIGN.md, "Integrating stick and slip")
+//! after friction is (docs/PHYSICS.md, "The step")
 //!
 //! `V⁺ = argmin_V ½ (V − V_free)ᵀ M (V − V_free) + h Σᵢ cᵢ |uᵢ(V)|`,
 //!

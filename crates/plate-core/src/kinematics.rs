@@ -9,7 +9,7 @@
 //! `b(r, v) = g − a_o − Ω̇ × r − Ω × (Ω × r) − 2 Ω × v`.
 //!
 //! Its normal part sets the pressure (the contact must supply `a_n = −b_z`,
-//! DESIGN.md, a generalisation of the paper's eq. (3)) and its in-plane part
+//! docs/PHYSICS.md, a generalisation of the paper's eq. (3)) and its in-plane part
 //! drives the sliding. The (X, Θ) plate is the case `a_o = (Ẍ, 0, 0)`,
 //! `Ω = (Θ̇, 0, 0)`, `Ω̇ = (Θ̈, 0, 0)`, `g = (0, −g sin Θ, −g cos Θ)`; any
 //! six-DOF plate motion maps onto the same struct.
@@ -73,7 +73,7 @@ mod tests {
 
     #[test]
     fn x_theta_plate_reproduces_design_terms() {
-        // DESIGN.md: a_n = g cosΘ + Θ̈ y + 2 Θ̇ ẏ; in-plane (−Ẍ, −g sinΘ + Θ̇² y).
+        // docs/PHYSICS.md: a_n = g cosΘ + Θ̈ y + 2 Θ̇ ẏ; in-plane (−Ẍ, −g sinΘ + Θ̇² y).
         let p = PlateState {
             x: 0.0,
             x_dot: 0.1,

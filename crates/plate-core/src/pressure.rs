@@ -7,7 +7,7 @@
 //! three numbers (α, βx, βy).
 //!
 //! With the whole footprint on the plate, the pressure is `p = (m/A) a_n`
-//! (DESIGN.md). Where part of the footprint overhangs the plate edge, the
+//! (docs/PHYSICS.md). Where part of the footprint overhangs the plate edge, the
 //! pressure is the linear field over the supported cells that carries the
 //! same normal force and both tipping moments as the full field. Negative
 //! pressure anywhere is a lift-off (tipping) event, reported to the caller:

@@ -1,4 +1,4 @@
-//! The six-DOF plate kinematics (issue 7): that it reduces exactly to the
+//! The six-DOF plate kinematics: that it reduces exactly to the
 //! (X, Θ) plate when only X and Θ_X move, and that for any motion of all six
 //! DOFs it is the true non-inertial specific force, checked against the
 //! world-frame motion of material points by finite differences.

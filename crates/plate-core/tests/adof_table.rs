@@ -1,4 +1,4 @@
-//! The computed Table I (issue 7) against the paper's.
+//! The computed Table I against the paper's.
 //!
 //! The standard sweep (2 484 runs of the paper's disk, about 10 s in release)
 //! is computed once and shared. It agrees with the paper's Table I on seven

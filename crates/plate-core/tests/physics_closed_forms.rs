@@ -3,7 +3,7 @@
 //!
 //! The paper counts its moment n positive clockwise; our moment is
 //! counter-clockwise positive, so eq. (6) reads `n_ccw = +sgn(ẋ) μ I_x(θ) Θ̈`
-//! (DESIGN.md). Check from first principles: sliding towards −x with Θ̈ > 0,
+//! (docs/CONVENTIONS.md). Check from first principles: sliding towards −x with Θ̈ > 0,
 //! friction pushes +x, harder on the +y side: the object turns clockwise
 //! (n_ccw < 0), as the sign of the formula says.
 //!
@@ -38,7 +38,7 @@ fn check(shape: Shape, cells_across: u32, heading_deg: f64, vx: f64, y: f64) {
     let f_expected = -sgn * 0.6 * 0.048 * (STANDARD_GRAVITY + y * dd);
     let n_err = (w[2] - n_expected).abs() / n_expected.abs();
     let f_err = (w[0] - f_expected).abs() / f_expected.abs();
-    // 1 %: the bound. For pure sliding every cell slides along x,
+    // Acceptance: 1 % of the closed forms. For pure sliding every cell slides along x,
     // so the patch sums are exactly μ Σ pᵢAᵢ ρᵢy = μ Θ̈ I_x (matched second
     // moments): only rounding separates them from the closed forms.
     assert!(

@@ -120,7 +120,7 @@ fn overhang_lift_off_and_fall_are_reported() {
 
 #[test]
 fn normal_force_has_gravity_euler_and_coriolis_terms() {
-    // DESIGN.md: a_n = g cos Θ + Θ̈ y + 2 Θ̇ ẏ at the centre of mass; the
+    // docs/PHYSICS.md: a_n = g cos Θ + Θ̈ y + 2 Θ̇ ẏ at the centre of mass; the
     // fully supported disk carries N = m a_n (to rounding).
     let mut model = Model::new(ModelParams::paper_disk()).unwrap();
     let g = plate_core::STANDARD_GRAVITY;

@@ -42,7 +42,7 @@ fn x_shake(factor: f64) -> (f64, usize) {
 #[test]
 fn eq1_object_sticks_two_percent_below_mu_g() {
     // Below the threshold friction can always hold: the implicit step sticks
-    // exactly, so the drift is zero, far below the 1 µm the issue allows.
+    // exactly, so the drift is zero, far below the 1 µm acceptance bound.
     let (drift, slips) = x_shake(0.98);
     assert_eq!(slips, 0);
     assert!(drift < 1e-6, "drift {drift} m");
@@ -111,7 +111,7 @@ fn eq2_slides_down_with_g_sin_minus_mu_cos() {
         vy_expected
     );
     // Semi-implicit Euler from rest: y_n = −a h² n(n+1)/2, within h/t = 0.05 %
-    // of ½at²; the issue's tolerance is 1 %.
+    // of ½at²; acceptance: 1 %.
     let dy = last.y;
     let dy_expected = -0.5 * a * t * t;
     assert!(

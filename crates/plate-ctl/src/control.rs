@@ -56,7 +56,7 @@ pub fn fault_code(m: Mode) -> (u64, &'static str) {
     }
 }
 
-/// Issue 3's controller (paper Fig. 9 scheme) as the loop's control law.
+/// plate-core's goal-set controller (paper Fig. 9 scheme) as the loop's control law.
 impl ControlLaw for Controller {
     fn update(&mut self, obs: Option<&Observation>, plate: &PlateState, tick: u64) -> PlateState {
         Controller::update(self, obs, plate, tick)

@@ -63,7 +63,7 @@ fn fast_run_reaches_the_goal_and_the_log_matches_the_printout() {
     assert_eq!(sum.dropped, 0, "--fast never drops log records");
 
     // Every tick is in the log, and the final true pose is within the
-    // config's tolerance (2 mm, 3 deg: issue 3's acceptance bound).
+    // config's tolerance (acceptance: ±2 mm, ±3 deg on the built-in plant).
     let ticks = sum.tick + 1;
     let truth = log.channel("/object/true").unwrap();
     assert_eq!(truth.len() as u64, ticks);

@@ -47,7 +47,7 @@ fn rapier_plant_reaches_the_goal() {
         std::thread::spawn(move || plate_sim::plant::serve(&sock, &mut plant, &st, None).unwrap());
 
     let dir = tempfile::tempdir().unwrap();
-    // Issue 4's bound for the goal set on rapier: 3 mm and 5 deg (the
+    // Acceptance for the goal set on rapier: ±3 mm and ±5 deg (the
     // controller's own tolerance stays 1 mm, 2 deg).
     let cfg = config_with(
         dir.path(),

@@ -12,8 +12,9 @@ use plate_core::Shape;
 
 use crate::error::SimError;
 
-/// Default number of contact balls (STACK.md: ~150 balls converge the
-/// rotation rate; the validation table shows 50 and 300 too).
+/// Default number of contact balls (about 150 balls converge the rotation
+/// rate of rapier's ball compound; the validation table shows 50 and 300
+/// too).
 pub const DEFAULT_BALLS: usize = 150;
 /// Default ball radius \[m\].
 pub const DEFAULT_BALL_RADIUS: f64 = 7.5e-4;

@@ -4,7 +4,7 @@
 //! World frame: z up, gravity −z. The plate body's frame *is* Σm: its pose
 //! is a translation X along world x followed by the roll Θ about x, and its
 //! top face is the plane z_m = 0, so the roll axis lies in the contact plane
-//! (the bar axis of DESIGN.md). The plate's collider is a cuboid spanning the
+//! (the bar axis, docs/CONVENTIONS.md). The plate's collider is a cuboid spanning the
 //! plate rectangle, 5 mm thick, under that plane.
 //!
 //! The object's body frame has its origin at the centre of mass, placed *on*
@@ -105,7 +105,7 @@ pub struct SceneParams {
     pub solver: SolverParams,
 }
 
-/// The object's state as the scene measures it, in Σm (DESIGN.md):
+/// The object's state as the scene measures it, in Σm (docs/CONVENTIONS.md):
 /// pose of the centre of mass and heading, velocities relative to the plate.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Measured {

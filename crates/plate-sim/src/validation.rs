@@ -19,8 +19,8 @@ use crate::traj::{AsymmetricPush, ConstantAcceleration, TiltPulse};
 /// The controller's and plate-core's step \[s\]; rapier substeps within it.
 pub const STEP: f64 = 1e-3;
 
-/// How the rapier scene represents the object (the choice the issue asks
-/// to show the results' dependence on).
+/// How the rapier scene represents the object (the results depend on it,
+/// so the study reports them for several representations).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Representation {
     /// Number of contact balls (about; exact for a disk).
@@ -408,7 +408,7 @@ pub fn x_threshold(rep: &Representation) -> Result<Row, SimError> {
         core,
         rapier,
         tolerance: Tolerance::Relative(0.05),
-        note: "bisection on constant Ẍ, 60 ms runs; 5 %: the issue's threshold tolerance".into(),
+        note: "bisection on constant Ẍ, 60 ms runs; 5 %: two solvers of one Coulomb law must agree on a slip threshold to a few per cent".into(),
         known_gap: None,
     })
 }
@@ -453,7 +453,7 @@ pub fn tilt_threshold(rep: &Representation) -> Result<Row, SimError> {
         core: core.to_degrees(),
         rapier: rapier.to_degrees(),
         tolerance: Tolerance::Relative(0.05),
-        note: "bisection on a held tilt, 110 ms runs; 5 %: the issue's threshold tolerance".into(),
+        note: "bisection on a held tilt, 110 ms runs; 5 %: two solvers of one Coulomb law must agree on a slip threshold to a few per cent".into(),
         known_gap: None,
     })
 }
@@ -482,7 +482,7 @@ pub fn x_creep(rep: &Representation) -> Result<Row, SimError> {
         core: core * 1e3,
         rapier: rapier * 1e3,
         tolerance: Tolerance::Relative(0.2),
-        note: "20 %: the issue's slide-distance tolerance".into(),
+        note: "20 %: a slide distance integrates the slip onset and end, so threshold differences of a few per cent grow here".into(),
         known_gap: None,
     })
 }
@@ -510,7 +510,7 @@ pub fn y_slide(rep: &Representation) -> Result<Row, SimError> {
         core: core * 1e3,
         rapier: rapier * 1e3,
         tolerance: Tolerance::Relative(0.2),
-        note: "20 %: the issue's slide-distance tolerance".into(),
+        note: "20 %: a slide distance integrates the slip onset and end, so threshold differences of a few per cent grow here".into(),
         known_gap: None,
     })
 }
@@ -567,7 +567,7 @@ pub fn rotation_disk(rep: &Representation) -> Result<Row, SimError> {
         rep,
         Some(27.0),
         Tolerance::SameSignRelative(0.3),
-        "30 % and the same direction: the issue's rotation tolerance",
+        "30 % and the same direction: the rotation rate is a small difference of friction moments, the most solver-sensitive figure",
         None,
     )
 }
@@ -589,7 +589,7 @@ pub fn rotation_rectangle(rep: &Representation) -> Result<Row, SimError> {
         rep,
         None,
         Tolerance::SameSignRelative(0.3),
-        "30 % and the same direction: the issue's rotation tolerance",
+        "30 % and the same direction: the rotation rate is a small difference of friction moments, the most solver-sensitive figure",
         Some(
             "rapier's too-weak spin braking (spin-friction row) plus its 2 % low μ: rapier turns ~40 % faster",
         ),
@@ -653,8 +653,8 @@ pub fn moment_eq6(rep: &Representation) -> Result<Row, SimError> {
 /// The exact Coulomb friction of a uniformly loaded disk (radius `r`,
 /// mass `m`) sliding at `v` along x while spinning at `omega`: the
 /// angular acceleration ω̇ = n / I_z it causes \[rad/s²\], by direct
-/// integration of −μ p û(r) over the disk (DESIGN.md's friction law, the
-/// integrand of the paper's eqs. (4)–(8); 800 × 800 grid, converged to
+/// integration of −μ p û(r) over the disk (the per-point Coulomb friction law of
+/// docs/PHYSICS.md, the integrand of the paper's eqs. (4)–(8); 800 × 800 grid, converged to
 /// < 0.1 %).
 pub fn exact_spin_deceleration(r: f64, m: f64, mu: f64, v: f64, omega: f64) -> f64 {
     let n = 800;
@@ -881,7 +881,8 @@ pub fn representation_study(reps: &[Representation]) -> Result<Vec<Row>, SimErro
 }
 
 /// The representations of the study: ball count and step size, and the
-/// rapier defaults STACK.md warns about.
+/// rapier defaults that distort this scene (contact clustering halves the
+/// rotation rate, contact recycling more than doubles it).
 pub fn study_representations() -> Vec<Representation> {
     let base = Representation::default();
     let with_dt = |dt: f64| Representation {
@@ -1222,7 +1223,7 @@ pub fn goal_set_rows(rep: &Representation) -> Result<Vec<Row>, SimError> {
             core: core.error_mm_deg[k],
             rapier: closed.error_mm_deg[k],
             tolerance: Tolerance::BothAtMost(bounds[k]),
-            note: "±3 mm, ±5°: the issue's goal-set tolerance".into(),
+            note: "±3 mm, ±5°: the goal-set acceptance bound on rapier, a plant that the controller's model matches only to a few per cent".into(),
             known_gap: None,
         });
     }

@@ -1,6 +1,6 @@
 //! plate-core against the independent rapier scene, scenario by scenario,
 //! from the same inputs (see `plate_sim::validation`). The tolerances are
-//! the issue's: thresholds 5 %, rotation same direction and 30 %, creep and
+//! the acceptance bounds: thresholds 5 %, rotation same direction and 30 %, creep and
 //! slide distances 20 %; where a row needs another bound the test says why.
 //! Every row also checks the paper's closed form where there is one.
 //!
@@ -159,7 +159,7 @@ fn rapier_friction_follows_the_projected_model_not_max_dissipation() {
 fn rectangle_rotation_same_direction_known_gap() {
     // KNOWN GAP (README validation section): rapier turns the 60 × 30 mm
     // rectangle ~40 % faster than plate-core (≈ 9.5 vs 6.9 deg/s), beyond
-    // the 30 %. plate-core is converged (patch 16→64 cells, h
+    // the 30 % rotation bound. plate-core is converged (patch 16→64 cells, h
     // 1→0.25 ms: 6.87→6.96 deg/s) and matches the exact Coulomb integral
     // (test above); rapier's 2 % low sliding friction explains ~8 points of
     // the gap (plate-core at μ = 0.588: 7.4 deg/s) and its too-weak spin

@@ -1,7 +1,7 @@
 //! plate-core's goal-set controller (paper Fig. 9, goal (70 mm, 20 mm,
 //! 120°) from (30, −20) mm, 0°) with the rapier scene as the plant, tick by
 //! tick at 1 kHz with plate-core's vision model (noise, latency, dropouts,
-//! fixed seed). The bound: the true pose ends within ±3 mm, ±5°.
+//! fixed seed). Acceptance: the true pose ends within ±3 mm, ±5°.
 //!
 //! `cargo test --workspace --release --test goal_set_on_rapier` (~8 s
 //! simulated, ~20 s of wall time).

@@ -14,7 +14,7 @@
 //! no reply (the plant counts it).
 //!
 //! All quantities are SI (m, m/s, m/s², rad, rad/s, rad/s²), in the plate
-//! frame Σm of the project's DESIGN.md: x along the bar, Θ the roll about it,
+//! frame Σm of the project's docs/CONVENTIONS.md: x along the bar, Θ the roll about it,
 //! object pose (x, y, θ) = centre of mass and heading on the plate, θ
 //! counter-clockwise seen from +z.
 //!

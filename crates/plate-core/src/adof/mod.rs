@@ -1,4 +1,4 @@
-//! Six-DOF plate motions and the computed Table I (issue 7): which two
+//! Six-DOF plate motions and the computed Table I: which two
 //! active DOFs (ADOFs) of a plate can manipulate a flat object on it.
 //!
 //! - [`motion`]: the plate's six DOFs (X, Y, Z, Θ_X, Θ_Y, Θ_Z), their

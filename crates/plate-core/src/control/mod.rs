@@ -83,7 +83,7 @@
 //!
 //! # Signs
 //!
-//! θ, ω are counter-clockwise positive seen from +z_m (DESIGN.md). X and Θ in
+//! θ, ω are counter-clockwise positive seen from +z_m (docs/CONVENTIONS.md). X and Θ in
 //! phase turn the object clockwise, anti-phase counter-clockwise (paper, after
 //! eq. 12); a positive rotation cycle (CCW) therefore commands Θ ∝ −X.
 

@@ -2,7 +2,7 @@
 //!
 //! Along one plate axis, a thin object with Coulomb friction μ moves relative
 //! to the plate with `u̇ = f_t − μ f_n sgn(u)` (f_t the in-plane specific
-//! force, f_n the normal one, both from DESIGN.md). The step is the exact
+//! force, f_n the normal one, both from docs/PHYSICS.md). The step is the exact
 //! implicit (backward-Euler) Coulomb step of the plant, on one axis: the
 //! free velocity `u + h f_t` is shrunk by `h μ f_n` towards 0 and sticks at 0
 //! when the shrink covers it (`u⁺ = sgn(u_f) max(0, |u_f| − h μ f_n)`). It
@@ -42,7 +42,7 @@ impl Slide {
 
     /// A y-axis step at X fixed, `plate` = (Θ, Θ̇, Θ̈) at the end of the
     /// step: f_t = −g sin Θ + Θ̇² y, f_n = g cos Θ + Θ̈ y +
-    /// 2 Θ̇ ẏ (DESIGN.md, the centre of mass's values). Returns the smallest
+    /// 2 Θ̇ ẏ (docs/PHYSICS.md, the centre of mass's values). Returns the smallest
     /// normal specific force over the object's extent `y ± radius` (negative:
     /// lift-off or tipping).
     #[inline]
@@ -112,7 +112,7 @@ const MARGIN_CELLS: usize = 16;
 /// The smallest contact pressure over the supported part of the object,
 /// relative to the mean (1: uniform, ≤ 0: lift-off or tipping), for an object
 /// approximated by its bounding disk of `radius` at (x, y) on `plate`, under
-/// the normal specific force `normal0 + theta_ddot · y_r` (DESIGN.md: g cos Θ
+/// the normal specific force `normal0 + theta_ddot · y_r` (docs/PHYSICS.md: g cos Θ
 /// plus the Coriolis term in `normal0`, Θ̈ y_r from the roll acceleration).
 ///
 /// Where the object overhangs an edge only the part over the plate carries
