@@ -53,8 +53,8 @@ pub enum PlateError {
 /// `Result` with [`PlateError`].
 pub type Result<T> = core::result::Result<T, PlateError>;
 
-/// Checks that `value` is finite.
-pub(crate) fn finite(name: &'static str, value: f64) -> Result<f64> {
+/// Checks that `value` is finite: `Ok(value)`, else [`PlateError::NonFinite`].
+pub fn finite(name: &'static str, value: f64) -> Result<f64> {
     if value.is_finite() {
         Ok(value)
     } else {
@@ -62,8 +62,9 @@ pub(crate) fn finite(name: &'static str, value: f64) -> Result<f64> {
     }
 }
 
-/// Checks that `value` is finite and in `[min, max]`.
-pub(crate) fn in_range(
+/// Checks that `value` is finite and in `[min, max]`: `Ok(value)`, else
+/// [`PlateError::NonFinite`] or [`PlateError::OutOfRange`] with `expected`.
+pub fn in_range(
     name: &'static str,
     value: f64,
     min: f64,
@@ -82,13 +83,9 @@ pub(crate) fn in_range(
     }
 }
 
-/// Checks that `value` is finite and in `(0, max]`.
-pub(crate) fn positive(
-    name: &'static str,
-    value: f64,
-    max: f64,
-    expected: &'static str,
-) -> Result<f64> {
+/// Checks that `value` is finite and in `(0, max]`: `Ok(value)`, else
+/// [`PlateError::NonFinite`] or [`PlateError::OutOfRange`] with `expected`.
+pub fn positive(name: &'static str, value: f64, max: f64, expected: &'static str) -> Result<f64> {
     finite(name, value)?;
     if value > 0.0 && value <= max {
         Ok(value)

@@ -24,14 +24,11 @@
 //! - [`simulate`]: open-loop rollouts of a plate trajectory;
 //! - [`control`]: motion primitives, goal-set planner, sensor model and the
 //!   1 kHz controller;
-//! - [`adof`]: six-DOF plate motions and the computed Table I (which two
-//!   active DOFs can manipulate the object);
 //! - [`error`]: the crate's one error enum.
 #![cfg_attr(not(feature = "std"), no_std)]
 
 extern crate alloc;
 
-pub mod adof;
 pub mod control;
 pub mod error;
 pub mod friction;

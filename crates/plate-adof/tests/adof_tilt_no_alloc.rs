@@ -5,7 +5,7 @@
 //!
 //! `cargo test --workspace --release --test adof_tilt_no_alloc`
 
-use plate_core::adof::{TiltController, TiltMode, TiltParams};
+use plate_adof::{TiltController, TiltMode, TiltParams};
 use plate_core::control::{Goal, Sensor, SensorParams};
 use plate_core::{Model, ModelParams, ObjectState};
 use std::alloc::{GlobalAlloc, Layout, System};

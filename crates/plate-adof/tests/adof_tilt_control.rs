@@ -5,7 +5,7 @@
 //!
 //! Run: `cargo test --workspace --release --test adof_tilt_control -- --nocapture`.
 
-use plate_core::adof::{TiltController, TiltMode, TiltParams, TiltRunResult, run_tilt_closed_loop};
+use plate_adof::{TiltController, TiltMode, TiltParams, TiltRunResult, run_tilt_closed_loop};
 use plate_core::control::sensor::Rng;
 use plate_core::control::{
     Controller, ControllerParams, Goal, RunOptions, Sensor, SensorParams, run_closed_loop,

@@ -3,13 +3,13 @@
 //! it differs from the paper, and the (Θ_X, Θ_Y) plate in closed loop
 //! against the (X, Θ) plate.
 //!
-//! Run: `cargo run -p plate-core --release --example table1`
+//! Run: `cargo run -p plate-adof --release --example table1`
 //! (about 15 s on one core).
 
 use std::process::ExitCode;
 use std::time::Instant;
 
-use plate_core::adof::{
+use plate_adof::{
     Dof, PlateMount, SweepConfig, TableI, TiltController, TiltParams, run_tilt_closed_loop,
 };
 use plate_core::control::{
@@ -130,7 +130,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     println!("| plate | controller | settled at | final pose |");
     println!("|---|---|---|---|");
     println!(
-        "| (Θ_X, Θ_Y) | adof::TiltController (centre, wobble, Θ_Y then Θ_X pulses; {} x, {} y pulses, {} wobble(s)) | {} | {} |",
+        "| (Θ_X, Θ_Y) | plate_adof::TiltController (centre, wobble, Θ_Y then Θ_X pulses; {} x, {} y pulses, {} wobble(s)) | {} | {} |",
         r.progress.cycles[0],
         r.progress.cycles[1],
         r.progress.cycles[2],

@@ -66,9 +66,9 @@ use alloc::vec::Vec;
 use core::f64::consts::PI;
 
 use super::motion::{Dof, DofMotion, Harmonic2, PlateMount, PlateTrajectory6};
-use crate::error::{PlateError, Result, finite, positive};
-use crate::math;
-use crate::model::{ContactStatus, Model, ModelParams, ObjectState};
+use plate_core::error::{PlateError, Result, finite, positive};
+use plate_core::math;
+use plate_core::model::{ContactStatus, Model, ModelParams, ObjectState};
 
 /// The nine patterns of two ADOFs of the paper's Fig. 6 (a)–(i).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -339,7 +339,7 @@ impl SweepConfig {
                 positive(name, a, 100.0, "positive levels, at most 100")?;
             }
         }
-        crate::error::in_range(
+        plate_core::error::in_range(
             "sweep asymmetry",
             self.asymmetry,
             0.0,

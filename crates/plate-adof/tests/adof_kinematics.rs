@@ -6,7 +6,7 @@
 //! Run: `cargo test --workspace --release --test adof_kinematics`.
 
 use nalgebra::{Matrix3, Rotation3, Vector3};
-use plate_core::adof::{
+use plate_adof::{
     Dof, DofMotion, FromXTheta, Harmonic2, PlateMount, PlateState6, PlateTrajectory6,
 };
 use plate_core::{

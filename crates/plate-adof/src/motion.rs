@@ -40,10 +40,10 @@ use core::f64::consts::PI;
 
 use nalgebra::{Matrix3, Vector3};
 
-use crate::error::{Result, finite, positive};
-use crate::kinematics::PlateKinematics;
-use crate::math;
-use crate::plate::{PlateGeometry, PlateState};
+use plate_core::error::{Result, finite, positive};
+use plate_core::kinematics::PlateKinematics;
+use plate_core::math;
+use plate_core::plate::{PlateGeometry, PlateState};
 
 /// One of the plate's six degrees of freedom (paper Fig. 4).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -182,7 +182,7 @@ impl PlateMount {
     /// and within ±10 m.
     pub fn new(pivot: [f64; 3]) -> Result<Self> {
         for v in pivot {
-            crate::error::in_range(
+            plate_core::error::in_range(
                 "pivot coordinate [m]",
                 v,
                 -MAX_PIVOT_M,
@@ -278,7 +278,7 @@ impl PlateMount {
 }
 
 /// A six-DOF plate motion, the six-DOF analogue of
-/// [`crate::PlateTrajectory`].
+/// [`plate_core::PlateTrajectory`].
 pub trait PlateTrajectory6 {
     /// The plate's state at time `t` \[s\].
     fn state_at(&self, t: f64) -> PlateState6;
@@ -319,7 +319,7 @@ impl Harmonic2 {
         offset: f64,
     ) -> Result<Self> {
         finite("waveform amplitude [m or rad]", amplitude)?;
-        crate::error::in_range(
+        plate_core::error::in_range(
             "waveform asymmetry",
             asymmetry,
             -1.0,
@@ -416,7 +416,7 @@ impl PlateTrajectory6 for DofMotion {
 
 /// A (X, Θ) plate trajectory seen as a six-DOF one (X → X, Θ → Θ_X).
 #[derive(Clone, Copy)]
-pub struct FromXTheta<'a>(pub &'a dyn crate::plate::PlateTrajectory);
+pub struct FromXTheta<'a>(pub &'a dyn plate_core::plate::PlateTrajectory);
 
 impl PlateTrajectory6 for FromXTheta<'_> {
     fn state_at(&self, t: f64) -> PlateState6 {

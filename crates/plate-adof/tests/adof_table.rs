@@ -16,7 +16,7 @@
 
 use std::sync::OnceLock;
 
-use plate_core::adof::{Dof, PairEvidence, Pattern, PlateMount, SweepConfig, TableI};
+use plate_adof::{Dof, PairEvidence, Pattern, PlateMount, SweepConfig, TableI};
 use plate_core::{ModelParams, ObjectParams, Shape};
 
 fn table() -> &'static TableI {

@@ -56,12 +56,12 @@ use alloc::vec::Vec;
 use core::f64::consts::PI;
 
 use super::motion::{Dof, PlateMount, PlateState6};
-use crate::control::Goal;
-use crate::control::sensor::{Observation, Sensor};
-use crate::error::{PlateError, Result, finite, in_range, positive};
-use crate::math;
-use crate::model::{ContactStatus, Model, ModelParams, ObjectState};
-use crate::plate::PlateGeometry;
+use plate_core::control::Goal;
+use plate_core::control::sensor::{Observation, Sensor};
+use plate_core::error::{PlateError, Result, finite, in_range, positive};
+use plate_core::math;
+use plate_core::model::{ContactStatus, Model, ModelParams, ObjectState};
+use plate_core::plate::PlateGeometry;
 
 /// Parameters of the tilt controller (SI).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -914,7 +914,7 @@ pub struct TiltRunResult {
 
 /// Runs plant + sensor + tilt controller at the controller's tick from
 /// `initial` for `max_ticks` ticks (or until a fall), the plate level at
-/// rest at tick 0. Same loop as [`crate::control::run_closed_loop`]: the
+/// rest at tick 0. Same loop as [`plate_core::control::run_closed_loop`]: the
 /// sensor sees the state at the start of the tick, the controller commands
 /// the end of the tick, the plant steps with that plate state.
 pub fn run_tilt_closed_loop(
