@@ -90,6 +90,7 @@
 pub mod controller;
 pub mod error;
 pub mod limits;
+pub mod params;
 pub mod planner;
 pub mod predict;
 pub mod primitives;
@@ -98,9 +99,10 @@ pub mod runner;
 pub mod sensor;
 mod util;
 
-pub use controller::{Controller, ControllerParams, Progress, Tuning};
+pub use controller::{Controller, Progress};
 pub use error::ControlError;
 pub use limits::ActuatorLimits;
+pub use params::{ControllerParams, Tuning};
 pub use planner::Step;
 pub use runner::{Event, EventKind, RunOptions, RunResult, TickRecord, run_closed_loop};
 pub use sensor::{Observation, Sensor, SensorParams};

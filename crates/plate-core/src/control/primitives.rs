@@ -28,9 +28,9 @@
 //! inside the stroke).
 
 use super::SetPoint;
-use super::controller::{ControllerParams, Tuning};
 use super::error::ControlError;
 use super::limits::{ActuatorLimits, braking_excursion};
+use super::params::{ControllerParams, Tuning};
 use super::planner::Step;
 use super::predict::{Slide, pressure_margin};
 use super::profile::{AxisProfile, AxisSample, BangProfile, BurstProfile};
@@ -473,8 +473,7 @@ fn predict_turn(ctx: &Ctx, x: &BurstProfile, th: &BurstProfile, motion: u64) -> 
     turn
 }
 
-/// Most flat periods of a rotation burst ([`Tuning::rot_max_flat_periods`]).
-pub const MAX_FLAT_PERIODS: u32 = 16;
+pub use super::params::MAX_FLAT_PERIODS;
 
 /// What a rotation burst does per unit Θ amplitude, computed once (at
 /// [`crate::control::Controller::new`]) so that planning a rotation cycle in
