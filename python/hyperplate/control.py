@@ -58,26 +58,30 @@ Axes = Literal["all", "x", "y", "theta"]
 (``"x"``: the Fig. 13 experiment, ``"y"``: Fig. 15, ``"theta"``)."""
 
 
-class Mode(enum.IntEnum):
-    """The controller's mode (the codes in :attr:`Run.mode`)."""
+_MODE_CODE: dict[str, int] = {name: code for code, name in enumerate(_native.MODE_NAMES)}
+"""plate-core's mode codes (``Mode::code``/``Mode::name``), the one table."""
 
-    IDLE = 0
+
+class Mode(enum.IntEnum):
+    """The controller's mode (the codes in :attr:`Run.mode`); wraps
+    ``plate_core::control::Mode``, whose ``code()`` gives the values."""
+
+    IDLE = _MODE_CODE["idle"]
     """No goal: the plate is held level at rest."""
-    ROTATE = 1
+    ROTATE = _MODE_CODE["rotate"]
     """Fig. 9 step 1: a rotation cycle (eq. 15)."""
-    TRANSLATE_X = 2
+    TRANSLATE_X = _MODE_CODE["translate_x"]
     """Fig. 9 step 2: an x-translation cycle (eq. 13)."""
-    TRANSLATE_Y = 3
+    TRANSLATE_Y = _MODE_CODE["translate_y"]
     """Fig. 9 step 3: a y-translation cycle (eq. 14)."""
-    HOLD = 4
+    HOLD = _MODE_CODE["hold"]
     """Between cycles: plate level at rest while the pose estimate settles."""
-    DONE = 5
+    DONE = _MODE_CODE["done"]
     """The estimate is inside the goal tolerance; the pose is watched."""
-    FAULT = 6
+    FAULT = _MODE_CODE["fault"]
     """Latched fault: the plate returns to level and rest (see :attr:`Run.fault`)."""
 
 
-assert tuple(m.name.lower() for m in Mode) == tuple(_native.MODE_NAMES)
 FAULT_NAMES: tuple[str, ...] = tuple(_native.FAULT_NAMES)
 """Fault reason names by code (:attr:`Run.fault`); code 0 is no fault."""
 

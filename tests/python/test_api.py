@@ -100,3 +100,13 @@ def test_shape_geometry() -> None:
     # A thin stick along x_m has I_x ~ 0 (the paper's footnote: hard to rotate).
     stick = hp.Object(shape=hp.Rectangle(length=0.1, width=0.001), mass=0.05, mu=0.5)
     assert stick.inertia(0.0)["i_x"] < 1e-3 * stick.inertia(np.pi / 2)["i_x"]
+
+
+def test_mode_enum_is_the_cores_table() -> None:
+    # hp.Mode takes its values from plate-core's Mode::code()/name() (the
+    # native MODE_NAMES): one member per core mode, in code order.
+    assert [m.name.lower() for m in hp.Mode] == list(_native.MODE_NAMES)
+    assert [int(m) for m in hp.Mode] == list(range(len(_native.MODE_NAMES)))
+    assert hp.FAULT_NAMES[0] == ""
+    assert hp.FAULT_NAMES[-1] == "vision_lost"
+    assert len(set(hp.FAULT_NAMES)) == len(hp.FAULT_NAMES) == 8

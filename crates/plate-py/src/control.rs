@@ -5,8 +5,8 @@
 use numpy::ndarray::{Array1, Array2};
 use numpy::{IntoPyArray, PyReadonlyArray1, PyReadonlyArray2};
 use plate_core::control::{
-    ActuatorLimits, Axes, Controller, ControllerParams, EventKind, FaultReason, Goal, Mode,
-    RunOptions, RunResult, Sensor, SensorParams, Tolerance, run_closed_loop,
+    ActuatorLimits, Axes, Controller, ControllerParams, EventKind, FaultReason, Goal, RunOptions,
+    RunResult, Sensor, SensorParams, Tolerance, run_closed_loop,
 };
 use plate_core::{Model, ModelParams};
 use pyo3::prelude::*;
@@ -17,58 +17,13 @@ use crate::conv::{self, attr_f64, type_name};
 use crate::errors::{CoreFailure, guarded, type_error};
 use crate::sim::{MAX_THREADS, count, status_code};
 
-/// Mode names in code order (`hyperplate.Mode`).
-pub const MODE_NAMES: [&str; 7] = [
-    "idle",
-    "rotate",
-    "translate_x",
-    "translate_y",
-    "hold",
-    "done",
-    "fault",
-];
-
-/// Fault names in code order; code 0 is "no fault".
-pub const FAULT_NAMES: [&str; 8] = [
-    "",
-    "non_finite_observation",
-    "non_finite_plate",
-    "plate_tracking",
-    "object_off_plate",
-    "observation_jump",
-    "bad_timing",
-    "vision_lost",
-];
-
-fn mode_code(m: Mode) -> u8 {
-    match m {
-        Mode::Idle => 0,
-        Mode::Rotate => 1,
-        Mode::TranslateX => 2,
-        Mode::TranslateY => 3,
-        Mode::Hold => 4,
-        Mode::Done => 5,
-        Mode::Fault(_) => 6,
-    }
-}
-
-fn fault_code(r: FaultReason) -> u8 {
-    match r {
-        FaultReason::NonFiniteObservation => 1,
-        FaultReason::NonFinitePlate => 2,
-        FaultReason::PlateTracking => 3,
-        FaultReason::ObjectOffPlate => 4,
-        FaultReason::ObservationJump => 5,
-        FaultReason::BadTiming => 6,
-        FaultReason::VisionLost => 7,
-    }
-}
-
-fn mode_fault(m: Mode) -> u8 {
-    match m {
-        Mode::Fault(r) => fault_code(r),
-        _ => 0,
-    }
+/// Fault names by code (`hyperplate.FAULT_NAMES`): `""` for code 0 (no
+/// fault), then [`FaultReason::name`] of [`FaultReason::ALL`], which is in
+/// code order.
+pub fn fault_names() -> Vec<&'static str> {
+    core::iter::once("")
+        .chain(FaultReason::ALL.iter().map(|r| r.name()))
+        .collect()
 }
 
 /// (kind, detail) names of an event.
@@ -78,8 +33,8 @@ fn event_names(k: EventKind) -> (&'static str, &'static str) {
         EventKind::Left => ("left", ""),
         EventKind::Fell => ("fell", ""),
         EventKind::LiftOff => ("lift_off", ""),
-        EventKind::Fault(r) => ("fault", FAULT_NAMES[fault_code(r) as usize]),
-        EventKind::ModeChange(m) => ("mode", MODE_NAMES[mode_code(m) as usize]),
+        EventKind::Fault(r) => ("fault", r.name()),
+        EventKind::ModeChange(m) => ("mode", m.name()),
     }
 }
 
@@ -265,8 +220,8 @@ fn run_dict<'py>(
             object[[i, c]] = v;
         }
     }
-    let mode: Vec<u8> = r.records.iter().map(|k| mode_code(k.mode)).collect();
-    let fault: Vec<u8> = r.records.iter().map(|k| mode_fault(k.mode)).collect();
+    let mode: Vec<u8> = r.records.iter().map(|k| k.mode.code()).collect();
+    let fault: Vec<u8> = r.records.iter().map(|k| k.mode.fault_code()).collect();
     let status: Vec<u8> = r.records.iter().map(|k| status_code(k.status)).collect();
     let frames: Vec<_> = r
         .records

@@ -192,8 +192,8 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sim::trajectory_states, m)?)?;
     m.add_function(wrap_pyfunction!(log::read_log, m)?)?;
     m.add_function(wrap_pyfunction!(log::read_transforms, m)?)?;
-    m.add("MODE_NAMES", control::MODE_NAMES.to_vec())?;
-    m.add("FAULT_NAMES", control::FAULT_NAMES.to_vec())?;
+    m.add("MODE_NAMES", plate_core::control::Mode::NAMES.to_vec())?;
+    m.add("FAULT_NAMES", control::fault_names())?;
     m.add_function(wrap_pyfunction!(control::run, m)?)?;
     m.add_function(wrap_pyfunction!(control::run_batch, m)?)?;
     m.add_function(wrap_pyfunction!(control::control_defaults, m)?)?;

@@ -215,6 +215,46 @@ pub enum FaultReason {
 }
 
 impl FaultReason {
+    /// Every reason, in code order (codes 1 to 7).
+    pub const ALL: [FaultReason; 7] = [
+        FaultReason::NonFiniteObservation,
+        FaultReason::NonFinitePlate,
+        FaultReason::PlateTracking,
+        FaultReason::ObjectOffPlate,
+        FaultReason::ObservationJump,
+        FaultReason::BadTiming,
+        FaultReason::VisionLost,
+    ];
+
+    /// The reason's code, 1 to 7, as logged in `/controller/status.fault`
+    /// and used by the Python package; 0 there means no fault. The one
+    /// table of these codes.
+    pub const fn code(self) -> u8 {
+        match self {
+            FaultReason::NonFiniteObservation => 1,
+            FaultReason::NonFinitePlate => 2,
+            FaultReason::PlateTracking => 3,
+            FaultReason::ObjectOffPlate => 4,
+            FaultReason::ObservationJump => 5,
+            FaultReason::BadTiming => 6,
+            FaultReason::VisionLost => 7,
+        }
+    }
+
+    /// The reason's name in snake case (`"vision_lost"`), as logged and as
+    /// the Python package spells it.
+    pub const fn name(self) -> &'static str {
+        match self {
+            FaultReason::NonFiniteObservation => "non_finite_observation",
+            FaultReason::NonFinitePlate => "non_finite_plate",
+            FaultReason::PlateTracking => "plate_tracking",
+            FaultReason::ObjectOffPlate => "object_off_plate",
+            FaultReason::ObservationJump => "observation_jump",
+            FaultReason::BadTiming => "bad_timing",
+            FaultReason::VisionLost => "vision_lost",
+        }
+    }
+
     /// A short human-readable explanation.
     pub fn describe(&self) -> &'static str {
         match self {
@@ -257,4 +297,53 @@ pub enum Mode {
     Done,
     /// Latched fault: the plate returns to level and rest. Carries the reason.
     Fault(FaultReason),
+}
+
+impl Mode {
+    /// The mode names in code order (code = index).
+    pub const NAMES: [&'static str; 7] = [
+        "idle",
+        "rotate",
+        "translate_x",
+        "translate_y",
+        "hold",
+        "done",
+        "fault",
+    ];
+
+    /// The mode's code, 0 to 6, as logged in `/controller/status.mode` and
+    /// used by the Python package's `Mode` enum (every fault is 6; its
+    /// reason is [`Mode::fault_code`]). The one table of these codes.
+    pub const fn code(self) -> u8 {
+        match self {
+            Mode::Idle => 0,
+            Mode::Rotate => 1,
+            Mode::TranslateX => 2,
+            Mode::TranslateY => 3,
+            Mode::Hold => 4,
+            Mode::Done => 5,
+            Mode::Fault(_) => 6,
+        }
+    }
+
+    /// The mode's name in snake case, `Mode::NAMES[code]`.
+    pub const fn name(self) -> &'static str {
+        Mode::NAMES[self.code() as usize]
+    }
+
+    /// The fault reason's code ([`FaultReason::code`]), 0 when not faulted.
+    pub const fn fault_code(self) -> u8 {
+        match self {
+            Mode::Fault(r) => r.code(),
+            _ => 0,
+        }
+    }
+
+    /// The fault reason's name ([`FaultReason::name`]), `""` when not faulted.
+    pub const fn fault_name(self) -> &'static str {
+        match self {
+            Mode::Fault(r) => r.name(),
+            _ => "",
+        }
+    }
 }
