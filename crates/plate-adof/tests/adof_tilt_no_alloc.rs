@@ -8,39 +8,10 @@
 use plate_adof::{TiltController, TiltMode, TiltParams};
 use plate_core::control::{Goal, Sensor, SensorParams};
 use plate_core::{Model, ModelParams, ObjectState};
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-
-struct Counting;
-
-static COUNTING: AtomicBool = AtomicBool::new(false);
-static COUNT: AtomicUsize = AtomicUsize::new(0);
-
-// SAFETY: forwards to the system allocator unchanged; only counts.
-#[allow(unsafe_code)]
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        if COUNTING.load(Ordering::Relaxed) {
-            COUNT.fetch_add(1, Ordering::Relaxed);
-        }
-        // SAFETY: same contract as the caller's.
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: same contract as the caller's.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        if COUNTING.load(Ordering::Relaxed) {
-            COUNT.fetch_add(1, Ordering::Relaxed);
-        }
-        // SAFETY: same contract as the caller's.
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
+use plate_test_support::{CountingAllocator, allocations, set_counting};
 
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: CountingAllocator = CountingAllocator;
 
 #[test]
 fn tilt_update_allocates_nothing_over_a_goal_set_run() {
@@ -56,9 +27,9 @@ fn tilt_update_allocates_nothing_over_a_goal_set_run() {
     let mut last = ctrl.mode();
     for tick in 0..8_000u64 {
         let obs = sensor.sample(tick, &o);
-        COUNTING.store(true, Ordering::SeqCst);
+        set_counting(true);
         let sp = ctrl.update(obs.as_ref(), tick);
-        COUNTING.store(false, Ordering::SeqCst);
+        set_counting(false);
         if ctrl.mode() != last {
             modes += 1;
             last = ctrl.mode();
@@ -73,7 +44,7 @@ fn tilt_update_allocates_nothing_over_a_goal_set_run() {
         ctrl.mode()
     );
     assert_eq!(
-        COUNT.load(Ordering::SeqCst),
+        allocations(),
         0,
         "TiltController::update allocated; the tick must stay allocation-free"
     );

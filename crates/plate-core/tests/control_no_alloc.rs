@@ -6,39 +6,10 @@
 
 use plate_core::control::{Controller, ControllerParams, Goal, Sensor, SensorParams, SetPoint};
 use plate_core::{Model, ModelParams, ObjectState};
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-
-struct Counting;
-
-static COUNTING: AtomicBool = AtomicBool::new(false);
-static COUNT: AtomicUsize = AtomicUsize::new(0);
-
-// SAFETY: forwards to the system allocator unchanged; only counts.
-#[allow(unsafe_code)]
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        if COUNTING.load(Ordering::Relaxed) {
-            COUNT.fetch_add(1, Ordering::Relaxed);
-        }
-        // SAFETY: same contract as the caller's.
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: same contract as the caller's.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        if COUNTING.load(Ordering::Relaxed) {
-            COUNT.fetch_add(1, Ordering::Relaxed);
-        }
-        // SAFETY: same contract as the caller's.
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
+use plate_test_support::{CountingAllocator, allocations, set_counting};
 
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: CountingAllocator = CountingAllocator;
 
 #[test]
 fn update_allocates_nothing_over_a_goal_set_run() {
@@ -57,15 +28,15 @@ fn update_allocates_nothing_over_a_goal_set_run() {
     let mut measured = SetPoint::default();
     let mut cycles_seen = 0;
     for tick in 0..10_000u64 {
-        COUNTING.store(tick >= 50, Ordering::SeqCst);
+        set_counting(tick >= 50);
         let obs = sensor.sample(tick, &o);
         let sp = ctrl.update(obs.as_ref(), &measured, tick);
-        COUNTING.store(false, Ordering::SeqCst);
+        set_counting(false);
         model.step(&mut o, &sp, dt).unwrap();
         measured = sp;
         cycles_seen = ctrl.progress().cycles;
     }
-    let n = COUNT.load(Ordering::SeqCst);
+    let n = allocations();
     assert_eq!(
         n, 0,
         "the controller tick must not allocate (real-time loop); {n} allocations over 9950 ticks"

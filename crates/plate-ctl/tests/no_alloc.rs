@@ -5,10 +5,7 @@
 //! allocator, stall the 1 kHz loop.
 //!
 //! `cargo test --workspace --release -p plate-ctl --test no_alloc`
-#![allow(unsafe_code)] // the counting global allocator
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
 use std::sync::atomic::AtomicBool;
 use std::time::Duration;
 
@@ -16,31 +13,10 @@ use plate_core::control::Sensor;
 use plate_ctl::app::{controller, setup};
 use plate_ctl::plant::BuiltinPlant;
 use plate_ctl::runner::{LoopOptions, run_loop};
-
-thread_local! {
-    static COUNTING: Cell<bool> = const { Cell::new(false) };
-    static COUNT: Cell<u64> = const { Cell::new(0) };
-}
-
-struct Counting;
-
-// SAFETY: forwards to the system allocator; only bumps a thread-local counter.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        if COUNTING.with(|c| c.get()) {
-            COUNT.with(|c| c.set(c.get() + 1));
-        }
-        // SAFETY: same contract as the caller's.
-        unsafe { System.alloc(l) }
-    }
-    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
-        // SAFETY: same contract as the caller's.
-        unsafe { System.dealloc(p, l) }
-    }
-}
+use plate_test_support::{CountingAllocator, allocations, reset_allocations, set_counting};
 
 #[global_allocator]
-static A: Counting = Counting;
+static GLOBAL: CountingAllocator = CountingAllocator;
 
 fn allocations_for(ticks: u64) -> u64 {
     let cfg = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/paper.toml");
@@ -64,8 +40,8 @@ fn allocations_for(ticks: u64) -> u64 {
     let (tx, rx) = std::sync::mpsc::sync_channel(1 << 16);
     let drain = std::thread::spawn(move || while rx.recv().is_ok() {});
     let stop = AtomicBool::new(false);
-    COUNT.with(|c| c.set(0));
-    COUNTING.with(|c| c.set(true));
+    reset_allocations();
+    set_counting(true);
     let r = run_loop(
         &mut plant,
         ctl.as_mut(),
@@ -76,11 +52,11 @@ fn allocations_for(ticks: u64) -> u64 {
         &stop,
     )
     .unwrap();
-    COUNTING.with(|c| c.set(false));
+    set_counting(false);
     drop(tx);
     drain.join().unwrap();
     assert_eq!(r.summary.tick + 1, ticks);
-    COUNT.with(|c| c.get())
+    allocations()
 }
 
 #[test]
