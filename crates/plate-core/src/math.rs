@@ -87,15 +87,27 @@ pub fn is_positive(x: f64) -> bool {
     x > 0.0
 }
 
-/// Wraps an angle into (-π, π].
+/// Wraps an angle into (−π, π]; a non-finite angle is returned as it is.
+///
+/// The one angle wrap of the workspace (physics, controllers, the control
+/// binary's reports). It reduces with `fmod`, which is exact, and then
+/// shifts by 2π once, so the result is the correctly rounded value of the
+/// wrapped angle for any input (a floor- or round-based reduction rounds
+/// `a − 2πk` for large |k|).
 #[inline]
 pub fn wrap_angle(a: f64) -> f64 {
-    let two_pi = 2.0 * core::f64::consts::PI;
-    let mut w = a - two_pi * floor((a + core::f64::consts::PI) / two_pi);
-    if w <= -core::f64::consts::PI {
-        w += two_pi;
+    use core::f64::consts::PI;
+    if !a.is_finite() {
+        return a;
     }
-    w
+    let two_pi = 2.0 * PI;
+    let mut r = libm::fmod(a, two_pi);
+    if r > PI {
+        r -= two_pi;
+    } else if r <= -PI {
+        r += two_pi;
+    }
+    r
 }
 
 #[cfg(test)]
@@ -111,5 +123,25 @@ mod tests {
         }
         assert!((wrap_angle(PI) - PI).abs() < 1e-15);
         assert!((wrap_angle(-PI) - PI).abs() < 1e-15);
+    }
+
+    #[test]
+    fn wrap_angle_range_and_exact_values() {
+        for k in -20..=20 {
+            let a = k as f64 * 0.7;
+            let w = wrap_angle(a);
+            assert!(w > -PI && w <= PI, "{a} -> {w}");
+            // same direction: difference is a multiple of 2π (1e-12: float round-off of fmod)
+            let d = (a - w) / (2.0 * PI);
+            assert!(abs(d - round(d)) < 1e-12);
+        }
+        assert_eq!(wrap_angle(PI), PI);
+        assert_eq!(wrap_angle(-PI), PI);
+        // Inside (−π, π) the angle comes back bit for bit.
+        for a in [0.0, -0.0, 1e-300, 3.0, -3.0, PI.next_down()] {
+            assert_eq!(wrap_angle(a).to_bits(), a.to_bits(), "{a}");
+        }
+        assert!(wrap_angle(f64::NAN).is_nan());
+        assert_eq!(wrap_angle(f64::INFINITY), f64::INFINITY);
     }
 }

@@ -29,6 +29,7 @@ use std::time::Duration;
 
 use plate_core::PlateState;
 use plate_core::control::{ActuatorLimits, Observation, Sensor};
+use plate_core::math::wrap_angle;
 use plate_log::SummaryMsg;
 
 use crate::control::{ControlLaw, Status};
@@ -269,18 +270,8 @@ impl PartialEq for Histogram {
     }
 }
 
-/// Wraps an angle to (−π, π].
-pub fn wrap(a: f64) -> f64 {
-    let t = std::f64::consts::TAU;
-    let mut w = a - t * (a / t).round();
-    if w <= -std::f64::consts::PI {
-        w += t;
-    }
-    w
-}
-
 fn error_to(goal: &[f64; 3], x: f64, y: f64, theta: f64) -> [f64; 3] {
-    [goal[0] - x, goal[1] - y, wrap(goal[2] - theta)]
+    [goal[0] - x, goal[1] - y, wrap_angle(goal[2] - theta)]
 }
 
 struct Sender<'a> {

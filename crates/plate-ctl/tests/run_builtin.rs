@@ -86,7 +86,7 @@ fn fast_run_reaches_the_goal_and_the_log_matches_the_printout() {
         (x - 0.070).abs() <= 2e-3 && (y - 0.020).abs() <= 2e-3,
         "final ({x}, {y})"
     );
-    let dth = plate_ctl::runner::wrap(120f64.to_radians() - th);
+    let dth = plate_core::math::wrap_angle(120f64.to_radians() - th);
     assert!(dth.abs() <= 3f64.to_radians(), "final θ error {dth}");
     // The printed final error is the log's last true pose.
     assert_eq!(sum.final_err_x_m, 0.070 - x);

@@ -102,7 +102,7 @@ fn rapier_plant_reaches_the_goal() {
         "({x}, {y})"
     );
     assert!(
-        plate_ctl::runner::wrap(120f64.to_radians() - th).abs() <= 5f64.to_radians(),
+        plate_core::math::wrap_angle(120f64.to_radians() - th).abs() <= 5f64.to_radians(),
         "θ {th}"
     );
     assert!(counters.malformed() == 0, "{counters:?}");
