@@ -26,17 +26,6 @@ pub struct WriterReport {
     pub summary: Option<SummaryMsg>,
 }
 
-fn sample(p: &plate_core::PlateState) -> PlateSample {
-    PlateSample {
-        x_m: p.x,
-        x_dot_m_s: p.x_dot,
-        x_ddot_m_s2: p.x_ddot,
-        theta_rad: p.theta,
-        theta_dot_rad_s: p.theta_dot,
-        theta_ddot_rad_s2: p.theta_ddot,
-    }
-}
-
 struct State {
     log: Option<LogWriter>,
     report: WriterReport,
@@ -78,12 +67,12 @@ impl State {
         self.try_log(|w| {
             w.write(&SetpointMsg {
                 tick,
-                plate: sample(&r.setpoint),
+                plate: PlateSample::from(r.setpoint),
                 clamped: r.clamped as u64,
             })?;
             w.write(&MeasuredMsg {
                 tick,
-                plate: sample(&r.measured),
+                plate: PlateSample::from(r.measured),
                 stale: r.stale as u64,
             })?;
             w.write(&obs)?;

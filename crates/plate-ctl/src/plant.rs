@@ -259,15 +259,7 @@ impl UdpPlant {
     }
 
     fn measurement(&mut self, tick: u64, r: &Reply) -> Measurement {
-        let p = r.plate;
-        let plate = PlateState {
-            x: p.x_m,
-            x_dot: p.x_dot_m_s,
-            x_ddot: p.x_ddot_m_s2,
-            theta: p.theta_rad,
-            theta_dot: p.theta_dot_rad_s,
-            theta_ddot: p.theta_ddot_rad_s2,
-        };
+        let plate = PlateState::from(r.plate);
         let object = if r.object_pose_valid {
             let pose = [r.object.x_m, r.object.y_m, r.object.theta_rad];
             let (vx, vy, omega) = match self.last_pose {
@@ -346,14 +338,7 @@ impl Plant for UdpPlant {
         self.send(&Command::SetPoint {
             seq,
             tick,
-            plate: plate_wire::PlateSample {
-                x_m: sp.x,
-                x_dot_m_s: sp.x_dot,
-                x_ddot_m_s2: sp.x_ddot,
-                theta_rad: sp.theta,
-                theta_dot_rad_s: sp.theta_dot,
-                theta_ddot_rad_s2: sp.theta_ddot,
-            },
+            plate: plate_wire::PlateSample::from(*sp),
         })?;
         Ok(self
             .recv(seq, wait)?

@@ -75,14 +75,7 @@ fn spawn_plant_opts(
                         continue; // gone silent
                     }
                     answered += 1;
-                    plate = PlateState {
-                        x: p.x_m,
-                        x_dot: p.x_dot_m_s,
-                        x_ddot: p.x_ddot_m_s2,
-                        theta: p.theta_rad,
-                        theta_dot: p.theta_dot_rad_s,
-                        theta_ddot: p.theta_ddot_rad_s2,
-                    };
+                    plate = PlateState::from(p);
                     model.step(&mut obj, &plate, 1e-3).unwrap();
                     tick += 1;
                 }
@@ -91,14 +84,7 @@ fn spawn_plant_opts(
             let reply = Reply {
                 seq: cmd.seq(),
                 tick,
-                plate: PlateSample {
-                    x_m: plate.x,
-                    x_dot_m_s: plate.x_dot,
-                    x_ddot_m_s2: plate.x_ddot,
-                    theta_rad: plate.theta,
-                    theta_dot_rad_s: plate.theta_dot,
-                    theta_ddot_rad_s2: plate.theta_ddot,
-                },
+                plate: PlateSample::from(plate),
                 object: ObjectPose {
                     x_m: obj.x,
                     y_m: obj.y,

@@ -550,22 +550,11 @@ macro_rules! log_message {
     };
 }
 
-/// A plate state sample as logged (shared by set-point and measurement).
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
-pub struct PlateSample {
-    /// X \[m\].
-    pub x_m: f64,
-    /// Ẋ \[m/s\].
-    pub x_dot_m_s: f64,
-    /// Ẍ \[m/s²\].
-    pub x_ddot_m_s2: f64,
-    /// Θ \[rad\].
-    pub theta_rad: f64,
-    /// Θ̇ \[rad/s\].
-    pub theta_dot_rad_s: f64,
-    /// Θ̈ \[rad/s²\].
-    pub theta_ddot_rad_s2: f64,
-}
+/// A plate state sample as logged (shared by set-point and measurement):
+/// the wire protocol's own sample type, serialised with its field names
+/// (`x_m`, …, `theta_ddot_rad_s2`), so a logged and a sent plate state are
+/// one type.
+pub use plate_wire::PlateSample;
 
 /// A `/plate/setpoint` message.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]

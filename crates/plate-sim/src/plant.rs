@@ -133,28 +133,6 @@ pub struct Plant {
     lifted: bool,
 }
 
-fn to_wire(p: &PlateState) -> PlateSample {
-    PlateSample {
-        x_m: p.x,
-        x_dot_m_s: p.x_dot,
-        x_ddot_m_s2: p.x_ddot,
-        theta_rad: p.theta,
-        theta_dot_rad_s: p.theta_dot,
-        theta_ddot_rad_s2: p.theta_ddot,
-    }
-}
-
-fn from_wire(p: &PlateSample) -> PlateState {
-    PlateState {
-        x: p.x_m,
-        x_dot: p.x_dot_m_s,
-        x_ddot: p.x_ddot_m_s2,
-        theta: p.theta_rad,
-        theta_dot: p.theta_dot_rad_s,
-        theta_ddot: p.theta_ddot_rad_s2,
-    }
-}
-
 impl Plant {
     /// Wraps a scene (its current state is the plant's initial state).
     pub fn new(mut scene: Scene) -> Plant {
@@ -223,7 +201,7 @@ impl Plant {
                     self.counters.stale += 1;
                     return Ok(self.reply(seq));
                 }
-                let end = from_wire(&plate);
+                let end = PlateState::from(plate);
                 self.measured = self.scene.step(&end, CONTROL_PERIOD)?;
                 if self
                     .last_tick
@@ -276,7 +254,7 @@ impl Plant {
         Reply {
             seq,
             tick: self.scene.steps(),
-            plate: to_wire(&self.scene.plate()),
+            plate: PlateSample::from(self.scene.plate()),
             object: if valid {
                 ObjectPose {
                     x_m: m.x,

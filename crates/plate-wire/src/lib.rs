@@ -175,8 +175,11 @@ pub enum WireError {
 }
 
 /// The plate's kinematic state on the wire: X along the bar, Θ the roll.
-/// SI units, as the field names say.
+/// SI units, as the field names say. The same type is logged by plate-log
+/// (feature `serde`). It converts to and from [`plate_core::PlateState`]
+/// with `From`, field for field, bit for bit.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct PlateSample {
     /// X \[m\].
     pub x_m: f64,
@@ -190,6 +193,32 @@ pub struct PlateSample {
     pub theta_dot_rad_s: f64,
     /// Θ̈ \[rad/s²\].
     pub theta_ddot_rad_s2: f64,
+}
+
+impl From<plate_core::PlateState> for PlateSample {
+    fn from(p: plate_core::PlateState) -> Self {
+        PlateSample {
+            x_m: p.x,
+            x_dot_m_s: p.x_dot,
+            x_ddot_m_s2: p.x_ddot,
+            theta_rad: p.theta,
+            theta_dot_rad_s: p.theta_dot,
+            theta_ddot_rad_s2: p.theta_ddot,
+        }
+    }
+}
+
+impl From<PlateSample> for plate_core::PlateState {
+    fn from(p: PlateSample) -> Self {
+        plate_core::PlateState {
+            x: p.x_m,
+            x_dot: p.x_dot_m_s,
+            x_ddot: p.x_ddot_m_s2,
+            theta: p.theta_rad,
+            theta_dot: p.theta_dot_rad_s,
+            theta_ddot: p.theta_ddot_rad_s2,
+        }
+    }
 }
 
 impl PlateSample {
@@ -571,6 +600,17 @@ mod tests {
             theta_dot_rad_s: 6.58,
             theta_ddot_rad_s2: -206.7,
         }
+    }
+
+    #[test]
+    fn plate_state_conversions_are_field_for_field_and_exact() {
+        let w = plate();
+        let p = plate_core::PlateState::from(w);
+        assert_eq!(
+            [p.x, p.x_dot, p.x_ddot, p.theta, p.theta_dot, p.theta_ddot].map(f64::to_bits),
+            w.to_array().map(f64::to_bits)
+        );
+        assert_eq!(PlateSample::from(p), w);
     }
 
     fn reply() -> Reply {
