@@ -27,9 +27,9 @@ from ._errors import (
     GoalNotFiniteError,
     GoalUnreachableError,
     InitialStateOffPlateError,
-    LimitsTooLowError,
     InvalidPolygonError,
     InvalidTrajectoryError,
+    LimitsTooLowError,
     LogError,
     LogNotFoundError,
     NonFiniteError,
@@ -57,7 +57,17 @@ from .control import (
     run_batch,
 )
 from .log import Channel, LogData, Transforms, read_log
-from .model import STANDARD_GRAVITY, Disk, Model, Object, ObjectState, Plate, Polygon, Rectangle, Shape
+from .model import (
+    STANDARD_GRAVITY,
+    Disk,
+    Model,
+    Object,
+    ObjectState,
+    Plate,
+    Polygon,
+    Rectangle,
+    Shape,
+)
 from .simulate import (
     OBJECT_FIELDS,
     BatchRollout,

@@ -19,8 +19,9 @@ run is the state at the *end* of tick ``k`` (time ``(k + 1) · 1 ms``).
 from __future__ import annotations
 
 import enum
+from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any, Literal, Sequence
+from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -29,7 +30,13 @@ from . import _native
 from ._conv import float_array, fmt, i64, integer, real
 from ._errors import PlateTypeError
 from .model import Model, ObjectState
-from .simulate import ContactStatus, _Columns, _initial_batch, _mu_batch, default_threads
+from .simulate import (
+    ContactStatus,
+    _Columns,
+    _initial_batch,
+    _mu_batch,
+    default_threads,
+)
 from .trajectory import SampledTrajectory
 
 __all__ = [
@@ -159,7 +166,7 @@ class SensorModel:
         _native.check_sensor(self)
 
     @classmethod
-    def ideal(cls, seed: int = int(_D["seed"])) -> "SensorModel":
+    def ideal(cls, seed: int = int(_D["seed"])) -> SensorModel:
         """A perfect sensor: a frame every tick, no latency, no noise, no dropouts."""
         return cls(rate_hz=1.0 / TICK_S, latency=0.0, sigma_position=0.0, sigma_angle=0.0, seed=seed)
 
@@ -195,7 +202,7 @@ class Goal:
         _check_fields(self, ("x", "y", "theta"))
 
     @classmethod
-    def from_mm_deg(cls, x_mm: float, y_mm: float, theta_deg: float = 0.0) -> "Goal":
+    def from_mm_deg(cls, x_mm: float, y_mm: float, theta_deg: float = 0.0) -> Goal:
         """A goal in the paper's units, e.g. ``Goal.from_mm_deg(70, 20, 120)``."""
         return cls(real("x_mm", x_mm) * 1e-3, real("y_mm", y_mm) * 1e-3, np.deg2rad(real("theta_deg", theta_deg)))
 

@@ -19,8 +19,9 @@ channels and their fields; field names carry their unit (``x_m``,
 from __future__ import annotations
 
 import os
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
-from typing import Any, Iterator, Mapping
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray

@@ -13,8 +13,9 @@ core's, so the messages are the same as in Rust), is immutable, and has an
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any, ClassVar, Sequence
+from typing import Any, ClassVar
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -242,7 +243,7 @@ class Model:
         )
 
     @classmethod
-    def paper_disk(cls) -> "Model":
+    def paper_disk(cls) -> Model:
         """The paper's experiment: a disk of 48 g, r = 34 mm, μ = 0.6, on the
         default plate, under standard gravity."""
         p = _native.paper_disk()
@@ -253,7 +254,7 @@ class Model:
             cells_across=int(p["cells_across"]),
         )
 
-    def with_mu(self, mu: float) -> "Model":
+    def with_mu(self, mu: float) -> Model:
         """A copy with another friction coefficient μ."""
         return Model(
             object=Object(shape=self.object.shape, mass=self.object.mass, mu=mu),
@@ -296,7 +297,7 @@ class ObjectState:
         return np.array([self.x, self.y, self.theta, self.vx, self.vy, self.omega])
 
     @classmethod
-    def coerce(cls, value: "ObjectState | Sequence[float] | ArrayLike", name: str = "initial") -> "ObjectState":
+    def coerce(cls, value: ObjectState | Sequence[float] | ArrayLike, name: str = "initial") -> ObjectState:
         """Accept an :class:`ObjectState` or a sequence of 3 (pose) or 6 floats."""
         if isinstance(value, ObjectState):
             return value

@@ -13,8 +13,9 @@ Matplotlib is imported lazily, so ``import hyperplate`` does not need it.
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, Mapping, Sequence
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -98,7 +99,7 @@ def motion_figure(
     phases: Sequence[tuple[float, float, str]] | None = None,
     title: str | None = None,
     unwrap_theta: bool = True,
-) -> "Figure":
+) -> Figure:
     """Stacked panels against time, one per name in ``panels``.
 
     Args:
@@ -150,19 +151,19 @@ def motion_figure(
     return fig
 
 
-def fig13(source: Any, *, goal_x: float | None = None, title: str | None = "x-directional motion") -> "Figure":
+def fig13(source: Any, *, goal_x: float | None = None, title: str | None = "x-directional motion") -> Figure:
     """Fig. 13: X, Θ and the object's x against time (x-directional motion);
     ``goal_x`` [m] is drawn as a broken line."""
     return motion_figure(source, ("X", "Theta", "x"), goal=None if goal_x is None else {"x": goal_x}, title=title)
 
 
-def fig15(source: Any, *, goal_y: float | None = None, title: str | None = "y-directional motion") -> "Figure":
+def fig15(source: Any, *, goal_y: float | None = None, title: str | None = "y-directional motion") -> Figure:
     """Fig. 15: X, Θ and the object's y against time (y-directional motion);
     ``goal_y`` [m] is drawn as a broken line."""
     return motion_figure(source, ("X", "Theta", "y"), goal=None if goal_y is None else {"y": goal_y}, title=title)
 
 
-def fig17(source: Any, *, title: str | None = "rotational motion") -> "Figure":
+def fig17(source: Any, *, title: str | None = "rotational motion") -> Figure:
     """Fig. 17: X, Θ and the object's x, y, θ against time (rotation)."""
     return motion_figure(source, ("X", "Theta", "x", "y", "theta"), title=title)
 
@@ -210,7 +211,7 @@ def fig19(
     goal: tuple[float, float, float] | None = None,
     phases: Sequence[tuple[float, float, str]] | None = None,
     title: str | None = "goal set of position and orientation",
-) -> "Figure":
+) -> Figure:
     """Fig. 19: X, Θ and x, y, θ during a goal-set manipulation.
 
     Args:
@@ -234,7 +235,7 @@ def top_view(
     count: int = 6,
     goal: tuple[float, float, float] | None = None,
     title: str | None = None,
-) -> "Figure":
+) -> Figure:
     """The plate seen from +z_m with the object's outline at ``count`` evenly
     spaced times (like the paper's photo series, Fig. 12, 14, 16, 18) and
     its centre's path. ``shape`` is a :class:`~hyperplate.Shape`, ``plate``

@@ -8,17 +8,18 @@ threads.
 from __future__ import annotations
 
 import enum
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any, Sequence
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _native
-from ._conv import float_array, i64, integer, real
+from ._conv import float_array, i64, real
 from ._errors import OutOfRangeError, PlateTypeError
 from .model import Model, ObjectState
-from .trajectory import PLATE_FIELDS, SampledTrajectory, Trajectory, coerce_trajectory
+from .trajectory import SampledTrajectory, Trajectory, coerce_trajectory
 
 __all__ = [
     "ContactStatus",

@@ -8,7 +8,7 @@ rotation about x_m, 0 when the plate is horizontal.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, ClassVar, Union
+from typing import Any, ClassVar
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -105,7 +105,7 @@ class SampledTrajectory(_TrajectoryBase):
         _native.check_trajectory(self)
 
     @classmethod
-    def from_states(cls, states: ArrayLike, dt: float) -> "SampledTrajectory":
+    def from_states(cls, states: ArrayLike, dt: float) -> SampledTrajectory:
         """Full plate states every ``dt`` seconds from t = 0, shape ``(n, 6)``
         with columns :data:`PLATE_FIELDS`: the derivatives are taken as given
         (no finite differences), e.g. a controller's commanded set-points."""
@@ -168,7 +168,7 @@ def _dt_from_times(t: NDArray[np.float64], n: int) -> float:
     return float(dt)
 
 
-Trajectory = Union[Sinusoid, SampledTrajectory, ConstantPlate]
+Trajectory = Sinusoid | SampledTrajectory | ConstantPlate
 """A plate trajectory accepted by :func:`hyperplate.simulate`."""
 
 

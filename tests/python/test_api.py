@@ -15,8 +15,21 @@ import numpy as np
 import pytest
 
 import hyperplate as hp
-from hyperplate import Disk, Goal, Limits, Model, Object, Plate, Polygon, Rectangle, SensorModel, Sinusoid, Tolerance  # noqa: F401
-from hyperplate import _native, plot
+from hyperplate import (  # noqa: F401
+    Disk,
+    Goal,
+    Limits,
+    Model,
+    Object,
+    Plate,
+    Polygon,
+    Rectangle,
+    SensorModel,
+    Sinusoid,
+    Tolerance,
+    _native,
+    plot,
+)
 
 
 def public_objects():
