@@ -487,15 +487,23 @@ def plan(
     sensor: SensorModel | None = None,
     duration: float = 20.0,
     stop_after_done: float | None = 0.5,
+    controller_mu: float | None = None,
 ) -> Run:
     """Plan a goal set: :func:`run` with an ideal sensor unless one is given.
 
     The plan is the plate motion the controller commanded,
     :meth:`Run.plate_trajectory`; the run shows what the plant model
-    predicts it does."""
+    predicts it does. Every argument means what it means for :func:`run`,
+    ``controller_mu`` included (the μ the controller plans with; default
+    the model's).
+
+    Raises:
+        The exceptions of :func:`run`.
+    """
     return run(
         model, goal, initial, limits=limits, tolerance=tolerance, axes=axes,
         sensor=SensorModel.ideal() if sensor is None else sensor, duration=duration, stop_after_done=stop_after_done,
+        controller_mu=controller_mu,
     )
 
 
@@ -619,13 +627,14 @@ class Primitive:
     it (without its feedback gain and adaptation).
 
     Attributes:
-        kind: ``"x"`` (eq. 13), ``"y"`` (eq. 14) or ``"rotate"`` (eq. 15).
+        kind: the axis it drives, as in :data:`Axes`: ``"x"`` (eq. 13),
+            ``"y"`` (eq. 14) or ``"theta"`` (rotation, eq. 15).
         trajectory: the plate motion from rest at t = 0 (full states every
             1 ms), to replay with :func:`~hyperplate.simulate`.
         predicted: the change of the driven coordinate the core's predictor
             expects [m or rad, signed].
         amplitude: the primitive's scheduled amplitude (x: peak speed of the
-            pull [m/s]; y: tilt [rad]; rotate: Θ amplitude [rad]).
+            pull [m/s]; y: tilt [rad]; theta: Θ amplitude [rad]).
         motion_time: how long the plate moves [s]; total_time: with the wait
             for the object to stop [s].
     """
@@ -646,7 +655,7 @@ class Primitive:
 
 def primitive(
     model: Model,
-    kind: Literal["x", "y", "rotate"],
+    kind: Literal["x", "y", "theta", "rotate"],
     amount: float,
     *,
     y: float = 0.0,
@@ -658,9 +667,11 @@ def primitive(
         model: the object and plate (μ, g and the object's size size the cycle).
         kind: ``"x"``: move by ``amount`` [m] along x (eq. 13: |Ẍ| just above
             μg, asymmetric); ``"y"``: move by ``amount`` [m] along y (eq. 14:
-            tilt just beyond atan μ); ``"rotate"``: turn by ``amount`` [rad],
+            tilt just beyond atan μ); ``"theta"``: turn by ``amount`` [rad],
             counter-clockwise positive (eq. 15: X and Θ in anti-phase for
-            CCW, in phase for CW).
+            CCW, in phase for CW). The kinds are the axis names of
+            :data:`Axes`; ``"rotate"`` (the mode's name) is accepted for
+            ``"theta"``.
         amount: signed, non-zero; |distance| ≤ 0.1 m, |angle| ≤ π.
         y: the object's y [m] (for y and rotation: sizes the lift-off cap on Θ̈).
         limits: actuator limits (default :class:`Limits`).
@@ -674,7 +685,9 @@ def primitive(
     if not isinstance(lim, Limits):
         raise PlateTypeError(f"limits: expected hyperplate.Limits, got {type(lim).__name__}")
     if not isinstance(kind, str):
-        raise PlateTypeError(f"kind: expected 'x', 'y' or 'rotate', got {type(kind).__name__}")
+        raise PlateTypeError(f"kind: expected 'x', 'y' or 'theta', got {type(kind).__name__}")
+    if kind == "rotate":
+        kind = "theta"
     d = _native.primitive(model, lim, kind, real("amount", amount), real("y", y))
     if d is None:
         return None

@@ -280,8 +280,10 @@ def simulate(
 
     Raises:
         PlateTypeError: an argument has the wrong type or shape.
-        InvalidParameterError, InvalidStateError, InvalidTrajectoryError:
+        OutOfRangeError, NonFiniteError, InvalidPolygonError, InvalidTrajectoryError:
             a value the core rejects (its message says what is allowed).
+        SolverDivergedError: the friction solver did not converge (never
+            expected for valid input).
     """
     if not isinstance(model, Model):
         raise PlateTypeError(f"model: expected hyperplate.Model, got {type(model).__name__}")

@@ -123,3 +123,46 @@ def test_mode_enum_is_the_cores_table() -> None:
     assert hp.FAULT_NAMES[0] == ""
     assert hp.FAULT_NAMES[-1] == "vision_lost"
     assert len(set(hp.FAULT_NAMES)) == len(hp.FAULT_NAMES) == 8
+
+
+def all_docstrings():
+    """Every docstring of the package's modules (the native one included),
+    of the classes and functions defined in them, public or not, and of the
+    classes' members."""
+    import importlib
+    import pkgutil
+
+    mods = [hp] + [importlib.import_module(f"hyperplate.{m.name}") for m in pkgutil.iter_modules(hp.__path__)]
+    seen: set[int] = set()
+    for mod in mods:
+        yield mod.__name__, inspect.getdoc(mod) or ""
+        for name, obj in vars(mod).items():
+            if id(obj) in seen or not (inspect.isclass(obj) or inspect.isroutine(obj)):
+                continue
+            if getattr(obj, "__module__", mod.__name__) != mod.__name__:
+                continue
+            seen.add(id(obj))
+            yield f"{mod.__name__}.{name}", inspect.getdoc(obj) or ""
+            if inspect.isclass(obj):
+                for m, v in vars(obj).items():
+                    f = v.__func__ if isinstance(v, (classmethod, staticmethod)) else v
+                    if inspect.isroutine(f) or isinstance(f, property):
+                        yield f"{mod.__name__}.{name}.{m}", inspect.getdoc(f) or ""
+
+
+def test_every_exception_named_in_a_docstring_exists() -> None:
+    # A docstring that promises `FooError` must name a class the caller can
+    # catch: one of hyperplate's own exceptions or a builtin one.
+    import builtins
+    import re
+
+    missing = []
+    checked = 0
+    for where, doc in all_docstrings():
+        for word in set(re.findall(r"\b[A-Z][A-Za-z0-9]*(?:Error|Exception|Warning)\b", doc)):
+            checked += 1
+            obj = getattr(hp, word, None) or getattr(builtins, word, None)
+            if not (inspect.isclass(obj) and issubclass(obj, BaseException)):
+                missing.append(f"{where}: {word}")
+    assert not missing, "docstrings name exceptions that do not exist:\n" + "\n".join(sorted(missing))
+    assert checked >= 10, f"only {checked} exception names found: the scan is not reading the docstrings"

@@ -65,6 +65,17 @@ def test_plan_replays_open_loop() -> None:
     assert np.max(np.abs(replay.object[1:, :3] - p.object[:, :3])) < 1e-9
 
 
+def test_plan_passes_controller_mu_through() -> None:
+    # plan(controller_mu=...) is run() with an ideal sensor and that μ: the
+    # same commanded plate motion, bit for bit, and not the default one.
+    goal, start = hp.Goal.from_mm_deg(60.0, 0.0, 0.0), (0.04, 0.0, 0.0)
+    p = hp.plan(MODEL, goal, start, axes="x", duration=1.0, controller_mu=0.5)
+    r = hp.run(MODEL, goal, start, axes="x", duration=1.0, sensor=hp.SensorModel.ideal(), controller_mu=0.5)
+    d = hp.plan(MODEL, goal, start, axes="x", duration=1.0)
+    assert np.array_equal(p.plate, r.plate)
+    assert not np.array_equal(p.plate, d.plate)
+
+
 @pytest.fixture(scope="module")
 def batch_inputs() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     rng = np.random.default_rng(3)

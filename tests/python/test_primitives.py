@@ -40,7 +40,7 @@ def test_translations_move_as_predicted(kind: str, axis: int, sign: float) -> No
 
 @pytest.mark.parametrize("sign", [1.0, -1.0])
 def test_rotation_turns_the_commanded_way(sign: float) -> None:
-    p = hp.primitive(MODEL, "rotate", sign * np.deg2rad(20.0))
+    p = hp.primitive(MODEL, "theta", sign * np.deg2rad(20.0))
     assert p is not None
     r = replay(p)
     turned = r.theta[-1] - r.theta[0]
@@ -56,10 +56,10 @@ def test_rotation_turns_the_commanded_way(sign: float) -> None:
     assert np.all(np.sign(x[big, 0] * x[big, 3]) == -sign)
 
 
-@pytest.mark.parametrize("kind", ["x", "y", "rotate"])
+@pytest.mark.parametrize("kind", ["x", "y", "theta"])
 def test_primitives_stay_inside_the_limits(kind: str) -> None:
     lim = hp.Limits()
-    p = hp.primitive(MODEL, kind, 0.005 if kind != "rotate" else 0.3, limits=lim)
+    p = hp.primitive(MODEL, kind, 0.005 if kind != "theta" else 0.3, limits=lim)
     assert p is not None
     s = p.trajectory.states_
     assert s is not None
@@ -73,7 +73,7 @@ def test_primitive_bad_inputs() -> None:
     with pytest.raises(hp.ControlParamError):
         hp.primitive(MODEL, "x", 0.5)
     with pytest.raises(hp.ControlParamError):
-        hp.primitive(MODEL, "rotate", 4.0)
+        hp.primitive(MODEL, "theta", 4.0)
     with pytest.raises(hp.LimitsTooLowError):
         hp.primitive(MODEL, "x", 0.01, limits=hp.Limits(x_accel=5.0))
     with pytest.raises(hp.PlateTypeError):
@@ -82,3 +82,14 @@ def test_primitive_bad_inputs() -> None:
         hp.primitive(MODEL, "x", "1cm")
     with pytest.raises(hp.PlateTypeError):
         hp.primitive("model", "x", 0.01)
+
+
+def test_primitive_kinds_are_the_axis_names() -> None:
+    # kind uses the words of `axes` ("x", "y", "theta"); "rotate", the mode's
+    # name, is the same primitive.
+    a = hp.primitive(MODEL, "theta", 0.3)
+    b = hp.primitive(MODEL, "rotate", 0.3)
+    assert a is not None and b is not None
+    assert a.kind == b.kind == "theta"
+    assert np.array_equal(a.trajectory.states_, b.trajectory.states_)
+    assert a.predicted == b.predicted

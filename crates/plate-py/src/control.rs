@@ -458,7 +458,7 @@ pub fn check_sensor(py: Python<'_>, sensor_obj: &Bound<'_, PyAny>) -> PyResult<(
 
 /// One motion-primitive cycle as the controller would plan it: `kind` is
 /// `"x"` (eq. 13, `amount` = distance \[m\]), `"y"` (eq. 14, distance \[m\],
-/// object at `y`) or `"rotate"` (eq. 15, angle \[rad\], object at `y`).
+/// object at `y`) or `"theta"` (rotation, eq. 15, angle \[rad\], object at `y`).
 /// Returns `None` when no cycle fits the limits, else a dict with the
 /// set-points `(n, 6)` (one per tick, from the end of tick 0), `motion_ticks`,
 /// `total_ticks`, `predicted` and `amplitude`.
@@ -478,11 +478,11 @@ pub fn primitive<'py>(
     let cyc = match kind {
         "x" => x_translation(&params, amount),
         "y" => y_translation(&params, amount, y),
-        "rotate" => rotation(&params, amount, y),
+        "theta" => rotation(&params, amount, y),
         other => {
             return Err(type_error(
                 py,
-                format!("kind: expected 'x', 'y' or 'rotate', got {other:?}"),
+                format!("kind: expected 'x', 'y' or 'theta', got {other:?}"),
             ));
         }
     }
