@@ -13,7 +13,7 @@ use super::error::ControlError;
 use super::limits::return_to_rest;
 pub use super::params::{ControllerParams, Tuning};
 use super::planner::{Planner, Step};
-use super::primitives::{Ctx, Cycle, RotUnit, YSearch, design_rotation, design_x};
+use super::primitives::{Ctx, Cycle, RotUnit, YSearch, YStep, design_rotation, design_x};
 use super::sensor::Observation;
 use super::util::{abs, sign, wrap_angle};
 use super::{FaultReason, Goal, Mode, SetPoint};
@@ -635,8 +635,9 @@ impl Controller {
         let mut ctx = Ctx::of(&self.params);
         ctx.mu = self.mu_y;
         match search.advance(&ctx) {
-            None => self.pending_y = Some((search, est)),
-            Some(cyc) => self.start_cycle(Step::TranslateY, cyc, est, tick),
+            YStep::Searching => self.pending_y = Some((search, est)),
+            YStep::Found(cyc) => self.start_cycle(Step::TranslateY, Some(cyc), est, tick),
+            YStep::NoCycle => self.start_cycle(Step::TranslateY, None, est, tick),
         }
     }
 

@@ -344,6 +344,29 @@ fn build_y(ctx: &Ctx, dir: f64, s: f64, x0: f64, y0: f64, target: f64) -> Option
     Some((cyc, moved))
 }
 
+/// What one [`YSearch::advance`] found.
+// `Found` carries the cycle by value: boxing it would allocate in the tick.
+#[allow(clippy::large_enum_variant)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum YStep {
+    /// The search goes on: call [`YSearch::advance`] again (next tick).
+    Searching,
+    /// The search is over: this cycle.
+    Found(Cycle),
+    /// The search is over: no feasible cycle.
+    NoCycle,
+}
+
+impl YStep {
+    /// From the search's best cycle once it is over.
+    fn over(best: Option<Cycle>) -> YStep {
+        match best {
+            Some(c) => YStep::Found(c),
+            None => YStep::NoCycle,
+        }
+    }
+}
+
 /// A resumable search for a y-translation cycle moving the object at `y0` by
 /// about `target` (> 0) in direction `dir` (±1): each [`YSearch::advance`]
 /// builds and predicts ONE candidate (at most ~2000 predictor ticks), so the
@@ -379,29 +402,28 @@ impl YSearch {
         }
     }
 
-    /// One candidate. Returns None while the search goes on, Some(result)
-    /// when it is over (Some(None): no feasible cycle).
-    pub(crate) fn advance(&mut self, ctx: &Ctx) -> Option<Option<Cycle>> {
+    /// One candidate; what it found (see [`YStep`]).
+    pub(crate) fn advance(&mut self, ctx: &Ctx) -> YStep {
         let (dir, target, x0, y0) = (self.dir, self.target, self.x0, self.y0);
         if !self.bisecting {
             // the largest feasible scale
             match build_y(ctx, dir, self.hi, x0, y0, target) {
                 Some((c, p)) => {
                     if dir * p <= target {
-                        return Some(Some(c));
+                        return YStep::Found(c);
                     }
                     self.best = Some(c);
                     self.bisecting = true;
                     self.tries = 0;
-                    None
+                    YStep::Searching
                 }
                 None => {
                     self.tries += 1;
                     self.hi *= 0.8;
                     if self.tries >= Self::MAX_TRIES {
-                        Some(None)
+                        YStep::NoCycle
                     } else {
-                        None
+                        YStep::Searching
                     }
                 }
             }
@@ -417,9 +439,9 @@ impl YSearch {
             }
             self.tries += 1;
             if self.tries >= Self::BISECTIONS {
-                Some(self.best)
+                YStep::over(self.best)
             } else {
-                None
+                YStep::Searching
             }
         }
     }
@@ -430,8 +452,10 @@ impl YSearch {
 pub(crate) fn design_y(ctx: &Ctx, dir: f64, target: f64, x0: f64, y0: f64) -> Option<Cycle> {
     let mut s = YSearch::new(dir, target, x0, y0);
     loop {
-        if let Some(r) = s.advance(ctx) {
-            return r;
+        match s.advance(ctx) {
+            YStep::Searching => {}
+            YStep::Found(c) => return Some(c),
+            YStep::NoCycle => return None,
         }
     }
 }
