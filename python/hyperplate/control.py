@@ -19,8 +19,9 @@ run is the state at the *end* of tick ``k`` (time ``(k + 1) · 1 ms``).
 from __future__ import annotations
 
 import enum
+from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any, Literal, Sequence
+from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -29,7 +30,13 @@ from . import _native
 from ._conv import float_array, fmt, i64, integer, real
 from ._errors import PlateTypeError
 from .model import Model, ObjectState
-from .simulate import ContactStatus, _Columns, _initial_batch, _mu_batch, default_threads
+from .simulate import (
+    ContactStatus,
+    _Columns,
+    _initial_batch,
+    _mu_batch,
+    default_threads,
+)
 from .trajectory import SampledTrajectory
 
 __all__ = [
@@ -58,26 +65,30 @@ Axes = Literal["all", "x", "y", "theta"]
 (``"x"``: the Fig. 13 experiment, ``"y"``: Fig. 15, ``"theta"``)."""
 
 
-class Mode(enum.IntEnum):
-    """The controller's mode (the codes in :attr:`Run.mode`)."""
+_MODE_CODE: dict[str, int] = {name: code for code, name in enumerate(_native.MODE_NAMES)}
+"""plate-core's mode codes (``Mode::code``/``Mode::name``), the one table."""
 
-    IDLE = 0
+
+class Mode(enum.IntEnum):
+    """The controller's mode (the codes in :attr:`Run.mode`); wraps
+    ``plate_core::control::Mode``, whose ``code()`` gives the values."""
+
+    IDLE = _MODE_CODE["idle"]
     """No goal: the plate is held level at rest."""
-    ROTATE = 1
+    ROTATE = _MODE_CODE["rotate"]
     """Fig. 9 step 1: a rotation cycle (eq. 15)."""
-    TRANSLATE_X = 2
+    TRANSLATE_X = _MODE_CODE["translate_x"]
     """Fig. 9 step 2: an x-translation cycle (eq. 13)."""
-    TRANSLATE_Y = 3
+    TRANSLATE_Y = _MODE_CODE["translate_y"]
     """Fig. 9 step 3: a y-translation cycle (eq. 14)."""
-    HOLD = 4
+    HOLD = _MODE_CODE["hold"]
     """Between cycles: plate level at rest while the pose estimate settles."""
-    DONE = 5
+    DONE = _MODE_CODE["done"]
     """The estimate is inside the goal tolerance; the pose is watched."""
-    FAULT = 6
+    FAULT = _MODE_CODE["fault"]
     """Latched fault: the plate returns to level and rest (see :attr:`Run.fault`)."""
 
 
-assert tuple(m.name.lower() for m in Mode) == tuple(_native.MODE_NAMES)
 FAULT_NAMES: tuple[str, ...] = tuple(_native.FAULT_NAMES)
 """Fault reason names by code (:attr:`Run.fault`); code 0 is no fault."""
 
@@ -155,7 +166,7 @@ class SensorModel:
         _native.check_sensor(self)
 
     @classmethod
-    def ideal(cls, seed: int = int(_D["seed"])) -> "SensorModel":
+    def ideal(cls, seed: int = int(_D["seed"])) -> SensorModel:
         """A perfect sensor: a frame every tick, no latency, no noise, no dropouts."""
         return cls(rate_hz=1.0 / TICK_S, latency=0.0, sigma_position=0.0, sigma_angle=0.0, seed=seed)
 
@@ -191,7 +202,7 @@ class Goal:
         _check_fields(self, ("x", "y", "theta"))
 
     @classmethod
-    def from_mm_deg(cls, x_mm: float, y_mm: float, theta_deg: float = 0.0) -> "Goal":
+    def from_mm_deg(cls, x_mm: float, y_mm: float, theta_deg: float = 0.0) -> Goal:
         """A goal in the paper's units, e.g. ``Goal.from_mm_deg(70, 20, 120)``."""
         return cls(real("x_mm", x_mm) * 1e-3, real("y_mm", y_mm) * 1e-3, np.deg2rad(real("theta_deg", theta_deg)))
 
@@ -476,15 +487,23 @@ def plan(
     sensor: SensorModel | None = None,
     duration: float = 20.0,
     stop_after_done: float | None = 0.5,
+    controller_mu: float | None = None,
 ) -> Run:
     """Plan a goal set: :func:`run` with an ideal sensor unless one is given.
 
     The plan is the plate motion the controller commanded,
     :meth:`Run.plate_trajectory`; the run shows what the plant model
-    predicts it does."""
+    predicts it does. Every argument means what it means for :func:`run`,
+    ``controller_mu`` included (the μ the controller plans with; default
+    the model's).
+
+    Raises:
+        The exceptions of :func:`run`.
+    """
     return run(
         model, goal, initial, limits=limits, tolerance=tolerance, axes=axes,
         sensor=SensorModel.ideal() if sensor is None else sensor, duration=duration, stop_after_done=stop_after_done,
+        controller_mu=controller_mu,
     )
 
 
@@ -608,13 +627,14 @@ class Primitive:
     it (without its feedback gain and adaptation).
 
     Attributes:
-        kind: ``"x"`` (eq. 13), ``"y"`` (eq. 14) or ``"rotate"`` (eq. 15).
+        kind: the axis it drives, as in :data:`Axes`: ``"x"`` (eq. 13),
+            ``"y"`` (eq. 14) or ``"theta"`` (rotation, eq. 15).
         trajectory: the plate motion from rest at t = 0 (full states every
             1 ms), to replay with :func:`~hyperplate.simulate`.
         predicted: the change of the driven coordinate the core's predictor
             expects [m or rad, signed].
         amplitude: the primitive's scheduled amplitude (x: peak speed of the
-            pull [m/s]; y: tilt [rad]; rotate: Θ amplitude [rad]).
+            pull [m/s]; y: tilt [rad]; theta: Θ amplitude [rad]).
         motion_time: how long the plate moves [s]; total_time: with the wait
             for the object to stop [s].
     """
@@ -635,7 +655,7 @@ class Primitive:
 
 def primitive(
     model: Model,
-    kind: Literal["x", "y", "rotate"],
+    kind: Literal["x", "y", "theta", "rotate"],
     amount: float,
     *,
     y: float = 0.0,
@@ -647,9 +667,11 @@ def primitive(
         model: the object and plate (μ, g and the object's size size the cycle).
         kind: ``"x"``: move by ``amount`` [m] along x (eq. 13: |Ẍ| just above
             μg, asymmetric); ``"y"``: move by ``amount`` [m] along y (eq. 14:
-            tilt just beyond atan μ); ``"rotate"``: turn by ``amount`` [rad],
+            tilt just beyond atan μ); ``"theta"``: turn by ``amount`` [rad],
             counter-clockwise positive (eq. 15: X and Θ in anti-phase for
-            CCW, in phase for CW).
+            CCW, in phase for CW). The kinds are the axis names of
+            :data:`Axes`; ``"rotate"`` (the mode's name) is accepted for
+            ``"theta"``.
         amount: signed, non-zero; |distance| ≤ 0.1 m, |angle| ≤ π.
         y: the object's y [m] (for y and rotation: sizes the lift-off cap on Θ̈).
         limits: actuator limits (default :class:`Limits`).
@@ -663,7 +685,9 @@ def primitive(
     if not isinstance(lim, Limits):
         raise PlateTypeError(f"limits: expected hyperplate.Limits, got {type(lim).__name__}")
     if not isinstance(kind, str):
-        raise PlateTypeError(f"kind: expected 'x', 'y' or 'rotate', got {type(kind).__name__}")
+        raise PlateTypeError(f"kind: expected 'x', 'y' or 'theta', got {type(kind).__name__}")
+    if kind == "rotate":
+        kind = "theta"
     d = _native.primitive(model, lim, kind, real("amount", amount), real("y", y))
     if d is None:
         return None

@@ -92,9 +92,4 @@ impl Observer {
             }
         }
     }
-
-    /// Whether the estimate is at rest relative to the plate.
-    pub fn resting(&self) -> bool {
-        self.state.vx == 0.0 && self.state.vy == 0.0 && self.state.omega == 0.0
-    }
 }
