@@ -86,7 +86,16 @@ fn run(
             compute_ns.push(t0.elapsed().as_nanos() as u64);
             if std::env::var("PT_MUTRACE").is_ok() && tick % 50 == 0 {
                 let p = ctrl.progress();
-                println!("  mu t={:.3} {:?} est {:.4} band {:.3} obj ({:.2},{:.2},{:.1})", tick as f64 * 1e-3, p.mode, p.mu_estimate, p.adapt[1], object.x*1e3, object.y*1e3, object.theta.to_degrees());
+                println!(
+                    "  mu t={:.3} {:?} est {:.4} band {:.3} obj ({:.2},{:.2},{:.1})",
+                    tick as f64 * 1e-3,
+                    p.mode,
+                    p.mu_estimate,
+                    p.adapt[1],
+                    object.x * 1e3,
+                    object.y * 1e3,
+                    object.theta.to_degrees()
+                );
             }
             if std::env::var("PT_SLOW").is_ok() && t0.elapsed().as_micros() > 500 {
                 println!(
@@ -193,8 +202,22 @@ fn main() {
             "--task" => {
                 let v: Vec<f64> = (1..=7).map(|j| args[i + j].parse().unwrap()).collect();
                 i += 7;
-                let base = Setup { model: ModelParams::paper_disk(), sensor: SensorParams::default(), axes: Axes::ALL, pos_tol: 2e-3, ang_tol: 3f64.to_radians() };
-                let o = run(only.as_deref().unwrap_or("predictive"), &base, v[6], (v[0], v[1], v[2]), (v[3], v[4], v[5]), 10_000, false);
+                let base = Setup {
+                    model: ModelParams::paper_disk(),
+                    sensor: SensorParams::default(),
+                    axes: Axes::ALL,
+                    pos_tol: 2e-3,
+                    ang_tol: 3f64.to_radians(),
+                };
+                let o = run(
+                    only.as_deref().unwrap_or("predictive"),
+                    &base,
+                    v[6],
+                    (v[0], v[1], v[2]),
+                    (v[3], v[4], v[5]),
+                    10_000,
+                    false,
+                );
                 println!("settled {:?} fell {}", o.settled, o.fell);
                 print_trace(&o.res);
                 return;

@@ -68,5 +68,8 @@ fn predictive_update_allocates_nothing_over_a_goal_set_run() {
     // planning, the observer and the μ fit run inside update on their own
     // copies of the model, made at construction
     let n = allocations() - before;
-    assert_eq!(n, 0, "{n} allocations inside the predictive update over 4950 ticks");
+    assert_eq!(
+        n, 0,
+        "{n} allocations inside the predictive update over 4950 ticks"
+    );
 }

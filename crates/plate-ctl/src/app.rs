@@ -7,13 +7,13 @@ use std::sync::atomic::AtomicBool;
 use std::time::Duration;
 
 use plate_core::control::{
-    ActuatorLimits, Controller, ControllerParams, Goal, Sensor, SensorParams, Tolerance,
-    limits::AxisLimits,
+    ActuatorLimits, AnyController, Controller, ControllerParams, Goal, GoalController,
+    PredictiveController, PredictiveTuning, Sensor, SensorParams, Tolerance, limits::AxisLimits,
 };
 use plate_core::{ModelParams, ObjectParams, PatchResolution, PlateGeometry, Shape};
 use plate_log::{LogWriter, ObjectPose, SceneSpec, SummaryMsg, WriterOptions};
 
-use crate::config::{Config, ConfigError, RunConfig, ShapeSpec};
+use crate::config::{Config, ConfigError, ControllerKind, RunConfig, ShapeSpec};
 use crate::control::ControlLaw;
 use crate::plant::{BuiltinPlant, Plant, PlantError, UdpPlant};
 use crate::rt;
@@ -223,7 +223,19 @@ pub fn controller(s: &Setup) -> Result<Box<dyn ControlLaw>, AppError> {
         position: s.run.ctl_tol_position,
         angle: s.run.ctl_tol_angle,
     };
-    let mut c = Controller::new(p)?;
+    let mut c = match s.run.controller {
+        ControllerKind::Paper => AnyController::Paper(Controller::new(p)?),
+        ControllerKind::Predictive { steps_per_tick } => {
+            // the predictive segments use more of the stroke: the fault law
+            // brakes at 0.9 of the limits
+            p.tuning.fault_decel_fraction = 0.9;
+            let t = PredictiveTuning {
+                steps_per_tick,
+                ..PredictiveTuning::default()
+            };
+            AnyController::Predictive(PredictiveController::new(&s.model, p, t)?)
+        }
+    };
     let [x, y, theta] = s.run.goal;
     c.set_goal(Goal { x, y, theta })
         .map_err(|e| ConfigError::Value {

@@ -65,6 +65,46 @@ pub struct Config {
     /// The built-in model.
     #[serde(default)]
     pub model: ModelSection,
+    /// Which controller runs.
+    #[serde(default)]
+    pub controller: ControllerSection,
+}
+
+/// `\[controller\]`: which goal-set controller runs (optional section).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ControllerSection {
+    /// `"predictive"` (plans each segment on its own copy of the model) or
+    /// `"paper"` (the paper's Fig. 9 scheme) (default `"paper"`).
+    #[serde(default = "default_controller_kind")]
+    pub kind: String,
+    /// Predictive only: model steps of planning per 1 ms tick (default 32).
+    pub steps_per_tick: Option<u32>,
+}
+
+fn default_controller_kind() -> String {
+    "paper".into()
+}
+
+impl Default for ControllerSection {
+    fn default() -> Self {
+        Self {
+            kind: default_controller_kind(),
+            steps_per_tick: None,
+        }
+    }
+}
+
+/// The goal-set controller a run uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ControllerKind {
+    /// The paper's Fig. 9 scheme.
+    Paper,
+    /// The model-predictive controller, with its planning budget \[steps per tick\].
+    Predictive {
+        /// Model steps of planning per tick.
+        steps_per_tick: u32,
+    },
 }
 
 /// `\[object\]`: shape, mass and friction.
@@ -293,6 +333,8 @@ pub struct RunConfig {
     pub gravity: f64,
     /// Patch resolution, if set.
     pub cells_across: Option<u32>,
+    /// The controller.
+    pub controller: ControllerKind,
 }
 
 struct Checker;
@@ -650,6 +692,37 @@ impl Config {
         {
             return Err(value_err("model.cells_across", c, "between 2 and 200"));
         }
+        let c = &self.controller;
+        let controller = match c.kind.as_str() {
+            "paper" => {
+                if c.steps_per_tick.is_some() {
+                    return Err(value_err(
+                        "controller.steps_per_tick",
+                        c.steps_per_tick.unwrap_or(0),
+                        "only with kind = \"predictive\"",
+                    ));
+                }
+                ControllerKind::Paper
+            }
+            "predictive" => {
+                let steps_per_tick = c.steps_per_tick.unwrap_or(32);
+                if !(1..=1000).contains(&steps_per_tick) {
+                    return Err(value_err(
+                        "controller.steps_per_tick",
+                        steps_per_tick,
+                        "between 1 and 1000 model steps per tick",
+                    ));
+                }
+                ControllerKind::Predictive { steps_per_tick }
+            }
+            other => {
+                return Err(value_err(
+                    "controller.kind",
+                    format!("\"{other}\""),
+                    "\"predictive\" or \"paper\"",
+                ));
+            }
+        };
         Ok(RunConfig {
             shape,
             mass,
@@ -677,6 +750,7 @@ impl Config {
             log_queue: t.log_queue as usize,
             gravity,
             cells_across: self.model.cells_across,
+            controller,
         })
     }
 }

@@ -1,7 +1,7 @@
 //! The controller as the loop sees it.
 
 use plate_core::PlateState;
-use plate_core::control::{Controller, Mode, Observation};
+use plate_core::control::{GoalController, Mode, Observation};
 
 /// The controller's state for the log and the progress line.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -16,6 +16,8 @@ pub struct Status {
     pub fault_name: &'static str,
     /// The controller considers the goal reached.
     pub done: bool,
+    /// The controller's estimate of μ.
+    pub mu_estimate: f64,
 }
 
 /// A 1 kHz control law: one pure step per tick.
@@ -27,15 +29,17 @@ pub trait ControlLaw {
     fn status(&self) -> Status;
 }
 
-/// plate-core's goal-set controller (paper Fig. 9 scheme) as the loop's control law.
-impl ControlLaw for Controller {
+/// Any of plate-core's goal-set controllers (the paper's scheme, the
+/// predictive one) as the loop's control law.
+impl<C: GoalController> ControlLaw for C {
     fn update(&mut self, obs: Option<&Observation>, plate: &PlateState, tick: u64) -> PlateState {
-        Controller::update(self, obs, plate, tick)
+        GoalController::update(self, obs, plate, tick)
     }
 
     fn status(&self) -> Status {
         let m = self.mode();
         Status {
+            mu_estimate: self.progress().mu_estimate,
             mode: u64::from(m.code()),
             mode_name: m.name(),
             fault: u64::from(m.fault_code()),

@@ -99,6 +99,7 @@ impl State {
                 err_y_m: r.err[1],
                 err_theta_rad: r.err[2],
                 reached: r.reached as u64,
+                mu_estimate: r.status.mu_estimate,
             })?;
             w.write(&TimingMsg {
                 tick,
@@ -133,7 +134,7 @@ impl State {
                 let pose = r.truth.map(|t| [t.state.x, t.state.y, t.state.theta]);
                 let pose = pose.unwrap_or([obs.x_m, obs.y_m, obs.theta_rad]);
                 eprintln!(
-                    "t {:7.3} s | {:<12} | object ({:6.1} mm, {:6.1} mm, {:7.1}°) | error ({:5.1} mm, {:5.1} mm, {:6.1}°) | late {:4} µs | dropped {}",
+                    "t {:7.3} s | {:<12} | object ({:6.1} mm, {:6.1} mm, {:7.1}°) | error ({:5.1} mm, {:5.1} mm, {:6.1}°) | μ̂ {:5.3} | late {:4} µs | dropped {}",
                     tick as f64 / 1000.0,
                     r.status.mode_name,
                     pose[0] * 1e3,
@@ -142,6 +143,7 @@ impl State {
                     r.err[0] * 1e3,
                     r.err[1] * 1e3,
                     r.err[2].to_degrees(),
+                    r.status.mu_estimate,
                     r.wake_late_ns / 1000,
                     r.dropped_total,
                 );

@@ -328,6 +328,8 @@ pub fn run_loop(
     let mut fault_seen = false;
     let mut last_obs: Option<Observation> = None;
     let mut last_sp = PlateState::default();
+    // the estimate the controller last reported (kept through a plant timeout)
+    let mut last_mu = ctl.status().mu_estimate;
     let mut last_err = error_to(&opts.goal, start[0], start[1], start[2]);
     let mut final_pose = start;
     let (mut tick, mut slot) = (0u64, 0u64);
@@ -401,11 +403,14 @@ pub fn run_loop(
                     fault: FAULT_PLANT_TIMEOUT,
                     fault_name: "plant_timeout",
                     done: false,
+                    mu_estimate: last_mu,
                 },
             )
         } else {
             let sp = ctl.update(obs.as_ref(), &meas.plate, tick);
-            (sp, ctl.status())
+            let st = ctl.status();
+            last_mu = st.mu_estimate;
+            (sp, st)
         };
         let clamped = clamp_setpoint(&mut sp, &opts.limits);
         if clamped > 0 {

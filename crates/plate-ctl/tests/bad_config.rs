@@ -76,6 +76,24 @@ fn bad_configs_exit_2_with_the_right_message() {
             "[timing]",
             &["missing field `duration_s`"],
         ),
+        (
+            "kind = \"predictive\"",
+            "kind = \"mpc\"",
+            &["controller.kind", "\"mpc\"", "\"predictive\" or \"paper\""],
+        ),
+        (
+            "steps_per_tick = 32",
+            "steps_per_tick = 0",
+            &["controller.steps_per_tick", "0", "between 1 and 1000"],
+        ),
+        (
+            "kind = \"predictive\"",
+            "kind = \"paper\"",
+            &[
+                "controller.steps_per_tick",
+                "only with kind = \"predictive\"",
+            ],
+        ),
         // The controller cannot make the object slide along x with |X''| <= 3 m/s^2 < mu g.
         (
             "x_accel_m_s2 = 20.0",

@@ -226,3 +226,42 @@ fn realtime_with_a_stall_is_bit_identical_to_fast_and_does_not_burst() {
     assert!(ev.text("kind").unwrap().iter().any(|k| k == "overrun"));
     assert!(stderr.contains("skipped"), "{stderr}");
 }
+
+#[test]
+fn both_controllers_reach_the_goal_and_log_their_mu_estimate() {
+    let dir = tempfile::tempdir().unwrap();
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs");
+    let mut reached = Vec::new();
+    for (cfg, kind) in [("paper.toml", "predictive"), ("paper-scheme.toml", "paper")] {
+        let log_path = dir.path().join(format!("{kind}.mcap"));
+        let out = run(&[
+            "run",
+            "--config",
+            s(&root.join(cfg)),
+            "--log",
+            s(&log_path),
+            "--fast",
+            "--quiet",
+        ]);
+        let (stdout, stderr) = texts(&out);
+        assert_eq!(out.status.code(), Some(0), "{kind}: {stdout}\n{stderr}");
+        let log = read_log(&log_path).unwrap();
+        limits_ok(&log);
+        let st = log.channel("/controller/status").unwrap();
+        let mu = st.f64("mu_estimate").unwrap();
+        // both start from the configured 0.6; on the nominal plant the
+        // estimate stays within 5 % of it
+        assert_eq!(mu[0], 0.6, "{kind}");
+        let last = *mu.last().unwrap();
+        assert!(
+            (last / 0.6 - 1.0).abs() < 0.05,
+            "{kind}: mu estimate {last}"
+        );
+        let sums: Vec<SummaryMsg> = read_messages(&log_path).unwrap();
+        assert_eq!(sums[0].reached, 1, "{kind}");
+        reached.push((kind, sums[0].reached_time_s));
+    }
+    println!("goal reached at: {reached:?}");
+    // the predictive controller is the faster of the two (measured 4.1 s vs 7.7 s)
+    assert!(reached[0].1 < reached[1].1, "{reached:?}");
+}

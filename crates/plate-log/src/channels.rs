@@ -222,7 +222,7 @@ const TRUTH_FIELDS: [FieldSpec; 9] = [
     ),
 ];
 
-const STATUS_FIELDS: [FieldSpec; 9] = [
+const STATUS_FIELDS: [FieldSpec; 10] = [
     field!("tick", U64, "-", "controller tick index"),
     field!("mode", U64, "-", "controller mode code (see mode_name)"),
     field!(
@@ -256,6 +256,12 @@ const STATUS_FIELDS: [FieldSpec; 9] = [
         U64,
         "-",
         "1 once the goal is reached within tolerance"
+    ),
+    field!(
+        "mu_estimate",
+        F64,
+        "-",
+        "the controller's own estimate of the friction coefficient μ"
     ),
 ];
 
@@ -447,7 +453,7 @@ pub const STATUS: ChannelSpec = ChannelSpec {
     schema_name: "hyperplate.ControllerStatus",
     encoding: Encoding::Json,
     rate: "every tick (1 kHz)",
-    doc: "Controller mode, fault state and remaining goal error.",
+    doc: "Controller mode, fault state, remaining goal error and μ estimate.",
     fields: &STATUS_FIELDS,
 };
 
@@ -648,6 +654,8 @@ pub struct StatusMsg {
     pub err_theta_rad: f64,
     /// 1 once the goal is reached.
     pub reached: u64,
+    /// The controller's estimate of μ.
+    pub mu_estimate: f64,
 }
 log_message!(StatusMsg, STATUS);
 

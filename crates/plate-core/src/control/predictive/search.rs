@@ -497,7 +497,11 @@ pub(crate) fn choose(
 /// candidate is unsafe at one of its ends): a fine x step, which is safe
 /// across the band and slides enough to tell μ, towards the goal's x (or,
 /// when x is nearly done, towards the plate's middle).
-pub(crate) fn probe(rest: &ObjectState, goal: &Goal, t: &PredictiveTuning) -> Option<(Step, f64, f64)> {
+pub(crate) fn probe(
+    rest: &ObjectState,
+    goal: &Goal,
+    t: &PredictiveTuning,
+) -> Option<(Step, f64, f64)> {
     // long enough to slide measurably: the fine step's full creep
     let ex = goal.x - rest.x;
     if abs(ex) > 0.5 * t.x_fine_below {
