@@ -32,6 +32,6 @@ pub use motion::{
     Dof, DofMotion, FromXTheta, Harmonic2, PlateMount, PlateState6, PlateTrajectory6,
 };
 pub use tilt_controller::{
-    Pulse, SlideAxis, TiltController, TiltMode, TiltParams, TiltProgress, TiltRecord,
-    TiltRunResult, Wobble, run_tilt_closed_loop,
+    Pulse, PulsePrediction, SlideAxis, TiltController, TiltMode, TiltParams, TiltProgress,
+    TiltRecord, TiltRunResult, Wobble, run_tilt_closed_loop,
 };

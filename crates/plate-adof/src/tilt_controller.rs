@@ -778,7 +778,7 @@ impl TiltController {
         };
         let dir = if want > 0.0 { 1.0 } else { -1.0 };
         let pulse = size_pulse(&p, ax, dir, s0, target);
-        let predicted = dir * predict_pulse(&p, &pulse, s0).0;
+        let predicted = dir * predict_pulse(&p, &pulse, s0).travel;
         self.cycle = Some((Cycle::Pulse(pulse), tick));
         self.plan = Some(Plan {
             kind: axis,
@@ -789,11 +789,21 @@ impl TiltController {
     }
 }
 
+/// What the 1-D predictor expects of one pulse ([`predict_pulse`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PulsePrediction {
+    /// |travel| of the object along the pulse's axis \[m\].
+    pub travel: f64,
+    /// Smallest normal specific force at the object's edge over the pulse
+    /// \[m/s²\] (negative: lift-off or tipping).
+    pub min_normal: f64,
+    /// Time until the object stops, from the pulse's start \[s\].
+    pub stop_time: f64,
+}
+
 /// Slide of a pulse by the 1-D predictor from `s0` (position along the axis
-/// relative to the pivot \[m\]): (|travel| \[m\], smallest normal specific force
-/// at the object's edge over the pulse \[m/s²\], time until the object stops
-/// after the pulse's start \[s\]).
-pub fn predict_pulse(p: &TiltParams, pulse: &Pulse, s0: f64) -> (f64, f64, f64) {
+/// relative to the pivot \[m\]).
+pub fn predict_pulse(p: &TiltParams, pulse: &Pulse, s0: f64) -> PulsePrediction {
     let h = p.dt;
     let sense = pulse.axis.sense();
     let (mut s, mut v) = (s0, 0.0f64);
@@ -824,7 +834,11 @@ pub fn predict_pulse(p: &TiltParams, pulse: &Pulse, s0: f64) -> (f64, f64, f64) 
             break;
         }
     }
-    (math::abs(s - s0), min_n, stop)
+    PulsePrediction {
+        travel: math::abs(s - s0),
+        min_normal: min_n,
+        stop_time: stop,
+    }
 }
 
 /// The pulse that slides the object by about `target` \[m\] towards `dir`
@@ -849,7 +863,7 @@ pub fn size_pulse(p: &TiltParams, axis: SlideAxis, dir: f64, s0: f64, target: f6
         ramp: ramp_for(tilt),
         hold,
     };
-    let travel = |pl: &Pulse| predict_pulse(p, pl, s0).0;
+    let travel = |pl: &Pulse| predict_pulse(p, pl, s0).travel;
     let short = make(full, 0.0);
     if travel(&short) >= target {
         // Bisection on the tilt in (atan μ, full]: travel grows with it.
@@ -1037,7 +1051,11 @@ mod tests {
         let mut last = 0.0;
         for target in [0.5e-3, 2e-3, 8e-3, 20e-3] {
             let pl = size_pulse(&p, SlideAxis::Y, 1.0, 0.01, target);
-            let (travel, min_n, _) = predict_pulse(&p, &pl, 0.01);
+            let PulsePrediction {
+                travel,
+                min_normal: min_n,
+                ..
+            } = predict_pulse(&p, &pl, 0.01);
             assert!(
                 (travel - target).abs() < 0.05 * target + 1e-5,
                 "{target} -> {travel}"
