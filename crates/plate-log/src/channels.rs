@@ -112,6 +112,49 @@ macro_rules! field {
     };
 }
 
+/// The Rust type of a field of [`FieldType`] `$ty`.
+macro_rules! field_type {
+    (F64) => {
+        f64
+    };
+    (U64) => {
+        u64
+    };
+    (Text) => {
+        String
+    };
+}
+
+/// One declaration of a flat JSON channel message: the serde struct (its
+/// fields in the listed order, each documented by its meaning and unit) and
+/// its `[FieldSpec]` table `$fields` (the same names, types, units and
+/// meanings, in the same order), so the two cannot drift apart.
+macro_rules! json_message {
+    (
+        $(#[$meta:meta])*
+        pub struct $name:ident => $fields:ident {
+            $($field:ident : $ty:ident, $unit:literal, $doc:literal;)*
+        }
+    ) => {
+        $(#[$meta])*
+        pub struct $name {
+            $(
+                #[doc = concat!($doc, " \\[", $unit, "\\]")]
+                pub $field: field_type!($ty),
+            )*
+        }
+
+        const $fields: [FieldSpec; [$(stringify!($field)),*].len()] = [
+            $(FieldSpec {
+                name: stringify!($field),
+                ty: FieldType::$ty,
+                unit: $unit,
+                doc: $doc,
+            }),*
+        ];
+    };
+}
+
 const PLATE_STATE_FIELDS: [FieldSpec; 7] = [
     field!(
         "tick",
@@ -170,236 +213,6 @@ const MEASURED_FIELDS: [FieldSpec; 8] = concat_fields(
         "1 when the plant gave no fresh reply this tick and the previous measurement is held"
     )],
 );
-
-const OBSERVATION_FIELDS: [FieldSpec; 6] = [
-    field!("tick", U64, "-", "controller tick index"),
-    field!(
-        "valid",
-        U64,
-        "-",
-        "1 when a vision sample arrived this tick, 0 on a dropout or between frames (then x, y, θ repeat the last sample)"
-    ),
-    field!(
-        "capture_tick",
-        U64,
-        "-",
-        "tick at which the sample was taken (latency = tick − capture_tick)"
-    ),
-    field!("x_m", F64, "m", "observed object x in Σm"),
-    field!("y_m", F64, "m", "observed object y in Σm"),
-    field!(
-        "theta_rad",
-        F64,
-        "rad",
-        "observed object heading θ, counter-clockwise from x_m"
-    ),
-];
-
-const TRUTH_FIELDS: [FieldSpec; 9] = [
-    field!("tick", U64, "-", "controller tick index"),
-    field!("x_m", F64, "m", "true object centre of mass x in Σm"),
-    field!("y_m", F64, "m", "true object centre of mass y in Σm"),
-    field!(
-        "theta_rad",
-        F64,
-        "rad",
-        "true heading θ (CCW from x_m, unwrapped)"
-    ),
-    field!("vx_m_s", F64, "m/s", "ẋ relative to the plate"),
-    field!("vy_m_s", F64, "m/s", "ẏ relative to the plate"),
-    field!("omega_rad_s", F64, "rad/s", "ω relative to the plate"),
-    field!(
-        "contact",
-        U64,
-        "-",
-        "contact status code: 0 stick, 1 slip, 2 lift-off, 3 fell, 4 unknown"
-    ),
-    field!(
-        "normal_force_n",
-        F64,
-        "N",
-        "total normal force of the patch"
-    ),
-];
-
-const STATUS_FIELDS: [FieldSpec; 9] = [
-    field!("tick", U64, "-", "controller tick index"),
-    field!("mode", U64, "-", "controller mode code (see mode_name)"),
-    field!(
-        "mode_name",
-        Text,
-        "-",
-        "controller mode, e.g. rotate / translate_x / translate_y / hold / fault"
-    ),
-    field!(
-        "fault",
-        U64,
-        "-",
-        "0 = no fault, otherwise the fault code (see fault_name)"
-    ),
-    field!(
-        "fault_name",
-        Text,
-        "-",
-        "why the controller is in its fault state (empty when none)"
-    ),
-    field!("err_x_m", F64, "m", "goal x − observed x"),
-    field!("err_y_m", F64, "m", "goal y − observed y"),
-    field!(
-        "err_theta_rad",
-        F64,
-        "rad",
-        "goal θ − observed θ, wrapped to (−π, π]"
-    ),
-    field!(
-        "reached",
-        U64,
-        "-",
-        "1 once the goal is reached within tolerance"
-    ),
-];
-
-const EVENT_FIELDS: [FieldSpec; 4] = [
-    field!("tick", U64, "-", "tick at which the event happened"),
-    field!("level", Text, "-", "info, warn or error"),
-    field!(
-        "kind",
-        Text,
-        "-",
-        "machine-readable kind, e.g. start, overrun, plant_timeout, fault, sigint, goal_reached, end"
-    ),
-    field!("message", Text, "-", "human-readable text"),
-];
-
-const TIMING_FIELDS: [FieldSpec; 7] = [
-    field!("tick", U64, "-", "controller tick index"),
-    field!(
-        "slot",
-        U64,
-        "-",
-        "index of the 1 ms deadline this tick ran in (slot − tick = deadlines skipped so far)"
-    ),
-    field!(
-        "wake_late_ns",
-        U64,
-        "ns",
-        "how late the tick started after its absolute deadline (0 in --fast)"
-    ),
-    field!(
-        "compute_ns",
-        U64,
-        "ns",
-        "time from the tick's clock sample to the set-point being handed to the plant"
-    ),
-    field!(
-        "missed",
-        U64,
-        "-",
-        "1 when the tick started more than 0.5 ms late"
-    ),
-    field!(
-        "skipped_slots",
-        U64,
-        "-",
-        "deadlines skipped just before this tick after an overrun (no catch-up burst)"
-    ),
-    field!(
-        "dropped_total",
-        U64,
-        "-",
-        "log records dropped so far because the log queue was full"
-    ),
-];
-
-const SUMMARY_FIELDS: [FieldSpec; 22] = [
-    field!("tick", U64, "-", "last executed tick"),
-    field!(
-        "reached",
-        U64,
-        "-",
-        "1 when the final pose (true if the plant knows it, else observed) is within the goal tolerance"
-    ),
-    field!(
-        "end_reason",
-        Text,
-        "-",
-        "goal_reached, duration, sigint, plant_timeout, fault or fell"
-    ),
-    field!("sim_time_s", F64, "s", "simulated time run (ticks × 1 ms)"),
-    field!("wall_time_s", F64, "s", "wall-clock time of the loop"),
-    field!(
-        "reached_time_s",
-        F64,
-        "s",
-        "simulated time at which the goal was first reached (−1 if never)"
-    ),
-    field!(
-        "final_err_x_m",
-        F64,
-        "m",
-        "final goal x − object x (true pose if known, else observed)"
-    ),
-    field!("final_err_y_m", F64, "m", "final goal y − object y"),
-    field!(
-        "final_err_theta_rad",
-        F64,
-        "rad",
-        "final goal θ − object θ, wrapped"
-    ),
-    field!(
-        "misses",
-        U64,
-        "-",
-        "ticks that started more than 0.5 ms late"
-    ),
-    field!(
-        "overruns",
-        U64,
-        "-",
-        "ticks after which one or more deadlines had to be skipped"
-    ),
-    field!("skipped_slots", U64, "-", "deadlines skipped in total"),
-    field!("jitter_p50_ns", U64, "ns", "wake-up lateness, median"),
-    field!(
-        "jitter_p99_ns",
-        U64,
-        "ns",
-        "wake-up lateness, 99th percentile"
-    ),
-    field!(
-        "jitter_p999_ns",
-        U64,
-        "ns",
-        "wake-up lateness, 99.9th percentile"
-    ),
-    field!("jitter_max_ns", U64, "ns", "wake-up lateness, maximum"),
-    field!("compute_p50_ns", U64, "ns", "tick compute time, median"),
-    field!(
-        "compute_p99_ns",
-        U64,
-        "ns",
-        "tick compute time, 99th percentile"
-    ),
-    field!("compute_max_ns", U64, "ns", "tick compute time, maximum"),
-    field!(
-        "dropped",
-        U64,
-        "-",
-        "log records dropped (queue full), all kinds"
-    ),
-    field!(
-        "plant_missed_replies",
-        U64,
-        "-",
-        "ticks without a fresh plant reply"
-    ),
-    field!(
-        "clamped_ticks",
-        U64,
-        "-",
-        "ticks in which the limiter clamped the set-point"
-    ),
-];
 
 /// `/plate/setpoint`: the plate set-point sent to the plant each tick.
 pub const SETPOINT: ChannelSpec = ChannelSpec {
@@ -582,159 +395,114 @@ pub struct MeasuredMsg {
 }
 log_message!(MeasuredMsg, MEASURED);
 
-/// An `/object/observation` message.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ObservationMsg {
-    /// Tick index.
-    pub tick: u64,
-    /// 1 when a new sample arrived this tick.
-    pub valid: u64,
-    /// Tick the sample was taken at.
-    pub capture_tick: u64,
-    /// x \[m\].
-    pub x_m: f64,
-    /// y \[m\].
-    pub y_m: f64,
-    /// θ \[rad\].
-    pub theta_rad: f64,
+json_message! {
+    /// An `/object/observation` message.
+    #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+    #[serde(deny_unknown_fields)]
+    pub struct ObservationMsg => OBSERVATION_FIELDS {
+        tick: U64, "-", "controller tick index";
+        valid: U64, "-", "1 when a vision sample arrived this tick, 0 on a dropout or between frames (then x, y, θ repeat the last sample)";
+        capture_tick: U64, "-", "tick at which the sample was taken (latency = tick − capture_tick)";
+        x_m: F64, "m", "observed object x in Σm";
+        y_m: F64, "m", "observed object y in Σm";
+        theta_rad: F64, "rad", "observed object heading θ, counter-clockwise from x_m";
+    }
 }
 log_message!(ObservationMsg, OBSERVATION);
 
-/// An `/object/true` message.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct TruthMsg {
-    /// Tick index.
-    pub tick: u64,
-    /// x \[m\].
-    pub x_m: f64,
-    /// y \[m\].
-    pub y_m: f64,
-    /// θ \[rad\].
-    pub theta_rad: f64,
-    /// ẋ \[m/s\], relative to the plate.
-    pub vx_m_s: f64,
-    /// ẏ \[m/s\], relative to the plate.
-    pub vy_m_s: f64,
-    /// ω \[rad/s\], relative to the plate.
-    pub omega_rad_s: f64,
-    /// Contact status code (0 stick, 1 slip, 2 lift-off, 3 fell, 4 unknown).
-    pub contact: u64,
-    /// Normal force \[N\].
-    pub normal_force_n: f64,
+json_message! {
+    /// An `/object/true` message.
+    #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+    #[serde(deny_unknown_fields)]
+    pub struct TruthMsg => TRUTH_FIELDS {
+        tick: U64, "-", "controller tick index";
+        x_m: F64, "m", "true object centre of mass x in Σm";
+        y_m: F64, "m", "true object centre of mass y in Σm";
+        theta_rad: F64, "rad", "true heading θ (CCW from x_m, unwrapped)";
+        vx_m_s: F64, "m/s", "ẋ relative to the plate";
+        vy_m_s: F64, "m/s", "ẏ relative to the plate";
+        omega_rad_s: F64, "rad/s", "ω relative to the plate";
+        contact: U64, "-", "contact status code: 0 stick, 1 slip, 2 lift-off, 3 fell, 4 unknown";
+        normal_force_n: F64, "N", "total normal force of the patch";
+    }
 }
 log_message!(TruthMsg, TRUTH);
 
-/// A `/controller/status` message.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct StatusMsg {
-    /// Tick index.
-    pub tick: u64,
-    /// Mode code.
-    pub mode: u64,
-    /// Mode name.
-    pub mode_name: String,
-    /// Fault code (0 = none).
-    pub fault: u64,
-    /// Fault name (empty = none).
-    pub fault_name: String,
-    /// Goal x − observed x \[m\].
-    pub err_x_m: f64,
-    /// Goal y − observed y \[m\].
-    pub err_y_m: f64,
-    /// Goal θ − observed θ \[rad\], wrapped.
-    pub err_theta_rad: f64,
-    /// 1 once the goal is reached.
-    pub reached: u64,
+json_message! {
+    /// A `/controller/status` message.
+    #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+    #[serde(deny_unknown_fields)]
+    pub struct StatusMsg => STATUS_FIELDS {
+        tick: U64, "-", "controller tick index";
+        mode: U64, "-", "controller mode code (see mode_name)";
+        mode_name: Text, "-", "controller mode, e.g. rotate / translate_x / translate_y / hold / fault";
+        fault: U64, "-", "0 = no fault, otherwise the fault code (see fault_name)";
+        fault_name: Text, "-", "why the controller is in its fault state (empty when none)";
+        err_x_m: F64, "m", "goal x − observed x";
+        err_y_m: F64, "m", "goal y − observed y";
+        err_theta_rad: F64, "rad", "goal θ − observed θ, wrapped to (−π, π]";
+        reached: U64, "-", "1 once the goal is reached within tolerance";
+    }
 }
 log_message!(StatusMsg, STATUS);
 
-/// An `/events` message.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct EventMsg {
-    /// Tick index.
-    pub tick: u64,
-    /// info, warn or error.
-    pub level: String,
-    /// Machine-readable kind.
-    pub kind: String,
-    /// Human-readable text.
-    pub message: String,
+json_message! {
+    /// An `/events` message.
+    #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+    #[serde(deny_unknown_fields)]
+    pub struct EventMsg => EVENT_FIELDS {
+        tick: U64, "-", "tick at which the event happened";
+        level: Text, "-", "info, warn or error";
+        kind: Text, "-", "machine-readable kind, e.g. start, overrun, plant_timeout, fault, sigint, goal_reached, end";
+        message: Text, "-", "human-readable text";
+    }
 }
 log_message!(EventMsg, EVENTS);
 
-/// A `/timing` message.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct TimingMsg {
-    /// Tick index.
-    pub tick: u64,
-    /// Deadline slot index.
-    pub slot: u64,
-    /// Wake-up lateness \[ns\].
-    pub wake_late_ns: u64,
-    /// Compute time \[ns\].
-    pub compute_ns: u64,
-    /// 1 when more than 0.5 ms late.
-    pub missed: u64,
-    /// Deadlines skipped before this tick.
-    pub skipped_slots: u64,
-    /// Log records dropped so far.
-    pub dropped_total: u64,
+json_message! {
+    /// A `/timing` message.
+    #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+    #[serde(deny_unknown_fields)]
+    pub struct TimingMsg => TIMING_FIELDS {
+        tick: U64, "-", "controller tick index";
+        slot: U64, "-", "index of the 1 ms deadline this tick ran in (slot − tick = deadlines skipped so far)";
+        wake_late_ns: U64, "ns", "how late the tick started after its absolute deadline (0 in --fast)";
+        compute_ns: U64, "ns", "time from the tick's clock sample to the set-point being handed to the plant";
+        missed: U64, "-", "1 when the tick started more than 0.5 ms late";
+        skipped_slots: U64, "-", "deadlines skipped just before this tick after an overrun (no catch-up burst)";
+        dropped_total: U64, "-", "log records dropped so far because the log queue was full";
+    }
 }
 log_message!(TimingMsg, TIMING);
 
-/// The `/summary` message.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct SummaryMsg {
-    /// Last tick.
-    pub tick: u64,
-    /// 1 when the goal was reached.
-    pub reached: u64,
-    /// Why the run ended.
-    pub end_reason: String,
-    /// Simulated time \[s\].
-    pub sim_time_s: f64,
-    /// Wall-clock time \[s\].
-    pub wall_time_s: f64,
-    /// Simulated time the goal was first reached \[s\], −1 if never.
-    pub reached_time_s: f64,
-    /// Final x error \[m\].
-    pub final_err_x_m: f64,
-    /// Final y error \[m\].
-    pub final_err_y_m: f64,
-    /// Final θ error \[rad\].
-    pub final_err_theta_rad: f64,
-    /// Deadline misses.
-    pub misses: u64,
-    /// Overruns (ticks followed by skipped deadlines).
-    pub overruns: u64,
-    /// Deadlines skipped.
-    pub skipped_slots: u64,
-    /// Wake-up lateness p50 \[ns\].
-    pub jitter_p50_ns: u64,
-    /// Wake-up lateness p99 \[ns\].
-    pub jitter_p99_ns: u64,
-    /// Wake-up lateness p99.9 \[ns\].
-    pub jitter_p999_ns: u64,
-    /// Wake-up lateness max \[ns\].
-    pub jitter_max_ns: u64,
-    /// Compute time p50 \[ns\].
-    pub compute_p50_ns: u64,
-    /// Compute time p99 \[ns\].
-    pub compute_p99_ns: u64,
-    /// Compute time max \[ns\].
-    pub compute_max_ns: u64,
-    /// Log records dropped.
-    pub dropped: u64,
-    /// Ticks without a fresh plant reply.
-    pub plant_missed_replies: u64,
-    /// Ticks in which the limiter clamped.
-    pub clamped_ticks: u64,
+json_message! {
+    /// The `/summary` message.
+    #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+    #[serde(deny_unknown_fields)]
+    pub struct SummaryMsg => SUMMARY_FIELDS {
+        tick: U64, "-", "last executed tick";
+        reached: U64, "-", "1 when the final pose (true if the plant knows it, else observed) is within the goal tolerance";
+        end_reason: Text, "-", "goal_reached, duration, sigint, plant_timeout, fault or fell";
+        sim_time_s: F64, "s", "simulated time run (ticks × 1 ms)";
+        wall_time_s: F64, "s", "wall-clock time of the loop";
+        reached_time_s: F64, "s", "simulated time at which the goal was first reached (−1 if never)";
+        final_err_x_m: F64, "m", "final goal x − object x (true pose if known, else observed)";
+        final_err_y_m: F64, "m", "final goal y − object y";
+        final_err_theta_rad: F64, "rad", "final goal θ − object θ, wrapped";
+        misses: U64, "-", "ticks that started more than 0.5 ms late";
+        overruns: U64, "-", "ticks after which one or more deadlines had to be skipped";
+        skipped_slots: U64, "-", "deadlines skipped in total";
+        jitter_p50_ns: U64, "ns", "wake-up lateness, median";
+        jitter_p99_ns: U64, "ns", "wake-up lateness, 99th percentile";
+        jitter_p999_ns: U64, "ns", "wake-up lateness, 99.9th percentile";
+        jitter_max_ns: U64, "ns", "wake-up lateness, maximum";
+        compute_p50_ns: U64, "ns", "tick compute time, median";
+        compute_p99_ns: U64, "ns", "tick compute time, 99th percentile";
+        compute_max_ns: U64, "ns", "tick compute time, maximum";
+        dropped: U64, "-", "log records dropped (queue full), all kinds";
+        plant_missed_replies: U64, "-", "ticks without a fresh plant reply";
+        clamped_ticks: U64, "-", "ticks in which the limiter clamped the set-point";
+    }
 }
 log_message!(SummaryMsg, SUMMARY);
 
