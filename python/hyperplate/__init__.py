@@ -43,6 +43,7 @@ from .control import (
     FAULT_NAMES,
     TICK_S,
     BatchRun,
+    ControllerKind,
     Goal,
     Limits,
     Mode,
@@ -55,6 +56,7 @@ from .control import (
     primitive,
     run,
     run_batch,
+    tuning_defaults,
 )
 from .log import Channel, LogData, Transforms, read_log
 from .model import (
@@ -133,6 +135,8 @@ __all__ = [
     "run",
     "plan",
     "run_batch",
+    "tuning_defaults",
+    "ControllerKind",
     "Primitive",
     "primitive",
     "read_log",

@@ -72,6 +72,8 @@ def run(
     max_ticks: int,
     stop_after_done_ticks: int,
     controller_mu: float | None,
+    controller: str,
+    tuning: dict[str, float] | None,
     /,
 ) -> dict[str, Any]: ...
 def run_batch(
@@ -87,10 +89,13 @@ def run_batch(
     max_ticks: int,
     stop_after_done_ticks: int,
     controller_mu: float | None,
+    controller: str,
+    tuning: dict[str, float] | None,
     threads: int,
     record: bool,
     /,
 ) -> dict[str, Any]: ...
+def tuning_defaults(controller: str, /) -> dict[str, float]: ...
 def primitive(
     model: Any, limits: Any, kind: str, amount: float, y: float, /
 ) -> dict[str, Any] | None: ...

@@ -61,6 +61,37 @@ TICK_S: float = float(_D["dt"])
 """The controller's tick [s] (1 ms)."""
 
 Axes = Literal["all", "x", "y", "theta"]
+
+#: Which goal-set controller a run uses: ``"predictive"`` plans each plate
+#: segment on its own copy of the model and estimates μ online
+#: (``plate_core::control::PredictiveController``); ``"paper"`` is the
+#: paper's Fig. 9 scheme (``plate_core::control::Controller``).
+ControllerKind = Literal["predictive", "paper"]
+
+
+def tuning_defaults(controller: ControllerKind = "paper") -> dict[str, float]:
+    """Every tuning field of a controller and its default, by the Rust field
+    name (``PredictiveTuning`` for ``"predictive"``, with the input-check,
+    goal-region and fault-braking fields it shares with the paper's
+    ``Tuning``; ``Tuning`` for ``"paper"``). Pass a dict of overrides as
+    ``tuning=`` to :func:`run`, :func:`plan` or :func:`run_batch`.
+
+    Raises:
+        PlateTypeError: an unknown controller.
+    """
+    if not isinstance(controller, str):
+        raise PlateTypeError(f"controller: expected 'predictive' or 'paper', got {type(controller).__name__}")
+    return dict(_native.tuning_defaults(controller))
+
+
+def _controller_args(controller: Any, tuning: Any) -> tuple[str, dict[str, float] | None]:
+    if not isinstance(controller, str):
+        raise PlateTypeError(f"controller: expected 'predictive' or 'paper', got {type(controller).__name__}")
+    if tuning is None:
+        return controller, None
+    if not isinstance(tuning, dict):
+        raise PlateTypeError(f"tuning: expected a dict of field name -> number, got {type(tuning).__name__}")
+    return controller, tuning
 """Which axes a goal drives: ``"all"`` (the Fig. 9 scheme), or one alone
 (``"x"``: the Fig. 13 experiment, ``"y"``: Fig. 15, ``"theta"``)."""
 
@@ -261,7 +292,9 @@ class Run(_Columns):
         events: :class:`RunEvents`.
         ticks: ticks run; settled_tick: first tick from which the true state
             stayed inside the tolerance to the end, or ``None``.
-        final: final true object state ``(6,)``; cycles: primitive cycles started.
+        final: final true object state ``(6,)``; cycles: primitive cycles
+            (paper scheme) or segments (predictive) started.
+        mu_estimate: the controller's own estimate of μ at the end.
     """
 
     goal: Goal
@@ -281,6 +314,7 @@ class Run(_Columns):
     settled_tick: int | None
     final: NDArray[np.float64]
     cycles: int
+    mu_estimate: float
 
     @property
     def reached(self) -> bool:
@@ -369,6 +403,7 @@ def _run_from(d: dict[str, Any], goal: Goal, initial: ObjectState) -> Run:
         settled_tick=None if d["settled_tick"] is None else int(d["settled_tick"]),
         final=np.asarray(d["final"], dtype=np.float64),
         cycles=int(d["cycles"]),
+        mu_estimate=float(d["mu_estimate"]),
     )
 
 
@@ -441,6 +476,8 @@ def run(
     duration: float = 20.0,
     stop_after_done: float | None = 0.5,
     controller_mu: float | None = None,
+    controller: ControllerKind = "paper",
+    tuning: dict[str, float] | None = None,
 ) -> Run:
     """Run the closed loop (plant + sensor + 1 kHz controller) towards a goal.
 
@@ -455,7 +492,11 @@ def run(
         stop_after_done: stop once the true state has been inside the
             tolerance and the controller done for this long [s]; ``None``
             runs the whole ``duration``.
-        controller_mu: the μ the controller assumes (default: the model's).
+        controller_mu: the μ the controller assumes (default: the model's);
+            the predictive controller starts from it and estimates μ itself.
+        controller: :data:`ControllerKind`.
+        tuning: overrides of the controller's tuning by field name
+            (:func:`tuning_defaults` lists them).
 
     Returns:
         A :class:`Run`.
@@ -468,10 +509,12 @@ def run(
         PlateValueError subclasses: the plant rejected its parameters.
     """
     c = _common(model, goal, limits, tolerance, axes, sensor, duration, stop_after_done, controller_mu)
+    kind, tun = _controller_args(controller, tuning)
     init = ObjectState.coerce(initial)
     d = _native.run(
         model, c.limits, [c.tolerance.position, c.tolerance.angle], c.axes, c.sensor,
         [c.goal.x, c.goal.y, c.goal.theta], init.as_array(), c.max_ticks, c.stop_after, c.controller_mu,
+        kind, tun,
     )
     return _run_from(d, c.goal, init)
 
@@ -488,12 +531,15 @@ def plan(
     duration: float = 20.0,
     stop_after_done: float | None = 0.5,
     controller_mu: float | None = None,
+    controller: ControllerKind = "paper",
+    tuning: dict[str, float] | None = None,
 ) -> Run:
     """Plan a goal set: :func:`run` with an ideal sensor unless one is given.
 
     The plan is the plate motion the controller commanded,
     :meth:`Run.plate_trajectory`; the run shows what the plant model
-    predicts it does. Every argument means what it means for :func:`run`,
+    predicts it does (for ``controller="predictive"`` the segments it
+    planned on its model, chained). Every argument means what it means for :func:`run`,
     ``controller_mu`` included (the μ the controller plans with; default
     the model's).
 
@@ -503,7 +549,7 @@ def plan(
     return run(
         model, goal, initial, limits=limits, tolerance=tolerance, axes=axes,
         sensor=SensorModel.ideal() if sensor is None else sensor, duration=duration, stop_after_done=stop_after_done,
-        controller_mu=controller_mu,
+        controller_mu=controller_mu, controller=controller, tuning=tuning,
     )
 
 
@@ -517,7 +563,8 @@ class BatchRun:
         settled_tick: first tick from which run ``i`` stayed inside the
             tolerance, ``-1`` if it did not end inside it, ``int64 (N,)``.
         ticks: ticks run ``(N,)``; fell, faulted: ``bool (N,)``.
-        cycles: primitive cycles started ``(N,)``.
+        cycles: primitive cycles or segments started ``(N,)``.
+        mu_estimate: the controller's final μ estimate per run ``(N,)``.
         final: final true object states ``(N, 6)``.
         runs: the full :class:`Run` of each, when ``record=True``.
     """
@@ -530,6 +577,7 @@ class BatchRun:
     fell: NDArray[np.bool_]
     faulted: NDArray[np.bool_]
     cycles: NDArray[np.uint32]
+    mu_estimate: NDArray[np.float64]
     final: NDArray[np.float64]
     runs: list[Run] | None = field(default=None)
 
@@ -570,6 +618,8 @@ def run_batch(
     duration: float = 20.0,
     stop_after_done: float | None = 0.5,
     controller_mu: float | None = None,
+    controller: ControllerKind = "paper",
+    tuning: dict[str, float] | None = None,
     threads: int | None = None,
     record: bool = False,
 ) -> BatchRun:
@@ -585,11 +635,13 @@ def run_batch(
         initial: initial states ``(N, 3)`` or ``(N, 6)``.
         mu: plant μ per run ``(N,)`` (default: the model's).
         seed: sensor seed per run ``(N,)`` (default ``sensor.seed + i``).
+        controller, tuning: as for :func:`run`.
         threads: worker threads (default :func:`~hyperplate.default_threads`).
         record: also return every full :class:`Run` (memory: ~200 bytes per tick and run).
         The others: as for :func:`run`.
     """
     c = _common(model, goal, limits, tolerance, axes, sensor, duration, stop_after_done, controller_mu)
+    kind, tun = _controller_args(controller, tuning)
     init = _initial_batch(initial)
     n = len(init)
     mus = _mu_batch(mu, model, n)
@@ -610,14 +662,14 @@ def run_batch(
     d = _native.run_batch(
         model, c.limits, [c.tolerance.position, c.tolerance.angle], c.axes, c.sensor,
         [c.goal.x, c.goal.y, c.goal.theta], init, mus, np.ascontiguousarray(seeds), c.max_ticks, c.stop_after,
-        c.controller_mu, th, bool(record),
+        c.controller_mu, kind, tun, th, bool(record),
     )
     runs = None
     if record:
         runs = [_run_from(r, c.goal, ObjectState(*(float(v) for v in init[i]))) for i, r in enumerate(d["runs"])]
     return BatchRun(
         goal=c.goal, mu=mus, seed=seeds, settled_tick=d["settled_tick"], ticks=d["ticks"], fell=d["fell"],
-        faulted=d["faulted"], cycles=d["cycles"], final=d["final"], runs=runs,
+        faulted=d["faulted"], cycles=d["cycles"], mu_estimate=d["mu_estimate"], final=d["final"], runs=runs,
     )
 
 

@@ -44,7 +44,9 @@ fn controller(kind: &str, s: &Setup) -> AnyController {
         AnyController::Paper(Controller::new(cp).unwrap())
     } else {
         cp.tuning.fault_decel_fraction = 0.9;
-        AnyController::Predictive(PredictiveController::new(&s.model, cp, tuning()).unwrap())
+        AnyController::Predictive(
+            PredictiveController::new(&s.model, cp, PredictiveTuning::default()).unwrap(),
+        )
     }
 }
 
@@ -75,7 +77,7 @@ fn run(
     let mut sensor = Sensor::new(s.sensor).unwrap();
     let init = ObjectState::at_rest(start.0 * 1e-3, start.1 * 1e-3, start.2.to_radians());
     let mut compute_ns = Vec::new();
-    let res = if timed || std::env::var("PT_MUTRACE").is_ok() {
+    let res = if timed {
         // tick by tick, timing the controller alone
         let mut object = init;
         let mut measured = plate_core::PlateState::default();
@@ -84,26 +86,6 @@ fn run(
             let t0 = Instant::now();
             let sp = ctrl.update(obs.as_ref(), &measured, tick);
             compute_ns.push(t0.elapsed().as_nanos() as u64);
-            if std::env::var("PT_MUTRACE").is_ok() && tick % 50 == 0 {
-                let p = ctrl.progress();
-                println!(
-                    "  mu t={:.3} {:?} est {:.4} band {:.3} obj ({:.2},{:.2},{:.1})",
-                    tick as f64 * 1e-3,
-                    p.mode,
-                    p.mu_estimate,
-                    p.adapt[1],
-                    object.x * 1e3,
-                    object.y * 1e3,
-                    object.theta.to_degrees()
-                );
-            }
-            if std::env::var("PT_SLOW").is_ok() && t0.elapsed().as_micros() > 500 {
-                println!(
-                    "slow tick {tick}: {} us, mode {:?}",
-                    t0.elapsed().as_micros(),
-                    ctrl.mode()
-                );
-            }
             model.step(&mut object, &sp, 1e-3).unwrap();
             measured = sp;
         }
@@ -201,7 +183,6 @@ fn main() {
             "--trace" => trace = true,
             "--task" => {
                 let v: Vec<f64> = (1..=7).map(|j| args[i + j].parse().unwrap()).collect();
-                i += 7;
                 let base = Setup {
                     model: ModelParams::paper_disk(),
                     sensor: SensorParams::default(),
@@ -477,40 +458,4 @@ fn print_trace(res: &RunResult) {
             last = Some(r.mode);
         }
     }
-}
-
-/// The predictive tuning, with overrides from `PT_<FIELD>=value` variables
-/// (for exploring; the defaults are what the tests run).
-fn tuning() -> PredictiveTuning {
-    let mut t = PredictiveTuning::default();
-    let get = |k: &str| std::env::var(k).ok().map(|v| v.parse::<f64>().unwrap());
-    if let Some(v) = get("PT_MU_FIT_GAIN") {
-        t.mu_fit_gain = v;
-    }
-    if let Some(v) = get("PT_STEPS") {
-        t.steps_per_tick = v as u32;
-    }
-    if let Some(v) = get("PT_ROT_X") {
-        t.rot_x_amplitude = v;
-    }
-    if let Some(v) = get("PT_ROT_TH") {
-        t.rot_theta_max = v.to_radians();
-    }
-    if let Some(v) = get("PT_ROT_PHASE") {
-        t.rot_phase = v;
-    }
-    if let Some(v) = get("PT_Y_LIFT") {
-        t.y_liftoff_fraction = v;
-    }
-    if let Some(v) = get("PT_BAND") {
-        t.mu_band_initial = v;
-    }
-    if let Some(v) = get("PT_X_SLOW") {
-        t.x_slow_speed_fraction = v;
-    }
-    if let Some(v) = get("PT_GAIN") {
-        t.observer_gain_position = v;
-        t.observer_gain_angle = v;
-    }
-    t
 }

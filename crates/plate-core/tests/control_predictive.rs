@@ -170,12 +170,11 @@ fn reruns_are_bit_identical() {
     }
 }
 
+/// A task: start and goal (x mm, y mm, θ deg) and the plant's μ.
+type Task = ((f64, f64, f64), (f64, f64, f64), f64);
+
 /// Seeded pairs over the reachable region (any heading), plant μ from `mu`.
-fn pairs(
-    n: usize,
-    seed: u64,
-    mu: Option<(f64, f64)>,
-) -> Vec<((f64, f64, f64), (f64, f64, f64), f64)> {
+fn pairs(n: usize, seed: u64, mu: Option<(f64, f64)>) -> Vec<Task> {
     let mp = ModelParams::paper_disk();
     let probe = Controller::new(ControllerParams::for_model(&mp)).unwrap();
     let (x0, x1, y0, y1) = probe.reachable_region();
@@ -209,7 +208,7 @@ struct Tally {
     mu_err: Vec<f64>,
 }
 
-fn tally(kind: &str, tasks: &[((f64, f64, f64), (f64, f64, f64), f64)], horizon_s: f64) -> Tally {
+fn tally(kind: &str, tasks: &[Task], horizon_s: f64) -> Tally {
     let mp = ModelParams::paper_disk();
     let cp = params(&mp, Axes::ALL, 2e-3, 3.0);
     let mut t = Tally {

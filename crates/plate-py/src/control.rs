@@ -5,8 +5,9 @@
 use numpy::ndarray::{Array1, Array2};
 use numpy::{IntoPyArray, PyReadonlyArray1, PyReadonlyArray2};
 use plate_core::control::{
-    ActuatorLimits, Axes, Controller, ControllerParams, EventKind, FaultReason, Goal, RunOptions,
-    RunResult, Sensor, SensorParams, Tolerance, run_closed_loop,
+    ActuatorLimits, AnyController, Axes, Controller, ControllerParams, EventKind, FaultReason,
+    Goal, GoalController, PredictiveController, PredictiveTuning, RunOptions, RunResult, Sensor,
+    SensorParams, Tolerance, run_closed_loop,
 };
 use plate_core::{Model, ModelParams};
 use pyo3::prelude::*;
@@ -16,6 +17,7 @@ use crate::batch::{block_for, map_indexed_interruptible};
 use crate::conv::{self, attr_f64, type_name};
 use crate::errors::{CoreFailure, guarded, type_error};
 use crate::sim::{MAX_THREADS, count, status_code};
+use crate::tuning::Choice;
 
 /// Fault names by code (`hyperplate.FAULT_NAMES`): `""` for code 0 (no
 /// fault), then [`FaultReason::name`] of [`FaultReason::ALL`], which is in
@@ -44,6 +46,8 @@ fn event_names(k: EventKind) -> (&'static str, &'static str) {
 struct Setup {
     model: ModelParams,
     controller: ControllerParams,
+    /// The predictive controller's tuning, when it is the one that runs.
+    predictive: Option<PredictiveTuning>,
     sensor: SensorParams,
     goal: Goal,
     options: RunOptions,
@@ -114,9 +118,22 @@ fn setup(
     max_ticks: i64,
     stop_after_done_ticks: i64,
     record: bool,
+    ctl: &ControllerSpec<'_, '_>,
 ) -> PyResult<Setup> {
     let model = conv::model(model)?;
     let mut controller = ControllerParams::for_model(&model);
+    // the controller knows only its own μ: every feasibility check uses it
+    controller.mu = ctl.mu.unwrap_or(model.object.mu);
+    let predictive = match crate::tuning::choice(py, ctl.kind, ctl.tuning)? {
+        Choice::Paper(t) => {
+            controller.tuning = t;
+            None
+        }
+        Choice::Predictive(p, t) => {
+            controller.tuning = t;
+            Some(p)
+        }
+    };
     controller.limits = limits(lim)?;
     controller.tolerance = Tolerance {
         position: tolerance[0],
@@ -139,6 +156,7 @@ fn setup(
     let s = Setup {
         model,
         controller,
+        predictive,
         sensor,
         goal: Goal {
             x: goal[0],
@@ -156,6 +174,10 @@ fn setup(
     s.controller
         .validate()
         .map_err(|e| crate::errors::control_error_of(py, &e, ""))?;
+    if let Some(p) = &s.predictive {
+        p.validate(&s.controller)
+            .map_err(|e| crate::errors::control_error_of(py, &e, ""))?;
+    }
     s.sensor
         .validate()
         .map_err(|e| crate::errors::control_error_of(py, &e, ""))?;
@@ -166,23 +188,45 @@ fn setup(
 /// once, then cloned per run. Construction precomputes the primitives'
 /// tables (about 0.7 ms), which would otherwise dominate short batch runs; a
 /// clone of a controller that has not ticked is the same state.
-fn prototype(s: &Setup, controller_mu: f64) -> Result<Controller, CoreFailure> {
-    let mut cp = s.controller;
-    cp.mu = controller_mu;
-    let mut ctrl = Controller::new(cp).map_err(CoreFailure::Control)?;
+fn prototype(s: &Setup) -> Result<AnyController, CoreFailure> {
+    let cp = s.controller;
+    let mut ctrl = match s.predictive {
+        None => AnyController::Paper(Controller::new(cp).map_err(CoreFailure::Control)?),
+        Some(t) => AnyController::Predictive(
+            PredictiveController::new(&s.model, cp, t).map_err(CoreFailure::Control)?,
+        ),
+    };
     ctrl.set_goal(s.goal).map_err(CoreFailure::Control)?;
     Ok(ctrl)
+}
+
+/// Which controller a call runs: its kind, the μ it assumes and its tuning overrides.
+pub struct ControllerSpec<'a, 'py> {
+    /// `"paper"` or `"predictive"`.
+    pub kind: &'a str,
+    /// The μ the controller assumes (default: the model's).
+    pub mu: Option<f64>,
+    /// Tuning overrides by field name.
+    pub tuning: Option<&'a Bound<'py, PyDict>>,
+}
+
+/// What one run leaves besides its records: cycles or segments started, and
+/// the controller's final μ estimate.
+#[derive(Debug, Clone, Copy)]
+struct RunTail {
+    cycles: u32,
+    mu_estimate: f64,
 }
 
 /// One run: `plant_mu` is the plant's μ, `seed` the sensor's seed; the
 /// controller is a clone of `proto`.
 fn one_run(
     s: &Setup,
-    proto: &Controller,
+    proto: &AnyController,
     initial: [f64; 6],
     plant_mu: f64,
     seed: u64,
-) -> Result<(RunResult, u32), CoreFailure> {
+) -> Result<(RunResult, RunTail), CoreFailure> {
     let mut mp = s.model.clone();
     mp.object.mu = plant_mu;
     let mut model = Model::new(mp)?;
@@ -197,13 +241,20 @@ fn one_run(
         &s.options,
     )
     .map_err(CoreFailure::Control)?;
-    Ok((r, ctrl.progress().cycles))
+    let p = ctrl.progress();
+    Ok((
+        r,
+        RunTail {
+            cycles: p.cycles,
+            mu_estimate: p.mu_estimate,
+        },
+    ))
 }
 
 fn run_dict<'py>(
     py: Python<'py>,
     r: &RunResult,
-    cycles: u32,
+    tail: RunTail,
     dt: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
     let n = r.records.len();
@@ -258,7 +309,8 @@ fn run_dict<'py>(
     d.set_item("ticks", r.ticks)?;
     d.set_item("settled_tick", r.settled_tick)?;
     d.set_item("final", conv::object_row(&r.final_object).to_vec())?;
-    d.set_item("cycles", cycles)?;
+    d.set_item("cycles", tail.cycles)?;
+    d.set_item("mu_estimate", tail.mu_estimate)?;
     Ok(d)
 }
 
@@ -277,7 +329,14 @@ pub fn run<'py>(
     max_ticks: i64,
     stop_after_done_ticks: i64,
     controller_mu: Option<f64>,
+    controller: &str,
+    tuning: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let spec = ControllerSpec {
+        kind: controller,
+        mu: controller_mu,
+        tuning,
+    };
     let s = setup(
         py,
         model,
@@ -289,17 +348,17 @@ pub fn run<'py>(
         max_ticks,
         stop_after_done_ticks,
         true,
+        &spec,
     )?;
-    let cmu = controller_mu.unwrap_or(s.model.object.mu);
-    let (r, cycles) = py
+    let (r, tail) = py
         .detach(|| {
             guarded(|| {
-                let proto = prototype(&s, cmu)?;
+                let proto = prototype(&s)?;
                 one_run(&s, &proto, initial, s.model.object.mu, s.sensor.seed)
             })
         })
         .map_err(|e| e.to_py(py, ""))?;
-    run_dict(py, &r, cycles, s.controller.dt)
+    run_dict(py, &r, tail, s.controller.dt)
 }
 
 /// Many closed-loop runs towards one goal, run `i` from `initial[i]` with
@@ -321,9 +380,16 @@ pub fn run_batch<'py>(
     max_ticks: i64,
     stop_after_done_ticks: i64,
     controller_mu: Option<f64>,
+    controller: &str,
+    tuning: Option<&Bound<'py, PyDict>>,
     threads: i64,
     record: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let spec = ControllerSpec {
+        kind: controller,
+        mu: controller_mu,
+        tuning,
+    };
     let s = setup(
         py,
         model,
@@ -335,6 +401,7 @@ pub fn run_batch<'py>(
         max_ticks,
         stop_after_done_ticks,
         record,
+        &spec,
     )?;
     let threads = count(py, "threads", threads, 1, MAX_THREADS)?;
     let init = initial.as_array();
@@ -367,9 +434,8 @@ pub fn run_batch<'py>(
         p.validate()
             .map_err(|e| CoreFailure::from(e).to_py(py, &format!("run {i}: ")))?;
     }
-    let cmu = controller_mu.unwrap_or(s.model.object.mu);
     let proto = py
-        .detach(|| guarded(|| prototype(&s, cmu)))
+        .detach(|| guarded(|| prototype(&s)))
         .map_err(|e| e.to_py(py, ""))?;
     let block = block_for(threads, s.options.max_ticks);
     let results = map_indexed_interruptible(py, n, threads, block, |i| {
@@ -391,7 +457,8 @@ pub fn run_batch<'py>(
         .iter()
         .map(|(r, _)| r.has(EventKind::Fault(FaultReason::BadTiming)))
         .collect();
-    let cycles: Vec<u32> = results.iter().map(|(_, c)| *c).collect();
+    let cycles: Vec<u32> = results.iter().map(|(_, c)| c.cycles).collect();
+    let mu_estimate: Vec<f64> = results.iter().map(|(_, c)| c.mu_estimate).collect();
     let mut fin = Array2::<f64>::zeros((n, 6));
     for (i, (r, _)) in results.iter().enumerate() {
         for (c, v) in conv::object_row(&r.final_object).into_iter().enumerate() {
@@ -403,6 +470,7 @@ pub fn run_batch<'py>(
     d.set_item("fell", Array1::from(fell).into_pyarray(py))?;
     d.set_item("faulted", Array1::from(faulted).into_pyarray(py))?;
     d.set_item("cycles", Array1::from(cycles).into_pyarray(py))?;
+    d.set_item("mu_estimate", Array1::from(mu_estimate).into_pyarray(py))?;
     d.set_item("final", fin.into_pyarray(py))?;
     if record {
         let runs = PyList::empty(py);

@@ -16,6 +16,7 @@ mod conv;
 mod errors;
 mod log;
 mod sim;
+mod tuning;
 
 use numpy::ndarray::Array1;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
@@ -196,6 +197,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("FAULT_NAMES", control::fault_names())?;
     m.add_function(wrap_pyfunction!(control::run, m)?)?;
     m.add_function(wrap_pyfunction!(control::run_batch, m)?)?;
+    m.add_function(wrap_pyfunction!(tuning::tuning_defaults, m)?)?;
     m.add_function(wrap_pyfunction!(control::control_defaults, m)?)?;
     m.add_function(wrap_pyfunction!(control::check_limits, m)?)?;
     m.add_function(wrap_pyfunction!(control::check_sensor, m)?)?;

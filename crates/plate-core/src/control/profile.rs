@@ -176,6 +176,8 @@ impl BurstProfile {
 
 /// The trajectory of one axis during a cycle.
 #[derive(Debug, Clone, Copy, PartialEq)]
+// by value, not boxed: planning in the tick allocates nothing
+#[allow(clippy::large_enum_variant)]
 pub enum AxisProfile {
     /// At rest at 0 for the whole cycle.
     Rest,

@@ -5,17 +5,17 @@
 //!
 //! # How it runs
 //!
-//! - **Observer** ([`observer`]): the model, stepped with the commanded
+//! - **Observer** (module `observer`): the model, stepped with the commanded
 //!   plate motion, is the pose estimate; each camera frame pulls it towards
 //!   what the camera saw at the frame's capture tick (latency is allowed
 //!   for). No frame is ever trusted alone.
-//! - **Planning** ([`search`]): while a segment runs, the next one is
+//! - **Planning** (module `search`): while a segment runs, the next one is
 //!   planned from where the model predicts the running one to leave the
 //!   object. Candidates are rotation bursts, x-sawtooths and tilts
-//!   ([`segments`]), each sized by one strength and a count. Planning is
+//!   (module `segments`), each sized by one strength and a count. Planning is
 //!   budgeted in model steps per tick ([`PredictiveTuning::steps_per_tick`]),
 //!   never by a clock, so real time, `--fast` and reruns give the same bits.
-//! - **μ** ([`mu`]): every segment is also played at μ̂ (1 ± ε) from its
+//! - **μ** (module `mu`): every segment is also played at μ̂ (1 ± ε) from its
 //!   start; the frames pick the μ that explains them best. The plan's
 //!   safety is checked at both ends of a band around μ̂ that narrows as
 //!   segments confirm the estimate.

@@ -66,9 +66,8 @@ impl MuFit {
             return;
         }
         let slot = &mut self.history[(tick % HISTORY as u64) as usize];
-        for i in 0..3 {
-            let s = &self.states[i];
-            slot[i] = [s.x, s.y, s.theta];
+        for (h, s) in slot.iter_mut().zip(&self.states) {
+            *h = [s.x, s.y, s.theta];
         }
         for i in 0..3 {
             if self.models[i].step(&mut self.states[i], sp, dt).is_err()

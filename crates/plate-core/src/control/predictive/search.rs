@@ -35,6 +35,8 @@ pub(crate) struct Plan {
 
 /// What a finished job found.
 #[derive(Debug, Clone, Copy, PartialEq)]
+// by value, not boxed: the tick allocates nothing
+#[allow(clippy::large_enum_variant)]
 pub(crate) enum Outcome {
     /// The object comes to rest inside the tolerance: nothing to do.
     AtGoal,
@@ -46,6 +48,8 @@ pub(crate) enum Outcome {
 
 /// What the job is doing.
 #[derive(Debug, Clone, Copy, PartialEq)]
+// by value, not boxed: the tick allocates nothing
+#[allow(clippy::large_enum_variant)]
 enum Phase {
     Prefix,
     Coast,
@@ -101,6 +105,7 @@ const MAX_RESTARTS: u32 = 8;
 impl Job {
     /// A job from `start`; `prefix` is the running segment (if any) and the
     /// estimate at its start, `was_done` whether the controller was at the goal.
+    #[allow(clippy::too_many_arguments)]
     pub fn new(
         start: ObjectState,
         prefix: Option<Cycle>,
