@@ -553,10 +553,17 @@ def comparison(rows: list[Row], sc: Scenario) -> str:
     speed = best.wall_per_s / core.wall_per_s
     faster = f"{speed:.3g}× faster" if speed >= 1 else f"{1 / speed:.3g}× slower"
     peer = f"the best peer setting ({best.simulator}, {best.setting})"
-    if core.error == 0:
+    checks = [r.error for r in here if r.role == "reference check"]
+    u = max(checks) if checks else 0.0  # the reference's own uncertainty
+    if core.error == 0 and u == 0:
         return (
             f"{sc.key}: plate-core is {faster} than {peer}, at zero error "
             f"against the peer's {_fmt(best.error, 3)} {sc.unit}"
+        )
+    if core.error <= u:
+        return (
+            f"{sc.key}: plate-core is {faster} at ≥ {best.error / u:.3g}× smaller error than {peer} "
+            f"(plate-core's error is within the reference's own {_fmt(u, 2)} {sc.unit})"
         )
     if best.error >= core.error:
         err = f"{best.error / core.error:.3g}× smaller error"
@@ -593,6 +600,39 @@ def markdown(rows: list[Row], scenarios: list[Scenario], quick: bool) -> str:
     out.write("\n")
     for sc in scenarios:
         out.write(f"- {comparison(rows, sc)}\n")
+    return out.getvalue()
+
+
+def summary(rows: list[Row], scenarios: list[Scenario], quick: bool) -> str:
+    """One line per scenario: the reference (and the paper), plate-core at its
+    defaults, and each peer simulator's setting of smallest error."""
+    sims = list(dict.fromkeys(r.simulator for r in rows if r.role == "peer"))
+    out = io.StringIO()
+    out.write("| scenario | paper | reference (± own) | plate-core defaults |")
+    out.write("".join(f" best {s} |" for s in sims) + "\n")
+    out.write("|---|---|---|---|" + "---|" * len(sims) + "\n")
+
+    def cell(r: Row) -> str:
+        return f"{_fmt(r.figure)}, err {_fmt(r.error, 2)}, {_fmt(r.wall_per_s, 2)} s/s"
+
+    for sc in scenarios:
+        here = [r for r in rows if r.scenario is sc]
+        ref = next(r for r in here if r.role == "reference")
+        checks = [r.error for r in here if r.role == "reference check"]
+        own = f" ± {_fmt(max(checks), 2)}" if checks else ""
+        core = next(r for r in here if r.role == "plate-core")
+        paper = sc.paper_value(quick)
+        out.write(
+            f"| {sc.key} [{sc.unit}] | {'–' if paper is None else _fmt(paper)} | {_fmt(ref.figure)}{own} | {cell(core)} |"
+        )
+        for sim in sims:
+            mine = [r for r in here if r.simulator == sim and r.role == "peer"]
+            if mine:
+                b = min(mine, key=lambda r: (r.error, r.wall_per_s))
+                out.write(f" {cell(b)} ({b.setting}) |")
+            else:
+                out.write(" – |")
+        out.write("\n")
     return out.getvalue()
 
 
@@ -722,9 +762,11 @@ def main(argv: list[str] | None = None) -> int:
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     md = markdown(rows, scenarios, args.quick)
+    short = summary(rows, scenarios, args.quick)
     print()
     print(md)
-    (out / "peers.md").write_text(md)
+    print(short)
+    (out / "peers.md").write_text(md + "\n" + short)
     write_csv(rows, out / "peers.csv", args.quick)
     plot(rows, scenarios, out / "peers.png")
     print(f"wrote {out / 'peers.md'}, {out / 'peers.csv'}, {out / 'peers.png'}")
