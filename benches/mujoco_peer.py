@@ -34,6 +34,7 @@ from __future__ import annotations
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -194,7 +195,7 @@ def run(
     motion: PlateMotion,
     duration: float,
     setting: Setting,
-) -> dict[str, object]:
+) -> dict[str, Any]:
     """Run one case; returns the trace every 1 ms (t, x, y, θ in Σm) and the
     wall time of the rollout [s]."""
     if not AVAILABLE:
@@ -204,7 +205,7 @@ def run(
     dt = setting.dt
     n = round(duration / dt)
     per_sample = round(SAMPLE / dt)
-    t = np.arange(n + 1) * dt
+    t = np.arange(n + 1, dtype=np.float64) * dt
     px, pvx, pth, pvth = motion(t)
     # Plate start: exact pose and velocity.
     data.qpos[0], data.qpos[1] = px[0], pth[0]
@@ -252,11 +253,11 @@ def run(
     return {
         "wall_s": wall,
         "plate_tracking": track,
-        **_relative(qpos, np.arange(len(qpos)) * SAMPLE),
+        **_relative(qpos, np.arange(len(qpos), dtype=np.float64) * SAMPLE),
     }
 
 
-def _relative(qpos: NDArray[np.float64], t: NDArray[np.float64]) -> dict[str, object]:
+def _relative(qpos: NDArray[np.float64], t: NDArray[np.float64]) -> dict[str, Any]:
     """The object's pose in Σm from the plate's joints and its free joint."""
     X, Th = qpos[:, 0], qpos[:, 1]
     pos = qpos[:, 2:5]

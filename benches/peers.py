@@ -120,7 +120,7 @@ class Motion:
         if self.kind == "tilt":
             return hp.ConstantPlate(theta=self.params[0])
         dt = finest / 2
-        t = np.arange(round(duration / dt) + 2) * dt
+        t = np.arange(round(duration / dt) + 2, dtype=np.float64) * dt
         return hp.SampledTrajectory.from_states(np.column_stack(self.states(t)), dt)
 
 
