@@ -23,7 +23,9 @@ The model is written the way a careful MuJoCo user would write it:
 - contacts: condim 3 (Coulomb sliding friction), μ on both geoms (MuJoCo
   takes the larger), elliptic friction cones and impratio 10 (MuJoCo's
   documentation's advice against soft-constraint slip); everything else is
-  MuJoCo's default (Newton solver, solref 0.02 s / 1, Euler integrator).
+  MuJoCo's default (Newton solver, Euler integrator, contact softness
+  solref 0.02 s / 1), except that a setting may make contacts stiffer
+  (a shorter solref time constant).
 
 The whole rollout runs in MuJoCo's C loop (``mujoco.rollout``), so the wall
 time is the simulator's, not Python's.
@@ -66,11 +68,17 @@ class Setting:
 
     contact: str  # "geom" or "spheres"
     dt: float  # [s]
+    timeconst: float | None = (
+        None  # contact solref time constant [s]; None: MuJoCo's 0.02 s
+    )
 
     @property
     def label(self) -> str:
         what = "1 geom" if self.contact == "geom" else f"~{SPHERES} spheres r 1 mm"
-        return f"{what}, dt {self.dt * 1e3:g} ms"
+        stiff = (
+            "" if self.timeconst is None else f", solref {self.timeconst * 1e3:g} ms"
+        )
+        return f"{what}, dt {self.dt * 1e3:g} ms{stiff}"
 
 
 def sphere_grid(
@@ -140,12 +148,18 @@ def mjcf(
             for x, y in sphere_grid(shape)
         )
     multiccd = '<flag multiccd="enable"/>' if setting.contact == "geom" else ""
+    solref = (
+        ""
+        if setting.timeconst is None
+        else f'<default><geom solref="{setting.timeconst!r} 1"/></default>'
+    )
     return f"""
 <mujoco model="hyperplate-peer">
   <compiler angle="radian" autolimits="true"/>
   <option timestep="{setting.dt!r}" gravity="0 0 {-GRAVITY!r}" cone="elliptic" impratio="10">
     {multiccd}
   </option>
+  {solref}
   <worldbody>
     <body name="plate">
       <joint name="X" type="slide" axis="1 0 0" armature="{ARMATURE}"/>

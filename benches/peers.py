@@ -24,7 +24,9 @@ Settings, stated and not tuned to the reference:
   Coulomb friction, clustering and recycling off) at substeps of 0.5 ms,
   0.2 ms and its default 0.125 ms, through the ``peer`` binary of plate-sim.
 - MuJoCo (optional, ``pip install '.[bench]'``): see ``mujoco_peer.py``;
-  one geom or about 150 spheres, at time steps of 0.5 ms and 0.2 ms.
+  one geom or about 150 spheres, at time steps of 0.5 ms and 0.2 ms, with
+  MuJoCo's default contact softness (solref 20 ms) and with stiffer
+  contacts (2 ms).
 
 Writes ``peers.md``, ``peers.csv`` and ``peers.png`` under ``--out``
 (default ``target/bench``) and prints the table and, per scenario, how
@@ -450,9 +452,12 @@ def run_all(args: argparse.Namespace) -> list[Row]:
             flush=True,
         )
     rapier_dts = [5e-4] if quick else [5e-4, 2e-4, 1.25e-4]
+    # MuJoCo's default contact softness (solref 20 ms), and stiffer contacts
+    # (2 ms, MuJoCo's advice: at least twice the time step).
     mj_settings = [
-        mujoco_peer.Setting(c, dt)
+        mujoco_peer.Setting(c, dt, tc)
         for c in ("geom", "spheres")
+        for tc in ([None] if quick else [None, 2e-3])
         for dt in ([5e-4] if quick else [5e-4, 2e-4])
     ]
     cs = core_settings(quick)
