@@ -547,6 +547,15 @@ def _fmt(v: float, digits: int = 4) -> str:
     return f"{v:.2e}"
 
 
+def own_uncertainty(here: list[Row]) -> float:
+    """The reference's own uncertainty: twice the larger of its changes when
+    the step or the cell size is halved (a first-order error estimate, as
+    plate-core's error in h is first order where it can be checked against a
+    closed form). 0 without the check runs (quick mode)."""
+    checks = [r.error for r in here if r.role == "reference check"]
+    return 2 * max(checks) if checks else 0.0
+
+
 def comparison(rows: list[Row], sc: Scenario) -> str:
     """'plate-core is N× faster at M× smaller error than the best peer setting'."""
     here = [r for r in rows if r.scenario is sc]
@@ -558,8 +567,7 @@ def comparison(rows: list[Row], sc: Scenario) -> str:
     speed = best.wall_per_s / core.wall_per_s
     faster = f"{speed:.3g}× faster" if speed >= 1 else f"{1 / speed:.3g}× slower"
     peer = f"the best peer setting ({best.simulator}, {best.setting})"
-    checks = [r.error for r in here if r.role == "reference check"]
-    u = max(checks) if checks else 0.0  # the reference's own uncertainty
+    u = own_uncertainty(here)
     if core.error == 0 and u == 0:
         return (
             f"{sc.key}: plate-core is {faster} than {peer}, at zero error "
@@ -588,7 +596,11 @@ def markdown(rows: list[Row], scenarios: list[Scenario], quick: bool) -> str:
         name = f"{sc.title}: {FIGURE_NAMES[sc.figure]}"
         paper = sc.paper_value(quick)
         if paper is not None:
-            out.write(f"| {name} | {sc.paper_note} | | {_fmt(paper)} | | | |\n")
+            ref = next(r for r in here if r.role == "reference").figure
+            out.write(
+                f"| {name} | {sc.paper_note} | | {_fmt(paper)} | "
+                f"reference − this: {_fmt(ref - paper, 3)} | | |\n"
+            )
             name = "〃"
         for r in here:
             role = {
@@ -623,8 +635,8 @@ def summary(rows: list[Row], scenarios: list[Scenario], quick: bool) -> str:
     for sc in scenarios:
         here = [r for r in rows if r.scenario is sc]
         ref = next(r for r in here if r.role == "reference")
-        checks = [r.error for r in here if r.role == "reference check"]
-        own = f" ± {_fmt(max(checks), 2)}" if checks else ""
+        checks = [r for r in here if r.role == "reference check"]
+        own = f" ± {_fmt(own_uncertainty(here), 2)}" if checks else ""
         core = next(r for r in here if r.role == "plate-core")
         paper = sc.paper_value(quick)
         out.write(
