@@ -439,18 +439,23 @@ def core_label(h: float, cells: int) -> str:
     return f"h {h * 1e3:g} ms, {cells} cells across{tag}"
 
 
-def run_all(args: argparse.Namespace) -> list[Row]:
+def run_all(args: argparse.Namespace, skipped: list[str]) -> list[Row]:
+    """Runs every wanted scenario; appends to ``skipped`` why a simulator's
+    rows are missing."""
     quick = args.quick
     rows: list[Row] = []
     binary = None if args.no_rapier else rapier_binary(args.rapier_bin)
     if binary is None and not args.no_rapier:
-        print("rapier runner not available: skipping the rapier rows", flush=True)
+        skipped.append(
+            "rapier runner (plate-sim's peer binary) not available: rapier rows skipped"
+        )
     use_mujoco = mujoco_peer.AVAILABLE and not args.no_mujoco
     if not mujoco_peer.AVAILABLE:
-        print(
-            "MuJoCo is not installed (pip install '.[bench]'): skipping the MuJoCo rows",
-            flush=True,
+        skipped.append(
+            "MuJoCo is not installed (pip install '.[bench]'): MuJoCo rows skipped"
         )
+    for line in skipped:
+        print(line, flush=True)
     rapier_dts = [5e-4] if quick else [5e-4, 2e-4, 1.25e-4]
     # MuJoCo's default contact softness (solref 20 ms), and stiffer contacts
     # (2 ms, MuJoCo's advice: at least twice the time step).
@@ -774,11 +779,14 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--no-mujoco", action="store_true", help="skip the MuJoCo rows")
     args = p.parse_args(argv)
     clock = time.perf_counter()
-    rows = run_all(args)
+    skipped: list[str] = []
+    rows = run_all(args, skipped)
     scenarios = [s for s in SCENARIOS if any(r.scenario is s for r in rows)]
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    md = markdown(rows, scenarios, args.quick)
+    md = "".join(f"> {line}\n\n" for line in skipped) + markdown(
+        rows, scenarios, args.quick
+    )
     short = summary(rows, scenarios, args.quick)
     print()
     print(md)
