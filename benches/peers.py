@@ -13,8 +13,11 @@ here, by the same code for everyone. The error of a figure is its distance
 from the reference: plate-core at an eighth of its default step and a patch
 four times as fine, whose own convergence is shown by two finer runs (half
 the step; twice the patch again). The wall time is that of the simulation
-alone (no process start, model compile or output), per simulated second:
-the fastest of repeated runs until they total at least 0.2 s.
+(no process start, no MuJoCo model compile, no printing): plate-core's call
+of ``hyperplate.simulate`` including its input and output arrays, rapier's
+scene build and stepping timed inside the binary, MuJoCo's ``rollout``
+call; per simulated second, the fastest of repeated runs until they total
+at least 0.2 s.
 
 Settings, stated and not tuned to the reference:
 
