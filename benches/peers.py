@@ -131,6 +131,11 @@ class Motion:
 
 @dataclass(frozen=True)
 class Scenario:
+    """One benchmark case: the object, its start pose (at rest on the plate),
+    the plate motion, the run's length (full and quick) and the figure
+    computed from the 1 ms trace, with the paper's value or a closed form
+    where one exists."""
+
     key: str
     title: str
     shape: Shape
@@ -152,7 +157,8 @@ class Scenario:
             return self.paper(self.length(quick))
         return self.paper
 
-    def measure(self, tr: Trace, quick: bool) -> float:
+    def measure(self, tr: Trace) -> float:
+        """The scenario's figure from a trace sampled every 1 ms."""
         t, x, y, th = (np.asarray(tr[k], dtype=float) for k in ("t", "x", "y", "theta"))
         if self.figure == "rate":
             m = t >= FIT_FROM - 1e-9
@@ -164,9 +170,8 @@ class Scenario:
         return float((y[-1] - y[0]) * 1e3)
 
 
-FIT_FROM = (
-    0.2  # the rotation rate is fitted from here to the end (start-up transient before)
-)
+# The rotation rate is fitted from here to the end (the start-up transient before).
+FIT_FROM = 0.2
 DISK: Shape = ("disk", (0.034,))
 RECT: Shape = ("rect", (0.06, 0.03))
 ROTATION = Motion("sinusoid", (0.008, -math.radians(12), 5.0))
@@ -482,7 +487,7 @@ def run_all(args: argparse.Namespace, skipped: list[str]) -> list[Row]:
                     sc,
                     "plate-core",
                     core_label(h, cells),
-                    sc.measure(tr, quick),
+                    sc.measure(tr),
                     wall / d,
                     role,
                     note="fell" if tr["fell"] else "",
@@ -504,7 +509,7 @@ def run_all(args: argparse.Namespace, skipped: list[str]) -> list[Row]:
                         sc,
                         "rapier",
                         tr["setting"],
-                        sc.measure(tr, quick),
+                        sc.measure(tr),
                         wall / d,
                         "peer",
                         note=note,
@@ -518,7 +523,7 @@ def run_all(args: argparse.Namespace, skipped: list[str]) -> list[Row]:
                         sc,
                         f"MuJoCo {mujoco_peer.VERSION}",
                         st.label,
-                        sc.measure(tr, quick),
+                        sc.measure(tr),
                         wall / d,
                         "peer",
                         note="fell" if tr["fell"] else "",

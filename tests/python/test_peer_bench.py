@@ -49,7 +49,7 @@ def test_rate_is_the_least_squares_slope_after_the_transient() -> None:
     t = np.arange(1001) * 1e-3
     theta = np.where(t < peers.FIT_FROM, 0.0, math.radians(25.0) * (t - peers.FIT_FROM))
     tr = {"t": t, "x": t * 0, "y": t * 0, "theta": theta}
-    assert sc.measure(tr, quick=False) == pytest.approx(25.0, rel=1e-9)
+    assert sc.measure(tr) == pytest.approx(25.0, rel=1e-9)
 
 
 @needs_mujoco
