@@ -13,6 +13,7 @@
 mod batch;
 mod control;
 mod conv;
+mod env;
 mod errors;
 mod log;
 mod sim;
@@ -200,5 +201,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(control::check_limits, m)?)?;
     m.add_function(wrap_pyfunction!(control::check_sensor, m)?)?;
     m.add_function(wrap_pyfunction!(control::primitive, m)?)?;
+    m.add_class::<env::EnvBatch>()?;
+    m.add_function(wrap_pyfunction!(env::env_limit, m)?)?;
     Ok(())
 }
