@@ -65,7 +65,7 @@ def test_typing_marker_and_stub() -> None:
     stub = (pkg / "_native.pyi").read_text()
     for n in dir(_native):
         if not n.startswith("_") and callable(getattr(_native, n)):
-            assert f"def {n}(" in stub, f"_native.{n} missing from the stub"
+            assert f"def {n}(" in stub or f"class {n}:" in stub, f"_native.{n} missing from the stub"
 
 
 REPRS = [
