@@ -12,7 +12,12 @@ manipulation"). This package is the Python face of the Rust core:
 - closed loop: :class:`Goal`, :class:`Limits`, :class:`SensorModel`,
   :class:`Tolerance`, :func:`run`, :func:`plan`, :func:`run_batch`,
   :func:`primitive` (one planned cycle of eq. 13, 14 or 15);
-- logs: :func:`read_log` (the control binary's MCAP logs into numpy);
+- logs: :func:`read_log` (the control binary's MCAP logs into numpy, or
+  pandas with ``as_pandas=True``);
+- tidy tables: ``.to_pandas()`` / ``.to_arrow()`` on runs, rollouts and
+  batches (:mod:`hyperplate.tidy`); optional modules
+  :mod:`hyperplate.gym` (Gymnasium environments) and
+  :mod:`hyperplate.sweep` (parameter studies, Ray, Parquet);
 - errors: :class:`PlateError` and its subclasses;
 - figures: :mod:`hyperplate.plot`.
 
@@ -54,7 +59,6 @@ from .control import (
     plan,
     primitive,
     run,
-    run_batch,
 )
 from .log import Channel, LogData, Transforms, read_log
 from .model import (
@@ -76,11 +80,20 @@ from .simulate import (
     Rollout,
     default_threads,
     simulate,
-    simulate_batch,
 )
 from .trajectory import PLATE_FIELDS, ConstantPlate, SampledTrajectory, Sinusoid
 
 __version__ = "0.1.0"
+
+from . import tidy as _tidy  # noqa: E402, F401  (attaches .to_pandas()/.to_arrow() to the results)
+from ._batching import progress_run_batch, progress_simulate_batch  # noqa: E402
+from .control import run_batch as _run_batch  # noqa: E402
+from .simulate import simulate_batch as _simulate_batch  # noqa: E402
+
+# The batch calls with a progress= keyword (a tqdm bar on long batches).
+run_batch = progress_run_batch(_run_batch)
+simulate_batch = progress_simulate_batch(_simulate_batch)
+del progress_run_batch, progress_simulate_batch
 
 __all__ = [
     "STANDARD_GRAVITY",

@@ -21,7 +21,7 @@ from __future__ import annotations
 import os
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Literal, overload
 
 import numpy as np
 from numpy.typing import NDArray
@@ -225,7 +225,11 @@ class LogData:
         )
 
 
-def read_log(path: str | os.PathLike[str]) -> LogData:
+@overload
+def read_log(path: str | os.PathLike[str], *, as_pandas: Literal[False] = False) -> LogData: ...
+@overload
+def read_log(path: str | os.PathLike[str], *, as_pandas: Literal[True]) -> dict[str, Any]: ...
+def read_log(path: str | os.PathLike[str], *, as_pandas: bool = False) -> LogData | dict[str, Any]:
     """Read an MCAP log of the control binary into numpy arrays per channel.
 
     A log cut short by a crash is read up to its last complete chunk
@@ -233,6 +237,9 @@ def read_log(path: str | os.PathLike[str]) -> LogData:
 
     Args:
         path: the ``.mcap`` file.
+        as_pandas: return a dict of :class:`pandas.DataFrame` by topic
+            instead (columns ``time_s``, ``log_time_ns`` and the fields;
+            needs pandas: ``pip install 'hyperplate[tidy]'``).
 
     Raises:
         LogNotFoundError: the file does not exist.
@@ -257,7 +264,7 @@ def read_log(path: str | os.PathLike[str]) -> LogData:
             log_time_ns=c["log_time_ns"],
             columns=cols,
         )
-    return LogData(
+    log = LogData(
         path=p,
         channels=channels,
         metadata=raw["metadata"],
@@ -265,3 +272,8 @@ def read_log(path: str | os.PathLike[str]) -> LogData:
         stopped_early=raw["stopped_early"],
         messages=int(raw["messages"]),
     )
+    if as_pandas:
+        from .tidy import to_pandas
+
+        return {topic: to_pandas(ch) for topic, ch in log.channels.items()}
+    return log

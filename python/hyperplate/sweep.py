@@ -61,6 +61,7 @@ from __future__ import annotations
 
 import argparse
 import hashlib
+import importlib
 import itertools
 import json
 import math
@@ -357,11 +358,11 @@ def _chunk_args(study: Study, c: int) -> tuple[dict[str, Any], NDArray[np.int64]
 
 def _pa() -> Any:
     try:
-        import pyarrow
-        import pyarrow.parquet  # noqa: F401
+        pa = importlib.import_module("pyarrow")
+        importlib.import_module("pyarrow.parquet")
     except ImportError as e:
         raise ImportError("hyperplate.sweep writes Parquet through pyarrow: pip install 'hyperplate[sweep]'") from e
-    return pyarrow
+    return pa
 
 
 def _table(cols: Mapping[str, NDArray[Any]], chunk: int, group: int) -> Any:
@@ -415,7 +416,7 @@ def _write_part(parts: Path, c: int, table: Any, study: Study) -> None:
 
 def _ray_runner(address: str | None, num_cpus: int | None, max_retries: int,
                 runtime_env: dict[str, Any] | None) -> tuple[Any, Any]:
-    import ray
+    ray = importlib.import_module("ray")
 
     if not ray.is_initialized():
         kw: dict[str, Any] = {"include_dashboard": False, "log_to_driver": False}
@@ -480,8 +481,7 @@ def run_sweep(
     size = {c: study.chunks[c][2] - study.chunks[c][1] for c in range(len(study.chunks))}
     if backend == "auto":
         try:
-            import ray
-
+            ray = importlib.import_module("ray")
             backend = "ray" if (address is not None or ray.is_initialized()) else "threads"
         except ImportError:
             backend = "threads"
