@@ -176,3 +176,13 @@ def test_ray_sweep_survives_a_killed_worker(tmp_path: Path) -> None:
     assert killed, "no Ray worker was found running a chunk"
     assert sorted(done) == list(range(len(sweep.plan_study(spec).chunks)))
     assert same(local, remote, skip=())
+
+
+def test_camera_study_example_small(tmp_path: Path) -> None:
+    pytest.importorskip("pandas", reason="the example needs pandas (pip install 'hyperplate[tidy]')")
+    script = Path(__file__).resolve().parents[2] / "python" / "examples" / "camera_study.py"
+    png = tmp_path / "c.png"
+    p = subprocess.run([sys.executable, str(script), "--runs", "2", "--parquet", str(tmp_path / "c.parquet"),
+                        "--out", str(png)], capture_output=True, text=True, timeout=600)
+    assert p.returncode == 0, p.stderr
+    assert png.read_bytes().startswith(b"\x89PNG") and "12 runs" in p.stdout
