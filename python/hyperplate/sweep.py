@@ -17,6 +17,12 @@ random mode) or ``{low, high, num}`` (evenly spaced, grid mode). Every
 value is drawn up front from the study's seed, in sorted parameter order, so
 the study is the same table of runs wherever it runs.
 
+With ``study.kind = "simulate"`` the study is open loop instead: a group
+is a :class:`~hyperplate.Sinusoid` plate motion, shape and mass
+(:data:`OPEN_LOOP_GROUP_PARAMS`), each chunk one
+:func:`~hyperplate.simulate_batch` call, and the outcomes are the final
+state and its change (:data:`OPEN_LOOP_OUTCOME_COLUMNS`).
+
 A group's runs are cut into chunks of at most ``chunk_size``; each chunk is
 one ``run_batch`` call. Every run is bit-identical to :func:`~hyperplate.run`
 with its inputs whatever the batch it is in, so the results are identical
@@ -81,10 +87,14 @@ from ._errors import PlateTypeError
 from ._progress import Bar
 from .control import Goal, Limits, SensorModel, Tolerance, run_batch
 from .model import Disk, Model, Object, Plate, Polygon, Rectangle, Shape
+from .simulate import simulate_batch
+from .trajectory import Sinusoid
 
 __all__ = [
     "GROUP_PARAMS",
+    "OPEN_LOOP_GROUP_PARAMS",
     "RUN_PARAMS",
+    "OPEN_LOOP_OUTCOME_COLUMNS",
     "INPUT_COLUMNS",
     "OUTCOME_COLUMNS",
     "Study",
@@ -112,6 +122,15 @@ GROUP_PARAMS: dict[str, Any] = {
 }
 """Parameters shared by a group (one batch call), with their defaults (SI)."""
 
+OPEN_LOOP_GROUP_PARAMS: dict[str, Any] = {
+    "shape": {"kind": "disk", "radius": 0.034}, "mass": _M.object.mass,
+    "x_amplitude": 0.008, "theta_amplitude": -0.20943951023931956, "frequency": 5.0,
+    "x_phase": 0.0, "theta_phase": 0.0, "dt": 0.001,
+}
+"""Group parameters of an open-loop study (``study.kind = "simulate"``): one
+:func:`~hyperplate.simulate_batch` call of a :class:`~hyperplate.Sinusoid`
+plate motion per chunk (default: the paper's rotation experiment)."""
+
 RUN_PARAMS: dict[str, float] = {"start_x": 0.04, "start_y": 0.0, "start_theta": 0.0, "mu": _M.object.mu}
 """Parameters of each run, with their defaults (SI)."""
 
@@ -126,6 +145,12 @@ OUTCOME_COLUMNS: tuple[str, ...] = (
     "final_x", "final_y", "final_theta", "final_vx", "final_vy", "final_omega",
     "final_error_position", "final_error_angle",
 )
+OPEN_LOOP_OUTCOME_COLUMNS: tuple[str, ...] = (
+    "fell", "final_x", "final_y", "final_theta", "final_vx", "final_vy", "final_omega",
+    "displacement_x", "displacement_y", "rotation",
+)
+"""Outcome columns of an open-loop study: the final state and its change
+from the start (``rotation`` = final θ − start θ, unwrapped)."""
 """Outcome columns: ``success`` (ended inside the tolerance), ``settled_time``
 [s] (NaN if not), ``final_error_position`` [m] and ``final_error_angle``
 [rad] (wrapped) of the final true pose to the goal; a ``mu_estimate`` column
@@ -247,6 +272,9 @@ class Study:
 def _normalise(spec: Mapping[str, Any]) -> dict[str, Any]:
     s = json.loads(json.dumps(spec))  # a plain, JSON-able copy
     study = s.setdefault("study", {})
+    study.setdefault("kind", "run")
+    if study["kind"] not in ("run", "simulate"):
+        raise PlateTypeError(f"study.kind: expected 'run' (closed loop) or 'simulate' (open loop), got {study['kind']!r}")
     study.setdefault("seed", 0)
     study.setdefault("duration", 5.0)
     study.setdefault("stop_after_done", 0.5)
@@ -267,7 +295,8 @@ def plan_study(spec: Mapping[str, Any]) -> Study:
     st = s["study"]
     ss = np.random.SeedSequence(int(st["seed"]))
     g_seq, r_seq, seed_seq = ss.spawn(3)
-    groups = _level(s["groups"], GROUP_PARAMS, np.random.default_rng(g_seq), "groups")
+    defaults = OPEN_LOOP_GROUP_PARAMS if st["kind"] == "simulate" else GROUP_PARAMS
+    groups = _level(s["groups"], defaults, np.random.default_rng(g_seq), "groups")
     g_idx, starts, mus = [], [], []
     run_rngs = r_seq.spawn(len(groups))
     for gi, g in enumerate(groups):
@@ -310,6 +339,8 @@ def run_chunk(spec: Mapping[str, Any], group: Mapping[str, Any], runs: NDArray[n
     st = spec["study"]
     g = group
     shape = _shape_of(g["shape"])
+    if st.get("kind", "run") == "simulate":
+        return _open_loop_chunk(st, g, shape, runs, start, mu, threads)
     model = Model(object=Object(shape=shape, mass=float(g["mass"]), mu=float(g["controller_mu"])), plate=Plate(),
                   cells_across=_M.cells_across)
     limits = Limits(**{k: float(g[k]) for k in ("x_stroke", "x_speed", "x_accel", "theta_stroke", "theta_speed",
@@ -347,6 +378,34 @@ def run_chunk(spec: Mapping[str, Any], group: Mapping[str, Any], runs: NDArray[n
     est = getattr(b, "mu_estimate", None)
     if est is not None:
         cols["mu_estimate"] = np.asarray(est, dtype=np.float64)
+    return cols
+
+
+def _open_loop_chunk(st: Mapping[str, Any], g: Mapping[str, Any], shape: Shape, runs: NDArray[np.int64],
+                     start: NDArray[np.float64], mu: NDArray[np.float64], threads: int | None) -> dict[str, NDArray[Any]]:
+    model = Model(object=Object(shape=shape, mass=float(g["mass"]), mu=float(mu[0]) if len(mu) else _M.object.mu),
+                  plate=Plate(), cells_across=_M.cells_across)
+    motion = Sinusoid(x_amplitude=float(g["x_amplitude"]), theta_amplitude=float(g["theta_amplitude"]),
+                      frequency=float(g["frequency"]), x_phase=float(g["x_phase"]), theta_phase=float(g["theta_phase"]))
+    b = simulate_batch(model, motion, start, mu=mu, dt=float(g["dt"]), duration=float(st["duration"]),
+                       threads=threads, keep_trajectories=False)
+    k = len(runs)
+    cols: dict[str, NDArray[Any]] = {"run": np.asarray(runs, dtype=np.int64)}
+    for name in OPEN_LOOP_GROUP_PARAMS:
+        if name != "shape":
+            cols[name] = np.full(k, float(g[name]))
+    cols["shape"] = np.array([_shape_json(g["shape"])] * k, dtype=object)
+    cols["shape_kind"] = np.array([shape.kind] * k, dtype=object)
+    cols["start_x"], cols["start_y"], cols["start_theta"] = start[:, 0].copy(), start[:, 1].copy(), start[:, 2].copy()
+    cols["mu"] = np.asarray(mu, dtype=np.float64)
+    cols["duration"] = np.full(k, float(st["duration"]))
+    fin = b.final
+    cols["fell"] = b.fell
+    for i, name in enumerate(("final_x", "final_y", "final_theta", "final_vx", "final_vy", "final_omega")):
+        cols[name] = fin[:, i].copy()
+    cols["displacement_x"] = fin[:, 0] - start[:, 0]
+    cols["displacement_y"] = fin[:, 1] - start[:, 1]
+    cols["rotation"] = fin[:, 2] - start[:, 2]
     return cols
 
 

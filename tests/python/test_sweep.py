@@ -186,3 +186,23 @@ def test_camera_study_example_small(tmp_path: Path) -> None:
                         "--out", str(png)], capture_output=True, text=True, timeout=600)
     assert p.returncode == 0, p.stderr
     assert png.read_bytes().startswith(b"\x89PNG") and "12 runs" in p.stdout
+
+
+def test_open_loop_study_matches_simulate_batch(tmp_path: Path) -> None:
+    spec = {
+        "study": {"kind": "simulate", "seed": 5, "duration": 0.3, "chunk_size": 9},
+        "groups": {"mode": "grid", "frequency": [4.0, 5.0]},
+        "runs": {"mode": "random", "count": 20, "start_x": {"low": 0.04, "high": 0.06}, "mu": {"low": 0.5, "high": 0.7}},
+    }
+    t = sweep.run_sweep(spec, tmp_path / "o.parquet", backend="threads", progress=False)
+    assert t.num_rows == 40 and set(sweep.OPEN_LOOP_OUTCOME_COLUMNS) <= set(t.column_names)
+    st = sweep.plan_study(spec)
+    sel = st.group == 1
+    motion = hp.Sinusoid(x_amplitude=0.008, theta_amplitude=-np.deg2rad(12.0), frequency=5.0)
+    b = hp.simulate_batch(hp.Model.paper_disk(), motion, st.start[sel], mu=st.mu[sel], duration=0.3,
+                          keep_trajectories=False)
+    got = np.column_stack([t.column(f"final_{k}").to_numpy()[sel] for k in ("x", "y", "theta", "vx", "vy", "omega")])
+    assert np.array_equal(got.view(np.uint64), b.final.view(np.uint64))
+    t2 = sweep.run_sweep({**spec, "study": {**spec["study"], "chunk_size": 40}}, tmp_path / "p.parquet",
+                         backend="threads", progress=False)
+    assert same(t, t2)
