@@ -80,6 +80,7 @@ __all__ = [
     "PlateEnv",
     "PlateVectorEnv",
     "PlanFollower",
+    "ENV_ID",
 ]
 
 OBS_FIELDS: tuple[str, ...] = (
@@ -597,3 +598,13 @@ class PlanFollower:
         a = (target[[1, 4]] - v) / (m * TICK_S)
         act: NDArray[np.float64] = np.clip(a / [self.limits.x_accel, self.limits.theta_accel], -1.0, 1.0)
         return act
+
+
+ENV_ID = "hyperplate/Plate-v0"
+"""The registered id: ``gymnasium.make(ENV_ID)`` (a :class:`PlateEnv`) and
+``gymnasium.make_vec(ENV_ID, num_envs=N, vectorization_mode="vector_entry_point")``
+(a :class:`PlateVectorEnv`); keyword arguments go to the constructors."""
+
+if ENV_ID not in gymnasium.registry:
+    gymnasium.register(id=ENV_ID, entry_point="hyperplate.gym:PlateEnv",
+                       vector_entry_point="hyperplate.gym:PlateVectorEnv")

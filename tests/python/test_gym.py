@@ -167,3 +167,17 @@ def test_bench_gym_small() -> None:
                        capture_output=True, text=True, timeout=300)
     assert p.returncode == 0, p.stderr
     assert "identical with 1 thread: True" in p.stdout
+
+
+def test_registered_with_gymnasium() -> None:
+    from hyperplate.gym import ENV_ID
+
+    env = gymnasium.make(ENV_ID, control_period=0.005)
+    obs, _ = env.reset(seed=0)
+    assert obs.shape == (len(OBS_FIELDS),) and env.unwrapped.control_period == 0.005
+    venv = gymnasium.make_vec(ENV_ID, num_envs=4, vectorization_mode="vector_entry_point")
+    obs, _ = venv.reset(seed=0)
+    assert obs.shape == (4, len(OBS_FIELDS))
+    from gymnasium.utils.env_checker import check_env
+
+    check_env(gymnasium.make(ENV_ID, render_mode="rgb_array").unwrapped)
