@@ -9,6 +9,7 @@ Set ``HYPERPLATE_PROGRESS=0`` to switch every bar off, ``1`` to force them on.
 
 from __future__ import annotations
 
+import importlib
 import os
 import sys
 from types import TracebackType
@@ -27,7 +28,7 @@ def enabled(progress: bool | None) -> bool:
     if not on:
         return False
     try:
-        import tqdm  # noqa: F401
+        importlib.import_module("tqdm")
     except ImportError:
         return False
     return True
@@ -39,8 +40,7 @@ class Bar:
     def __init__(self, total: int, desc: str, unit: str, progress: bool | None, initial: int = 0) -> None:
         self._bar: Any = None
         if enabled(progress):
-            from tqdm.auto import tqdm
-
+            tqdm = importlib.import_module("tqdm.auto").tqdm
             self._bar = tqdm(total=total, desc=desc, unit=unit, initial=initial, dynamic_ncols=True, leave=True)
 
     def update(self, n: int) -> None:
