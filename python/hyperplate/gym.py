@@ -81,6 +81,7 @@ __all__ = [
     "PlateVectorEnv",
     "PlanFollower",
     "ENV_ID",
+    "limit",
 ]
 
 OBS_FIELDS: tuple[str, ...] = (
@@ -559,6 +560,25 @@ class PlateVectorEnv(VectorEnv[NDArray[np.float64], NDArray[np.float64], NDArray
         if self.render_mode != "rgb_array":
             return None
         return tuple(_render(self._core, i, self._fig) for i in range(self.num_envs))
+
+
+def limit(
+    plate: Sequence[float] | NDArray[np.float64], action: Sequence[float] | NDArray[np.float64],
+    limits: Limits | None = None, dt: float = TICK_S,
+) -> tuple[NDArray[np.float64], bool]:
+    """What the envs' limiter does in one tick: from the plate state ``plate``
+    (X, Ẋ, Ẍ, Θ, Θ̇, Θ̈) and a normalised action (clipped to [−1, 1]), the
+    set-point at the end of a tick of ``dt`` [s], and whether the limiter
+    changed the command (to keep the stroke and speed limits)."""
+    lim = Limits() if limits is None else limits
+    if not isinstance(lim, Limits):
+        raise PlateTypeError(f"limits: expected hyperplate.Limits, got {type(lim).__name__}")
+    p = np.asarray(plate, dtype=np.float64).reshape(-1)
+    a = np.asarray(action, dtype=np.float64).reshape(-1)
+    if p.shape != (6,) or a.shape != (2,):
+        raise PlateTypeError(f"limit: expected plate (6,) and action (2,), got {p.shape} and {a.shape}")
+    sp, clipped = _native.env_limit(lim, p.tolist(), np.clip(a, -1.0, 1.0).tolist(), real("dt", dt))
+    return np.asarray(sp, dtype=np.float64), bool(clipped)
 
 
 class PlanFollower:

@@ -181,3 +181,26 @@ def test_registered_with_gymnasium() -> None:
     from gymnasium.utils.env_checker import check_env
 
     check_env(gymnasium.make(ENV_ID, render_mode="rgb_array").unwrapped)
+
+
+def test_limit_is_what_the_env_does() -> None:
+    from hyperplate.gym import limit
+
+    env = PlateEnv(control_period=hp.TICK_S)
+    obs, _ = env.reset(seed=3)
+    rng = np.random.default_rng(0)
+    plate = np.zeros(6)
+    for _ in range(300):
+        a = rng.choice([-1.0, 1.0], 2)
+        want, _ = limit(plate, a)
+        obs, *_ = env.step(a)
+        assert np.array_equal(obs[5:11], want)
+        plate = obs[5:11]
+    sp, clipped = limit([0.0, 0.0, 0.0, 0.0, 0.0, 0.0], [0.25, -0.5])
+    assert not clipped and sp[2] == 0.25 * hp.Limits().x_accel
+    _, clipped = limit([hp.Limits().x_stroke, 0.0, 0.0, 0.0, 0.0, 0.0], [1.0, 0.0])
+    assert clipped
+    with pytest.raises(hp.NonFiniteError):
+        limit([np.nan, 0, 0, 0, 0, 0], [0.0, 0.0])
+    with pytest.raises(hp.OutOfRangeError):
+        limit(np.zeros(6), [0.0, 0.0], dt=0.5)

@@ -27,7 +27,7 @@ use plate_core::{Model, ModelParams, ObjectState, PlateState};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::conv::{self, attr_f64, type_name};
+use crate::conv::{self, attr_f64};
 use crate::errors::{CoreFailure, control_error_of, guarded, type_error};
 use crate::sim::{MAX_THREADS, count, status_code};
 
@@ -455,13 +455,19 @@ pub fn env_limit(
     let lim = limits_of(limits)?;
     lim.validate().map_err(|e| control_error_of(py, &e, ""))?;
     if !(dt > 0.0 && dt <= 0.01) {
-        return Err(type_error(
-            py,
-            format!(
-                "dt: expected a tick in (0, 0.01] s, got {dt} ({})",
-                type_name(limits)
-            ),
-        ));
+        return Err(CoreFailure::from(plate_core::PlateError::OutOfRange {
+            name: "tick dt [s]",
+            value: dt,
+            expected: "a tick in (0, 0.01] s",
+        })
+        .to_py(py, ""));
+    }
+    if let Some(v) = plate.iter().chain(&action).find(|v| !v.is_finite()) {
+        return Err(CoreFailure::from(plate_core::PlateError::NonFinite {
+            name: "plate state or action",
+            value: *v,
+        })
+        .to_py(py, ""));
     }
     let ps = PlateState {
         x: plate[0],
