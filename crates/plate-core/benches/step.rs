@@ -7,12 +7,19 @@
 //! - `stick`: the object held by friction (the exact stick test only);
 //! - `slip`: the object sliding and turning (stick test + Newton).
 //!
-//! The target is ≤ 5 µs per step (≥ 200× real time on a 2-core machine).
+//! And `plant_step_1ms_stick/rotation_experiment`: the same motion for an
+//! 80 × 4 mm stick of 20 g along x_m at its default patch (320 cells, 4
+//! across its width), the cost of resolving an elongated object.
+//!
+//! The target is ≤ 2 µs per step for the disk (≥ 500× real time on a 2-core
+//! machine).
 
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use plate_core::{Model, ModelParams, ObjectState, PlateState, PlateTrajectory, Sinusoid};
+use plate_core::{
+    Model, ModelParams, ObjectParams, ObjectState, PlateState, PlateTrajectory, Shape, Sinusoid,
+};
 
 fn bench_step(c: &mut Criterion) {
     let h = 1e-3;
@@ -68,6 +75,25 @@ fn bench_step(c: &mut Criterion) {
         b.iter(|| {
             let mut s = sliding;
             black_box(model.step(&mut s, black_box(&shake), h).unwrap())
+        })
+    });
+    g.finish();
+
+    let mut g = c.benchmark_group("plant_step_1ms_stick");
+    let stick = ObjectParams::new(Shape::rectangle(0.08, 0.004).unwrap(), 0.02, 0.6).unwrap();
+    let mut model = Model::new(ModelParams::with_object(stick)).unwrap();
+    let mut state = start;
+    let mut k = 0;
+    g.bench_function("rotation_experiment", |b| {
+        b.iter(|| {
+            if k == plates.len() {
+                k = 0;
+                state = start;
+                model.reset();
+            }
+            let r = model.step(&mut state, &plates[k], h).unwrap();
+            k += 1;
+            black_box(r)
         })
     });
     g.finish();

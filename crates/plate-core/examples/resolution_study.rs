@@ -1,5 +1,8 @@
 //! How the paper's rotation experiment depends on the patch resolution, for
-//! the disk and a 60 × 30 mm rectangle, and what a step costs.
+//! the disk, a 60 × 30 mm rectangle and an 80 × 4 mm stick along x_m, and
+//! what a step costs. `cells_across` is the resolution scale n (the patch
+//! has n cells across its largest extent and at least n/2 across its
+//! smallest width); the default is 8.
 //!
 //! Run: `cargo run --release -p plate-core --example resolution_study`.
 
@@ -13,6 +16,7 @@ fn main() -> Result<(), plate_core::PlateError> {
     let shapes = [
         ("disk r 34 mm", Shape::disk(0.034)?),
         ("rectangle 60 x 30 mm", Shape::rectangle(0.06, 0.03)?),
+        ("stick 80 x 4 mm", Shape::rectangle(0.08, 0.004)?),
     ];
     for (name, shape) in shapes {
         println!("{name}:");
@@ -31,7 +35,7 @@ fn main() -> Result<(), plate_core::PlateError> {
             )?;
             let us = start.elapsed().as_secs_f64() / 2000.0 * 1e6;
             let rate = (r.object[2000].theta - r.object[400].theta).to_degrees() / 1.6;
-            println!("  cells_across {n:>2} ({cells:>4} cells): {rate:+.3} deg/s, {us:.2} us/step");
+            println!("  cells_across {n:>2} ({cells:>4} cells): {rate:+.4} deg/s, {us:.2} us/step");
         }
     }
     Ok(())

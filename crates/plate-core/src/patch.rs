@@ -16,16 +16,38 @@ use crate::math;
 use crate::shape::{Shape, area_centroid};
 
 /// How finely the footprint is cut.
+///
+/// One number sets the scale, and the geometry sets the cell count from it:
+/// the cells are square with side
+/// `min(extent / n, width / (n / 2))`, n = `cells_across`, `extent` the
+/// largest side of the shape's bounding box and `width` its smallest width
+/// ([`Shape::min_width`]). So the longest extent gets at least n cells and
+/// the shortest at least n / 2: a thin stick has rows of cells across its
+/// width, which carry its second moment across the stick (I_x of eq. (6)
+/// for a stick along x_m) and so its friction moment. For shapes no more
+/// than twice as long as wide, such as the paper's disk, the first term
+/// decides and the patch is the same as with n cells across the largest
+/// extent alone. The total is capped at about `16 n²` cells (the cell side
+/// grows to `√(area / 16 n²)` when needed, which only an object more than 64
+/// times as long as wide reaches at any n). A disk is cut into n / 2 rings.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct PatchResolution {
-    /// Cells across the shape's largest extent (a disk's diameter: half as
-    /// many rings). Range 2..=200; default 8 (50 cells for a disk). The
-    /// patch reproduces the exact second moments at every resolution, so the
-    /// paper's rotation experiment is within 0.15 % of its converged rate
-    /// already at the default (`cargo run --release -p plate-core --example
-    /// resolution_study`; `tests/physics_rotation.rs` checks < 2 %).
+    /// The resolution scale n: cells across the shape's largest extent, and
+    /// at least n / 2 across its smallest width (a disk's diameter: n / 2
+    /// rings). Range 2..=200; default 8 (50 cells for the paper's disk). The
+    /// default is within 1 % of a 4× finer patch for the paper's rotation
+    /// experiment, for disks and rectangles of aspect up to 40:1
+    /// (`tests/physics_resolution.rs`; `cargo run --release -p plate-core
+    /// --example resolution_study` prints the study).
     pub cells_across: u32,
 }
+
+/// Fewest cells across the smallest width, as a share of `cells_across`.
+const WIDTH_SHARE: f64 = 0.5;
+/// Fewest cells (about), in units of `cells_across²`.
+const MIN_CELLS_PER_N2: f64 = 2.0;
+/// Cap on the cell count (about), in units of `cells_across²`.
+const MAX_CELLS_PER_N2: f64 = 16.0;
 
 impl Default for PatchResolution {
     fn default() -> Self {
@@ -72,7 +94,8 @@ impl ContactPatch {
         match shape {
             Shape::Disk { radius } => patch.cut_disk(*radius, resolution.cells_across),
             _ => {
-                patch.cut_polygon(&shape.outline(), resolution.cells_across);
+                let step = grid_step(shape, resolution.cells_across);
+                patch.cut_polygon(&shape.outline(), step);
                 patch.match_second_moments(shape.area_second_moments());
             }
         }
@@ -158,15 +181,10 @@ impl ContactPatch {
         }
     }
 
-    fn cut_polygon(&mut self, poly: &[[f64; 2]], cells_across: u32) {
-        let (mut xmin, mut xmax, mut ymin, mut ymax) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
-        for v in poly {
-            xmin = xmin.min(v[0]);
-            xmax = xmax.max(v[0]);
-            ymin = ymin.min(v[1]);
-            ymax = ymax.max(v[1]);
-        }
-        let step = (xmax - xmin).max(ymax - ymin) / cells_across as f64;
+    /// Cuts the convex counter-clockwise outline `poly` by a square grid of
+    /// side `step` centred on its bounding box.
+    fn cut_polygon(&mut self, poly: &[[f64; 2]], step: f64) {
+        let [xmin, xmax, ymin, ymax] = bounding_box(poly);
         let nx = (math::floor((xmax - xmin) / step - 1e-9) as usize) + 1;
         let ny = (math::floor((ymax - ymin) / step - 1e-9) as usize) + 1;
         // Centre the grid on the bounding box so symmetric shapes get
@@ -192,6 +210,40 @@ impl ContactPatch {
             }
         }
     }
+}
+
+/// The box \[x_min, x_max, y_min, y_max\] around `poly`.
+fn bounding_box(poly: &[[f64; 2]]) -> [f64; 4] {
+    let (mut xmin, mut xmax, mut ymin, mut ymax) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+    for v in poly {
+        xmin = xmin.min(v[0]);
+        xmax = xmax.max(v[0]);
+        ymin = ymin.min(v[1]);
+        ymax = ymax.max(v[1]);
+    }
+    [xmin, xmax, ymin, ymax]
+}
+
+/// The grid's cell side for a rectangle or polygon (see [`PatchResolution`]):
+/// n cells across the largest extent, at least n / 2 across the smallest
+/// width, at most about 16 n² cells in all.
+fn grid_step(shape: &Shape, cells_across: u32) -> f64 {
+    let n = cells_across as f64;
+    let [xmin, xmax, ymin, ymax] = bounding_box(&shape.outline());
+    let mut step = (xmax - xmin).max(ymax - ymin) / n;
+    let width_step = shape.min_width() / (WIDTH_SHARE * n);
+    if width_step < step {
+        step = width_step;
+    }
+    let fill_step = math::sqrt(shape.area() / (MIN_CELLS_PER_N2 * n * n));
+    if fill_step < step {
+        step = fill_step;
+    }
+    let cap_step = math::sqrt(shape.area() / (MAX_CELLS_PER_N2 * n * n));
+    if cap_step > step {
+        step = cap_step;
+    }
+    step
 }
 
 /// Square root of a symmetric positive definite 2×2 matrix [a, b; b, c]

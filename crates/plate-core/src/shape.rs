@@ -257,6 +257,33 @@ impl Shape {
         }
     }
 
+    /// Smallest width \[m\]: the least distance between two parallel lines
+    /// that enclose the shape (a disk's diameter, a rectangle's shorter side,
+    /// a convex polygon's least edge-to-vertex height).
+    pub fn min_width(&self) -> f64 {
+        match self {
+            Shape::Disk { radius } => 2.0 * radius,
+            Shape::Rectangle { length, width } => length.min(*width),
+            Shape::Polygon(p) => {
+                // For a convex polygon the narrowest strip has one side along
+                // an edge, and its width is the farthest vertex from that edge.
+                let v = p.vertices();
+                let n = v.len();
+                let mut best = f64::INFINITY;
+                for i in 0..n {
+                    let (a, b) = (v[i], v[(i + 1) % n]);
+                    let (ex, ey) = (b[0] - a[0], b[1] - a[1]);
+                    let len = math::hypot(ex, ey);
+                    let far = v.iter().fold(0.0_f64, |m, q| {
+                        m.max(math::abs((q[0] - a[0]) * ey - (q[1] - a[1]) * ex) / len)
+                    });
+                    best = best.min(far);
+                }
+                best
+            }
+        }
+    }
+
     /// Whether the body-frame point `p` \[m\] lies inside or on the outline.
     pub fn contains(&self, p: [f64; 2]) -> bool {
         match self {

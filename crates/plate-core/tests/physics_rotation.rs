@@ -74,31 +74,26 @@ fn in_phase_motion_turns_clockwise() {
 }
 
 #[test]
-fn footnote_thin_stick_turns_far_slower_than_a_disk() {
+fn footnote_thin_stick_turns_slowly_at_a_converged_non_zero_rate() {
     // A stick as long as the disk is wide, 2 mm wide, same mass, lying
-    // along x_m. 136 cells across its length make 0.5 mm cells, 4 across its
-    // width, so its small but non-zero I_x is resolved.
-    let turned = |shape: Shape, cells: u32| {
+    // along x_m: its I_x is 1/289 of the disk's, so eq. (6) leaves it a
+    // small friction moment. The default patch puts cells across its
+    // width (at least half the resolution scale), so that moment is
+    // carried and the rate is the converged one, not zero.
+    let stick = |cells_across: u32| {
+        let shape = Shape::rectangle(0.068, 0.002).unwrap();
         let mut p = ModelParams::with_object(ObjectParams::new(shape, 0.048, 0.6).unwrap());
-        p.resolution = PatchResolution {
-            cells_across: cells,
-        };
-        let mut model = Model::new(p).unwrap();
-        let r = rollout(
-            &mut model,
-            &paper_motion(),
-            ObjectState::at_rest(0.05, 0.0, 0.0),
-            1e-3,
-            2000,
-        )
-        .unwrap();
-        r.object[2000].theta.abs()
+        p.resolution = PatchResolution { cells_across };
+        rate(p, 1e-3)
     };
-    let disk = turned(Shape::disk(0.034).unwrap(), 16);
-    let stick = turned(Shape::rectangle(0.068, 0.002).unwrap(), 136);
-    println!(
-        "turned in 2 s: disk {:.3} rad, stick {:.2e} rad",
-        disk, stick
-    );
-    assert!(stick * 10.0 < disk, "stick {stick} vs disk {disk}");
+    let n = PatchResolution::default().cells_across;
+    let disk = rate(ModelParams::paper_disk(), 1e-3);
+    let (coarse, fine) = (stick(n), stick(4 * n));
+    println!("rate: disk {disk:.3} deg/s, stick {coarse:.5} deg/s (4x finer patch: {fine:.5})");
+    // Counter-clockwise like the disk, and not zero.
+    assert!(coarse > 1e-3, "stick rate {coarse}");
+    // Converged: within 1 % of a patch 4× finer.
+    assert!(((coarse - fine) / fine).abs() < 0.01, "{coarse} vs {fine}");
+    // And far slower than the disk (the footnote's point).
+    assert!(coarse * 10.0 < disk, "stick {coarse} vs disk {disk}");
 }
