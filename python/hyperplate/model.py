@@ -139,21 +139,30 @@ class Object:
     Args:
         shape: its outline (:class:`Disk`, :class:`Rectangle`, :class:`Polygon`).
         mass: mass [kg] (> 0).
-        mu: Coulomb friction coefficient between object and plate [-] (≥ 0).
+        mu: Coulomb friction coefficient between object and plate [-] (≥ 0):
+            the kinetic one, of sliding.
+        mu_static: static friction coefficient [-] (≥ ``mu``) that an object
+            at rest must overcome to start sliding (eq. 1: ``|Ẍ| > mu_static g``,
+            eq. 2: ``|Θ| > atan mu_static``). Default ``None``: equal to ``mu``
+            (the paper's model).
     """
 
     shape: Shape
     mass: float
     mu: float
+    mu_static: float | None = None
 
     def __post_init__(self) -> None:
         _check_shape_type("Object.shape", self.shape)
         object.__setattr__(self, "mass", real("Object.mass", self.mass))
         object.__setattr__(self, "mu", real("Object.mu", self.mu))
+        if self.mu_static is not None:
+            object.__setattr__(self, "mu_static", real("Object.mu_static", self.mu_static))
         _native.check_object(self)
 
     def __repr__(self) -> str:
-        return f"Object(shape={self.shape!r}, mass={fmt(self.mass)}, mu={fmt(self.mu)})"
+        extra = "" if self.mu_static is None else f", mu_static={fmt(self.mu_static)}"
+        return f"Object(shape={self.shape!r}, mass={fmt(self.mass)}, mu={fmt(self.mu)}{extra})"
 
     def inertia_z(self) -> float:
         """Moment of inertia about the vertical axis through the centre of mass [kg m²]."""
@@ -254,9 +263,11 @@ class Model:
         )
 
     def with_mu(self, mu: float) -> "Model":
-        """A copy with another friction coefficient μ."""
+        """A copy with another (kinetic) friction coefficient μ; a static
+        coefficient, if set, is kept."""
+        o = self.object
         return Model(
-            object=Object(shape=self.object.shape, mass=self.object.mass, mu=mu),
+            object=Object(shape=o.shape, mass=o.mass, mu=mu, mu_static=o.mu_static),
             plate=self.plate,
             gravity=self.gravity,
             cells_across=self.cells_across,

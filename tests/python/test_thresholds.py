@@ -104,3 +104,26 @@ def test_inphase_motion_turns_clockwise(model: hp.Model) -> None:
     rate = rotation_rate_deg_s(model, +1.0)
     assert rate < 0
     assert 10.0 < -rate < 60.0
+
+
+def test_mu_static_sets_the_eq1_threshold_and_mu_the_sliding() -> None:
+    # μ_k = 0.4, μ_s = 0.6: 2 % below μ_s g the disk sticks (exactly), though
+    # far above μ_k g; 2 % above it breaks away and then slides against μ_k:
+    # relative acceleration -(a - μ_k g) once sliding. 2 % tolerance as above.
+    disk = hp.Object(shape=hp.Disk(radius=0.034), mass=0.048, mu=0.4, mu_static=0.6)
+    model = hp.Model(object=disk)
+    duration = 0.2
+    below = hp.simulate(model, constant_acceleration(0.98 * 0.6 * G, duration), (0.05, 0.0, 0.0))
+    assert np.max(np.abs(below.x - 0.05)) < 1e-12
+    a = 1.02 * 0.6 * G
+    above = hp.simulate(model, constant_acceleration(a, duration), (0.05, 0.0, 0.0))
+    expected = -0.5 * (a - 0.4 * G) * duration**2
+    assert abs((above.x[-1] - 0.05 - expected) / expected) < 0.02
+
+
+def test_mu_static_is_validated_and_shown() -> None:
+    with pytest.raises(hp.OutOfRangeError, match="mu_static"):
+        hp.Object(shape=hp.Disk(radius=0.034), mass=0.048, mu=0.6, mu_static=0.5)
+    o = hp.Object(shape=hp.Disk(radius=0.034), mass=0.048, mu=0.5, mu_static=0.7)
+    assert "mu_static=0.7" in repr(o)
+    assert hp.Model(object=o).with_mu(0.6).object.mu_static == 0.7

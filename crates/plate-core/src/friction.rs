@@ -214,14 +214,7 @@ impl FrictionSolver {
         z_free: [f64; 3],
         h: f64,
     ) -> FrictionStep {
-        // Σcᵢ and the first moments of the limits (the pressure centroid the
-        // stick test needs), in one pass.
-        let (mut total, mut mx, mut my) = (0.0, 0.0, 0.0);
-        for ((&c, &x), &y) in cells.limit.iter().zip(cells.x).zip(cells.y) {
-            total += c;
-            mx += c * x;
-            my += c * y;
-        }
+        let (total, mx, my) = limit_sums(cells);
         if !math::is_positive(total) {
             self.last_slip = z_free;
             return FrictionStep {
@@ -284,6 +277,50 @@ impl FrictionSolver {
             converged,
             iterations: iterations + it,
         }
+    }
+
+    /// One step of an object at rest relative to the plate, with static
+    /// friction above kinetic (Coulomb's two coefficients): the object stays
+    /// at rest (z = 0 exactly) iff the wrench that holds it lies inside the
+    /// limit surface of `static_cells` (limits μ_s pᵢAᵢ), the exact stick
+    /// test of [`FrictionSolver::solve`]; otherwise it breaks away and the
+    /// step is the kinetic one, [`FrictionSolver::solve`] with `kinetic`
+    /// (limits μ pᵢAᵢ, cell by cell at most the static ones, so the kinetic
+    /// step then slips too). Friction still only removes energy: the object
+    /// either stays at rest or takes the kinetic step, which does.
+    pub fn solve_from_rest(
+        &mut self,
+        kinetic: &FrictionCells<'_>,
+        static_cells: &FrictionCells<'_>,
+        mass: [f64; 3],
+        z_free: [f64; 3],
+        h: f64,
+    ) -> FrictionStep {
+        let (total, mx, my) = limit_sums(static_cells);
+        let mut iterations = 0;
+        if math::is_positive(total) {
+            let w = [
+                mass[0] * z_free[0],
+                mass[1] * z_free[1],
+                mass[2] * z_free[2],
+            ];
+            let centroid = [mx / total, my / total];
+            if self
+                .slip_direction(static_cells, w, h, total, centroid, &mut iterations)
+                .is_none()
+            {
+                self.last_slip = [0.0; 3];
+                return FrictionStep {
+                    z: [0.0; 3],
+                    stuck: true,
+                    converged: true,
+                    iterations,
+                };
+            }
+        }
+        let mut r = self.solve(kinetic, mass, z_free, h);
+        r.iterations += iterations;
+        r
     }
 
     /// None if the wrench `w` (times 1/h) lies inside the limit surface
@@ -520,6 +557,18 @@ impl FrictionSolver {
         }
         (z, false, iterations)
     }
+}
+
+/// Σcᵢ and the first moments Σcᵢρᵢ of the limits (the pressure centroid the
+/// stick test needs), in one pass.
+fn limit_sums(cells: &FrictionCells<'_>) -> (f64, f64, f64) {
+    let (mut total, mut mx, mut my) = (0.0, 0.0, 0.0);
+    for ((&c, &x), &y) in cells.limit.iter().zip(cells.x).zip(cells.y) {
+        total += c;
+        mx += c * x;
+        my += c * y;
+    }
+    (total, mx, my)
 }
 
 /// ½ (z − z_free)ᵀ M (z − z_free).

@@ -37,6 +37,7 @@ impl ModelParams {
                 shape: Shape::Disk { radius: 0.034 },
                 mass: 0.048,
                 mu: 0.6,
+                mu_static: None,
             },
             plate: PlateGeometry::default(),
             gravity: crate::STANDARD_GRAVITY,
@@ -181,6 +182,7 @@ pub struct Model {
     sx: Vec<f64>,
     sy: Vec<f64>,
     limit: Vec<f64>,
+    limit_static: Vec<f64>,
     on_plate: Vec<bool>,
 }
 
@@ -205,6 +207,7 @@ impl Model {
             sx: vec![0.0; n],
             sy: vec![0.0; n],
             limit: vec![0.0; n],
+            limit_static: vec![0.0; n],
             on_plate: vec![true; n],
         })
     }
@@ -338,7 +341,32 @@ impl Model {
             y: &self.sy,
             limit: &self.limit,
         };
-        let r = self.solver.solve(&cells, mass, z_free, h);
+        let mu_static = self.params.object.static_friction();
+        let at_rest = state.vx == 0.0 && state.vy == 0.0 && state.omega == 0.0;
+        let r = if at_rest && mu_static > self.params.object.mu {
+            // At rest with static friction above kinetic: the stick test uses
+            // the static limits μ_s pᵢAᵢ, a break-away slides on the kinetic.
+            friction_limits(
+                field,
+                m,
+                self.mass.area,
+                mu_static,
+                &self.rx,
+                &self.ry,
+                &self.patch.area,
+                if all_on { None } else { Some(&self.on_plate) },
+                &mut self.limit_static,
+            );
+            let static_cells = FrictionCells {
+                x: &self.sx,
+                y: &self.sy,
+                limit: &self.limit_static,
+            };
+            self.solver
+                .solve_from_rest(&cells, &static_cells, mass, z_free, h)
+        } else {
+            self.solver.solve(&cells, mass, z_free, h)
+        };
         let z = r.z;
         if !(z[0].is_finite() && z[1].is_finite() && z[2].is_finite()) {
             // Never hand a non-finite state on (only reachable with absurd,

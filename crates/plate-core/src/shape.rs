@@ -375,24 +375,56 @@ const MAX_MASS_KG: f64 = 1000.0;
 /// Largest friction coefficient accepted.
 const MAX_MU: f64 = 5.0;
 
-/// A thin uniform object: its shape, mass and Coulomb friction coefficient
-/// against the plate (paper Assumption 5: static = kinetic).
+/// A thin uniform object: its shape, mass and Coulomb friction coefficients
+/// against the plate. The paper's Assumption 5 (static = kinetic) is the
+/// default; [`ObjectParams::with_mu_static`] sets a larger static one.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ObjectParams {
     /// Outline.
     pub shape: Shape,
     /// Mass \[kg\], in (0, 1000].
     pub mass: f64,
-    /// Friction coefficient μ \[-\], in \[0, 5\].
+    /// Kinetic friction coefficient μ (μ_k) \[-\], in \[0, 5\]: the friction
+    /// of sliding (eqs. (6), (8)).
     pub mu: f64,
+    /// Static friction coefficient μ_s \[-\], in \[μ, 5\], or `None` for
+    /// μ_s = μ (the default: the paper's model, bit for bit). It decides
+    /// whether an object at rest on the plate starts to slide: the
+    /// thresholds of eqs. (1) and (2) become |Ẍ| > μ_s g and |Θ| > atan μ_s.
+    /// `None` follows `mu` when `mu` is changed.
+    pub mu_static: Option<f64>,
 }
 
 impl ObjectParams {
-    /// Validates and builds the object.
+    /// Validates and builds the object, with static friction equal to
+    /// kinetic (`mu_static = mu`).
     pub fn new(shape: Shape, mass: f64, mu: f64) -> Result<Self> {
-        let p = Self { shape, mass, mu };
+        let p = Self {
+            shape,
+            mass,
+            mu,
+            mu_static: None,
+        };
         p.validate()?;
         Ok(p)
+    }
+
+    /// The same object with static friction coefficient `mu_static`, in
+    /// \[μ, 5\] (a static coefficient below the kinetic one would let
+    /// friction push a sliding object faster when it stops, so it is refused).
+    pub fn with_mu_static(self, mu_static: f64) -> Result<Self> {
+        let p = Self {
+            mu_static: Some(mu_static),
+            ..self
+        };
+        p.validate()?;
+        Ok(p)
+    }
+
+    /// The static friction coefficient in force: `mu_static`, or `mu` when
+    /// it is `None`.
+    pub fn static_friction(&self) -> f64 {
+        self.mu_static.unwrap_or(self.mu)
     }
 
     /// Checks every field (the fields are public, so a struct literal can
@@ -411,6 +443,15 @@ impl ObjectParams {
             MAX_MU,
             "mu in [0, 5]",
         )?;
+        if let Some(mu_static) = self.mu_static {
+            in_range(
+                "static friction coefficient mu_static [-]",
+                mu_static,
+                self.mu,
+                MAX_MU,
+                "mu_static in [mu, 5]: at least the kinetic coefficient mu",
+            )?;
+        }
         match &self.shape {
             Shape::Disk { radius } => {
                 Shape::disk(*radius)?;
@@ -513,6 +554,12 @@ mod tests {
         let d = Shape::disk(0.03).unwrap();
         assert!(ObjectParams::new(d.clone(), 0.0, 0.5).is_err());
         assert!(ObjectParams::new(d.clone(), 0.1, -0.1).is_err());
-        assert!(ObjectParams::new(d, 0.1, f64::INFINITY).is_err());
+        assert!(ObjectParams::new(d.clone(), 0.1, f64::INFINITY).is_err());
+        let o = ObjectParams::new(d, 0.1, 0.5).unwrap();
+        assert_eq!((o.mu_static, o.static_friction()), (None, 0.5));
+        assert!(o.clone().with_mu_static(0.49).is_err());
+        assert!(o.clone().with_mu_static(f64::NAN).is_err());
+        assert!(o.clone().with_mu_static(5.1).is_err());
+        assert_eq!(o.with_mu_static(0.7).unwrap().static_friction(), 0.7);
     }
 }

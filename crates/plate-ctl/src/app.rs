@@ -165,7 +165,10 @@ pub fn setup(path: &Path) -> Result<Setup, AppError> {
         source,
     })?;
     let run = Config::parse(&text, &path.display().to_string())?.to_run()?;
-    let object = ObjectParams::new(shape(&run.shape)?, run.mass, run.mu)?;
+    let mut object = ObjectParams::new(shape(&run.shape)?, run.mass, run.mu)?;
+    if let Some(mu_static) = run.mu_static {
+        object = object.with_mu_static(mu_static)?;
+    }
     let [x_min, x_max, y_min, y_max] = run.plate;
     let model = ModelParams {
         object,

@@ -83,8 +83,11 @@ pub struct ObjectSection {
     pub vertices_mm: Option<Vec<[f64; 2]>>,
     /// Mass \[g\].
     pub mass_g: f64,
-    /// Coulomb friction coefficient μ \[-\].
+    /// Coulomb friction coefficient μ \[-\] (kinetic: the friction of sliding).
     pub mu: f64,
+    /// Static friction coefficient μ_s \[-\], at least `mu` (default: equal
+    /// to `mu`, the paper's model).
+    pub mu_static: Option<f64>,
 }
 
 /// `\[plate\]`: the plate's extent in Σm.
@@ -245,8 +248,10 @@ pub struct RunConfig {
     pub shape: ShapeSpec,
     /// Mass \[kg\].
     pub mass: f64,
-    /// μ \[-\].
+    /// μ (kinetic) \[-\].
     pub mu: f64,
+    /// μ_s (static, ≥ μ) \[-\], if set (otherwise equal to μ).
+    pub mu_static: Option<f64>,
     /// Plate x_min, x_max, y_min, y_max \[m\].
     pub plate: [f64; 4],
     /// X stroke \[m\], speed \[m/s\], accel \[m/s²\].
@@ -449,6 +454,16 @@ impl Config {
         };
         let mass = Checker::pos("object.mass_g", o.mass_g, 10_000.0, "g")? * 1e-3;
         let mu = Checker::range("object.mu", o.mu, 0.01, 2.0, "between 0.01 and 2")?;
+        let mu_static = match o.mu_static {
+            None => None,
+            Some(v) => Some(Checker::range(
+                "object.mu_static",
+                v,
+                mu,
+                2.0,
+                &format!("between object.mu = {mu} (static friction is at least kinetic) and 2"),
+            )?),
+        };
 
         let p = &self.plate;
         for (k, v) in [
@@ -654,6 +669,7 @@ impl Config {
             shape,
             mass,
             mu,
+            mu_static,
             plate,
             x_limits,
             theta_limits,
@@ -780,5 +796,24 @@ mod tests {
         assert!(e.contains("goal.x_mm") && e.contains("170"), "{e}");
         let e = with("mu = 0.6 ", "mu = \"high\" ").unwrap_err().to_string();
         assert!(e.contains("mu") && e.contains("invalid type"), "{e}");
+    }
+
+    #[test]
+    fn mu_static_defaults_to_mu_and_is_at_least_mu() {
+        let c = with("mu = 0.6 ", "mu = 0.6 ").unwrap();
+        assert_eq!(c.mu_static, None);
+        let c = with("mu = 0.6 ", "mu = 0.5\nmu_static = 0.7 ").unwrap();
+        assert_eq!((c.mu, c.mu_static), (0.5, Some(0.7)));
+        let e = with("mu = 0.6 ", "mu = 0.6\nmu_static = 0.5 ")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("object.mu_static") && e.contains("0.5") && e.contains("at least kinetic"),
+            "{e}"
+        );
+        let e = with("mu = 0.6 ", "mu = 0.6\nmu_static = 2.5 ")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("object.mu_static") && e.contains("2.5"), "{e}");
     }
 }

@@ -108,12 +108,22 @@ pub fn object(obj: &Bound<'_, PyAny>) -> PyResult<ObjectParams> {
         )
     })?;
     let s = shape(&shape_obj)?;
-    ObjectParams::new(
-        s,
-        attr_f64(obj, "Object", "mass")?,
-        attr_f64(obj, "Object", "mu")?,
-    )
-    .py_err(py)
+    let mu = attr_f64(obj, "Object", "mu")?;
+    let mu_static = opt_attr_f64(obj, "Object", "mu_static")?;
+    ObjectParams::new(s, attr_f64(obj, "Object", "mass")?, mu)
+        .and_then(|o| match mu_static {
+            Some(v) => o.with_mu_static(v),
+            None => Ok(o),
+        })
+        .py_err(py)
+}
+
+/// `obj.<name>` as a float, or None when the attribute is absent or None.
+fn opt_attr_f64(obj: &Bound<'_, PyAny>, owner: &str, name: &str) -> PyResult<Option<f64>> {
+    match obj.getattr(name) {
+        Ok(v) if !v.is_none() => attr_f64(obj, owner, name).map(Some),
+        _ => Ok(None),
+    }
 }
 
 /// A `hyperplate.Plate`.
