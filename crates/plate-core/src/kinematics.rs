@@ -48,7 +48,16 @@ impl PlateKinematics {
     /// `r = (x, y, 0)` with velocity `v = (vx, vy, 0)` relative to the plate.
     #[inline]
     pub fn specific_force(&self, r: [f64; 2], v: [f64; 2]) -> Vector3<f64> {
-        let r3 = Vector3::new(r[0], r[1], 0.0);
+        self.specific_force_at_height(r, 0.0, v)
+    }
+
+    /// `b(r, v)` for a point at height `z` \[m\] above the plate,
+    /// `r = (x, y, z)`, moving at `v = (vx, vy, 0)` relative to the plate (the
+    /// centre of mass of an object with thickness: its Euler and centripetal
+    /// terms see r_z = z).
+    #[inline]
+    pub fn specific_force_at_height(&self, r: [f64; 2], z: f64, v: [f64; 2]) -> Vector3<f64> {
+        let r3 = Vector3::new(r[0], r[1], z);
         let v3 = Vector3::new(v[0], v[1], 0.0);
         let w = self.angular_velocity;
         self.gravity

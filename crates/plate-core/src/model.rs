@@ -10,7 +10,7 @@ use crate::kinematics::PlateKinematics;
 use crate::math;
 use crate::patch::{ContactPatch, PatchResolution};
 use crate::plate::{PlateGeometry, PlateState};
-use crate::pressure::{NormalField, friction_limits};
+use crate::pressure::{NormalField, PressureSummary, friction_limits, no_tension_limits};
 use crate::shape::{MassProperties, ObjectParams, Shape};
 
 /// Everything the model needs, in SI.
@@ -38,6 +38,7 @@ impl ModelParams {
                 mass: 0.048,
                 mu: 0.6,
                 mu_static: None,
+                com_height: 0.0,
             },
             plate: PlateGeometry::default(),
             gravity: crate::STANDARD_GRAVITY,
@@ -157,6 +158,10 @@ pub struct StepReport {
     pub normal_force: f64,
     /// Smallest pressure over the supported patch \[Pa\] (negative on lift-off).
     pub min_pressure: f64,
+    /// Centre of pressure: where the normal force acts, as an offset from
+    /// the centre of mass in Σm \[m\] (for an object with thickness it moves
+    /// against the in-plane force the contact applies, by h·F/N).
+    pub centre_of_pressure: [f64; 2],
     /// Friction force on the object in Σm \[N\] (the impulse of the step / h).
     pub friction_force: [f64; 2],
     /// Friction moment about the centre of mass, counter-clockwise \[N m\].
@@ -184,6 +189,37 @@ pub struct Model {
     limit: Vec<f64>,
     limit_static: Vec<f64>,
     on_plate: Vec<bool>,
+    in_contact: Vec<bool>,
+}
+
+/// The normal field tilted by the moment of an in-plane contact force `f`
+/// \[N\] applied `height` \[m\] below the centre of mass: the pressure's
+/// moments about the centre of mass change by −h f (moment balance of a body
+/// that does not tilt), carried by a linear term γ·ρ with
+/// `[[I_y, I_xy], [I_xy, I_x]] γ = −h f` (`moments` = \[I_x, I_y, I_xy\] at the
+/// heading).
+fn tilted_field(field: NormalField, height: f64, f: [f64; 2], moments: [f64; 3]) -> NormalField {
+    let [i_x, i_y, i_xy] = moments;
+    let det = i_y * i_x - i_xy * i_xy;
+    let (rx, ry) = (-height * f[0], -height * f[1]);
+    NormalField {
+        alpha: field.alpha,
+        beta_x: field.beta_x + (i_x * rx - i_xy * ry) / det,
+        beta_y: field.beta_y + (i_y * ry - i_xy * rx) / det,
+    }
+}
+
+/// Centre of pressure of the full field `(m/A) a_n` (offset from the centre
+/// of mass, Σm \[m\]): its moments ∫ρ a_n dm over the normal force m a_n(0).
+fn centre_of_pressure(field: NormalField, mass: f64, moments: [f64; 3]) -> [f64; 2] {
+    let [i_x, i_y, i_xy] = moments;
+    if !math::is_positive(field.alpha) {
+        return [0.0; 2];
+    }
+    let mx = field.beta_x * i_y + field.beta_y * i_xy;
+    let my = field.beta_x * i_xy + field.beta_y * i_x;
+    let n = mass * field.alpha;
+    [mx / n, my / n]
 }
 
 /// Longest step accepted \[s\].
@@ -209,6 +245,7 @@ impl Model {
             limit: vec![0.0; n],
             limit_static: vec![0.0; n],
             on_plate: vec![true; n],
+            in_contact: vec![true; n],
         })
     }
 
@@ -296,67 +333,64 @@ impl Model {
         }
         // The non-contact specific force is affine in the offset ρ (with the
         // point's velocity V_t + ω ẑ×ρ): sample it at ρ = 0, L x̂, L ŷ.
+        let com_height = self.params.object.com_height;
         let b_at = |rho: [f64; 2]| {
             let r = [state.x + rho[0], state.y + rho[1]];
             let v = [
                 state.vx - state.omega * rho[1],
                 state.vy + state.omega * rho[0],
             ];
-            kin.specific_force(r, v)
+            kin.specific_force_at_height(r, com_height, v)
         };
         let b0 = b_at([0.0, 0.0]);
         let bx = b_at([l, 0.0]);
         let by = b_at([0.0, l]);
-        let field = NormalField {
+        let thin_field = NormalField {
             alpha: -b0.z,
             beta_x: -(bx.z - b0.z) / l,
             beta_y: -(by.z - b0.z) / l,
         };
-        let summary = friction_limits(
-            field,
-            m,
-            self.mass.area,
-            self.params.object.mu,
-            &self.rx,
-            &self.ry,
-            &self.patch.area,
-            if all_on { None } else { Some(&self.on_plate) },
-            &mut self.limit,
-        );
+        let th = state.theta;
+        let (i_x, i_y, i_xy) = (self.mass.i_x(th), self.mass.i_y(th), self.mass.i_xy(th));
+        // With thickness the contact's in-plane force F, applied at the plane,
+        // h below the centre of mass, tilts the pressure. First F of sticking,
+        // −m b_t(0); after a slip, the friction force of the step.
+        let thick = com_height > 0.0;
+        let mut field = if thick {
+            tilted_field(
+                thin_field,
+                com_height,
+                [-m * b0.x, -m * b0.y],
+                [i_x, i_y, i_xy],
+            )
+        } else {
+            thin_field
+        };
+        let mu = self.params.object.mu;
+        let mut summary = self.fill_limits(field, mu, all_on, false);
+        let mut tipped = thick && !self.supports(state, field, [i_x, i_y, i_xy]);
         // In-plane body force: F = m b_t(0); moment about the centre of mass
         // of the linear part B ρ: B_yx I_y − B_xy I_x + (B_yy − B_xx) I_xy.
         let (bxx, byx) = ((bx.x - b0.x) / l, (bx.y - b0.y) / l);
         let (bxy, byy) = ((by.x - b0.x) / l, (by.y - b0.y) / l);
-        let th = state.theta;
-        let moment =
-            byx * self.mass.i_y(th) - bxy * self.mass.i_x(th) + (byy - bxx) * self.mass.i_xy(th);
+        let moment = byx * i_y - bxy * i_x + (byy - bxx) * i_xy;
         let z_free = [
             state.vx + h * b0.x,
             state.vy + h * b0.y,
             l * (state.omega + h * moment / iz),
         ];
         let mass = [m, m, iz / (l * l)];
-        let cells = FrictionCells {
-            x: &self.sx,
-            y: &self.sy,
-            limit: &self.limit,
-        };
         let mu_static = self.params.object.static_friction();
         let at_rest = state.vx == 0.0 && state.vy == 0.0 && state.omega == 0.0;
-        let r = if at_rest && mu_static > self.params.object.mu {
+        let mut r = if at_rest && mu_static > mu {
             // At rest with static friction above kinetic: the stick test uses
             // the static limits μ_s pᵢAᵢ, a break-away slides on the kinetic.
-            friction_limits(
-                field,
-                m,
-                self.mass.area,
-                mu_static,
-                &self.rx,
-                &self.ry,
-                &self.patch.area,
-                if all_on { None } else { Some(&self.on_plate) },
-                &mut self.limit_static,
-            );
+            self.fill_limits(field, mu_static, all_on, true);
+            let cells = FrictionCells {
+                x: &self.sx,
+                y: &self.sy,
+                limit: &self.limit,
+            };
             let static_cells = FrictionCells {
                 x: &self.sx,
                 y: &self.sy,
@@ -365,8 +399,32 @@ impl Model {
             self.solver
                 .solve_from_rest(&cells, &static_cells, mass, z_free, h)
         } else {
+            let cells = FrictionCells {
+                x: &self.sx,
+                y: &self.sy,
+                limit: &self.limit,
+            };
             self.solver.solve(&cells, mass, z_free, h)
         };
+        if thick && !r.stuck {
+            // Sliding: the tipping moment is that of the friction force
+            // actually applied; one corrector pass with it.
+            let z = r.z;
+            let f = [m * (z[0] - z_free[0]) / h, m * (z[1] - z_free[1]) / h];
+            if f[0].is_finite() && f[1].is_finite() {
+                field = tilted_field(thin_field, com_height, f, [i_x, i_y, i_xy]);
+                summary = self.fill_limits(field, mu, all_on, false);
+                tipped = !self.supports(state, field, [i_x, i_y, i_xy]);
+                let cells = FrictionCells {
+                    x: &self.sx,
+                    y: &self.sy,
+                    limit: &self.limit,
+                };
+                let it = r.iterations;
+                r = self.solver.solve(&cells, mass, z_free, h);
+                r.iterations += it;
+            }
+        }
         let z = r.z;
         if !(z[0].is_finite() && z[1].is_finite() && z[2].is_finite()) {
             // Never hand a non-finite state on (only reachable with absurd,
@@ -377,7 +435,7 @@ impl Model {
             });
         }
         let report = StepReport {
-            status: if summary.lift_off {
+            status: if summary.lift_off || tipped {
                 ContactStatus::LiftOff
             } else if r.stuck {
                 ContactStatus::Stick
@@ -386,6 +444,7 @@ impl Model {
             },
             normal_force: summary.normal_force,
             min_pressure: summary.min_pressure,
+            centre_of_pressure: centre_of_pressure(field, m, [i_x, i_y, i_xy]),
             friction_force: [m * (z[0] - z_free[0]) / h, m * (z[1] - z_free[1]) / h],
             friction_moment: iz * (z[2] - z_free[2]) / (l * h),
             iterations: r.iterations,
@@ -403,6 +462,74 @@ impl Model {
         Ok(report)
     }
 
+    /// Fills the kinetic (or, with `static_limits`, the static) friction
+    /// limits μ pᵢAᵢ for `field`: the linear field of the thin object, or for
+    /// an object with thickness the no-tension field (an edge may lift).
+    fn fill_limits(
+        &mut self,
+        field: NormalField,
+        mu: f64,
+        all_on: bool,
+        static_limits: bool,
+    ) -> PressureSummary {
+        let on_plate = if all_on {
+            None
+        } else {
+            Some(&self.on_plate[..])
+        };
+        let limit = if static_limits {
+            &mut self.limit_static
+        } else {
+            &mut self.limit
+        };
+        if self.params.object.com_height > 0.0 {
+            let s = no_tension_limits(
+                field,
+                self.mass.mass,
+                self.mass.area,
+                mu,
+                &self.rx,
+                &self.ry,
+                &self.patch.area,
+                on_plate,
+                &mut self.in_contact,
+                limit,
+            );
+            PressureSummary {
+                normal_force: s.normal_force,
+                min_pressure: s.min_pressure,
+                supported_cells: s.contact_cells,
+                lift_off: !math::is_positive(s.normal_force),
+            }
+        } else {
+            friction_limits(
+                field,
+                self.mass.mass,
+                self.mass.area,
+                mu,
+                &self.rx,
+                &self.ry,
+                &self.patch.area,
+                on_plate,
+                limit,
+            )
+        }
+    }
+
+    /// Whether the centre of pressure of `field` lies on the object's
+    /// footprint and on the plate: the support polygon of a rigid base. Out
+    /// of it no pressure can hold the object upright: it tips over.
+    fn supports(&self, state: &ObjectState, field: NormalField, moments: [f64; 3]) -> bool {
+        if !math::is_positive(field.alpha) {
+            return false;
+        }
+        let [cx, cy] = centre_of_pressure(field, self.mass.mass, moments);
+        let (s, c) = math::sin_cos(state.theta);
+        let body = [c * cx + s * cy, -s * cx + c * cy];
+        self.params.object.shape.contains(body)
+            && self.params.plate.contains(state.x + cx, state.y + cy)
+    }
+
     fn fall(&mut self, state: &mut ObjectState) -> StepReport {
         self.fallen = true;
         state.vx = 0.0;
@@ -412,6 +539,7 @@ impl Model {
             status: ContactStatus::Fell,
             normal_force: 0.0,
             min_pressure: 0.0,
+            centre_of_pressure: [0.0; 2],
             friction_force: [0.0; 2],
             friction_moment: 0.0,
             iterations: 0,

@@ -150,6 +150,148 @@ pub fn friction_limits(
     }
 }
 
+/// What [`no_tension_limits`] found.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NoTensionSummary {
+    /// Total normal force N \[N\].
+    pub normal_force: f64,
+    /// Smallest pressure over the cells in contact \[Pa\] (0 where an edge
+    /// has lifted; negative only when no non-negative field exists).
+    pub min_pressure: f64,
+    /// Number of cells carrying pressure.
+    pub contact_cells: usize,
+    /// Whether a non-negative linear field over a subset of the supported
+    /// cells carries the force and both moments.
+    pub matched: bool,
+}
+
+/// Fills `limit[i] = μ pᵢ Aᵢ` with the pressure of a rigid base on a
+/// contact that cannot pull (no tension): the linear field over the cells in
+/// contact that carries the same normal force and both moments as the full
+/// field `(m/A) a_n` over all cells, where the cells in contact are found by
+/// dropping, round after round, those where the field is negative (an edge
+/// lifts and the base rocks on the rest; for a rectangle the classic
+/// triangular pressure once the centre of pressure leaves the middle third).
+/// While the field is non-negative everywhere this is the field of
+/// [`friction_limits`]. When no such field exists (the centre of pressure
+/// is outside the cells, or within half a cell of the edge) the last
+/// field's positive part, scaled to carry the normal force, is used and
+/// `matched` is false. `active` is scratch space, one flag per cell.
+#[allow(clippy::too_many_arguments)]
+pub fn no_tension_limits(
+    field: NormalField,
+    mass: f64,
+    area: f64,
+    mu: f64,
+    rx: &[f64],
+    ry: &[f64],
+    cell_area: &[f64],
+    on_plate: Option<&[bool]>,
+    active: &mut [bool],
+    limit: &mut [f64],
+) -> NoTensionSummary {
+    let n = rx
+        .len()
+        .min(ry.len())
+        .min(cell_area.len())
+        .min(limit.len())
+        .min(active.len());
+    let normal_force = mass * field.alpha;
+    let k = mass / area;
+    let mut t = [0.0; 3];
+    for i in 0..n {
+        let (x, y, a) = (rx[i], ry[i], cell_area[i]);
+        let an = field.alpha + field.beta_x * x + field.beta_y * y;
+        t[0] += k * an * a;
+        t[1] += k * an * a * x;
+        t[2] += k * an * a * y;
+        active[i] = on_plate.is_none_or(|o| o[i]);
+    }
+    if !math::is_positive(normal_force) {
+        limit[..n].iter_mut().for_each(|l| *l = 0.0);
+        return NoTensionSummary {
+            normal_force,
+            min_pressure: f64::NEG_INFINITY,
+            contact_cells: 0,
+            matched: false,
+        };
+    }
+    let mut coef = None;
+    let mut matched = false;
+    // Each round drops at least one cell, so n rounds always end it; a cap
+    // keeps the worst case bounded (the active set settles in a few rounds).
+    for _ in 0..64 {
+        let mut s = [0.0; 6];
+        for i in 0..n {
+            if active[i] {
+                let (x, y, a) = (rx[i], ry[i], cell_area[i]);
+                s[0] += a;
+                s[1] += a * x;
+                s[2] += a * y;
+                s[3] += a * x * x;
+                s[4] += a * x * y;
+                s[5] += a * y * y;
+            }
+        }
+        let Some(p) = solve3(
+            [[s[0], s[1], s[2]], [s[1], s[3], s[4]], [s[2], s[4], s[5]]],
+            t,
+        ) else {
+            break;
+        };
+        coef = Some(p);
+        let mut dropped = false;
+        for i in 0..n {
+            if active[i] && p[0] + p[1] * rx[i] + p[2] * ry[i] < 0.0 {
+                active[i] = false;
+                dropped = true;
+            }
+        }
+        if !dropped {
+            matched = true;
+            break;
+        }
+    }
+    let mut min_p = f64::INFINITY;
+    let mut carried = 0.0;
+    let mut contact = 0;
+    for i in 0..n {
+        let p = match coef {
+            Some(c) if active[i] => c[0] + c[1] * rx[i] + c[2] * ry[i],
+            // No field at all (a single row of cells left): carry the force
+            // evenly over what is still in contact.
+            None if active[i] => normal_force / area,
+            _ => 0.0,
+        };
+        if active[i] || matched {
+            min_p = min_p.min(p);
+        }
+        let pos = p.max(0.0);
+        if pos > 0.0 {
+            contact += 1;
+        }
+        carried += pos * cell_area[i];
+        limit[i] = pos;
+    }
+    let scale = if matched || !math::is_positive(carried) {
+        1.0
+    } else {
+        normal_force / carried
+    };
+    for l in limit[..n].iter_mut() {
+        *l *= mu * scale;
+    }
+    for i in 0..n {
+        limit[i] *= cell_area[i];
+    }
+    NoTensionSummary {
+        normal_force,
+        min_pressure: if min_p.is_finite() { min_p } else { 0.0 },
+        contact_cells: contact,
+        matched,
+    }
+}
+
 /// Solves a 3×3 system by Cramer's rule; None when (nearly) singular.
 fn solve3(a: [[f64; 3]; 3], b: [f64; 3]) -> Option<[f64; 3]> {
     let det = |m: [[f64; 3]; 3]| {

@@ -393,6 +393,13 @@ pub struct ObjectParams {
     /// thresholds of eqs. (1) and (2) become |Ẍ| > μ_s g and |Θ| > atan μ_s.
     /// `None` follows `mu` when `mu` is changed.
     pub mu_static: Option<f64>,
+    /// Height h of the centre of mass above the contact plane \[m\], in
+    /// \[0, 10\] (default 0: the paper's thin object, Assumption 2). The
+    /// in-plane force the contact applies at the plane then tilts the
+    /// pressure (load transfer m·h·a), and the plate's rotation terms act at
+    /// r_z = h. The footprint and the in-plane mass distribution are those of
+    /// the shape.
+    pub com_height: f64,
 }
 
 impl ObjectParams {
@@ -404,6 +411,7 @@ impl ObjectParams {
             mass,
             mu,
             mu_static: None,
+            com_height: 0.0,
         };
         p.validate()?;
         Ok(p)
@@ -417,6 +425,14 @@ impl ObjectParams {
             mu_static: Some(mu_static),
             ..self
         };
+        p.validate()?;
+        Ok(p)
+    }
+
+    /// The same object with its centre of mass at height `com_height` \[m\]
+    /// above the contact plane, in \[0, 10\].
+    pub fn with_com_height(self, com_height: f64) -> Result<Self> {
+        let p = Self { com_height, ..self };
         p.validate()?;
         Ok(p)
     }
@@ -452,6 +468,13 @@ impl ObjectParams {
                 "mu_static in [mu, 5]: at least the kinetic coefficient mu",
             )?;
         }
+        in_range(
+            "centre-of-mass height com_height [m]",
+            self.com_height,
+            0.0,
+            MAX_SIZE_M,
+            "a height in [0, 10] m",
+        )?;
         match &self.shape {
             Shape::Disk { radius } => {
                 Shape::disk(*radius)?;
@@ -560,6 +583,9 @@ mod tests {
         assert!(o.clone().with_mu_static(0.49).is_err());
         assert!(o.clone().with_mu_static(f64::NAN).is_err());
         assert!(o.clone().with_mu_static(5.1).is_err());
+        assert!(o.clone().with_com_height(-1e-3).is_err());
+        assert!(o.clone().with_com_height(f64::NAN).is_err());
+        assert_eq!(o.clone().with_com_height(0.01).unwrap().com_height, 0.01);
         assert_eq!(o.with_mu_static(0.7).unwrap().static_friction(), 0.7);
     }
 }
