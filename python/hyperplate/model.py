@@ -145,12 +145,17 @@ class Object:
             at rest must overcome to start sliding (eq. 1: ``|Ẍ| > mu_static g``,
             eq. 2: ``|Θ| > atan mu_static``). Default ``None``: equal to ``mu``
             (the paper's model).
+        com_height: height of the centre of mass above the contact plane [m]
+            (≥ 0; default 0, the paper's thin object). The in-plane force of
+            the contact then shifts the pressure (load transfer), an edge may
+            lift, and a tip-over is reported as ``ContactStatus.LIFT_OFF``.
     """
 
     shape: Shape
     mass: float
     mu: float
     mu_static: float | None = None
+    com_height: float = 0.0
 
     def __post_init__(self) -> None:
         _check_shape_type("Object.shape", self.shape)
@@ -158,10 +163,13 @@ class Object:
         object.__setattr__(self, "mu", real("Object.mu", self.mu))
         if self.mu_static is not None:
             object.__setattr__(self, "mu_static", real("Object.mu_static", self.mu_static))
+        object.__setattr__(self, "com_height", real("Object.com_height", self.com_height))
         _native.check_object(self)
 
     def __repr__(self) -> str:
         extra = "" if self.mu_static is None else f", mu_static={fmt(self.mu_static)}"
+        if self.com_height != 0.0:
+            extra += f", com_height={fmt(self.com_height)}"
         return f"Object(shape={self.shape!r}, mass={fmt(self.mass)}, mu={fmt(self.mu)}{extra})"
 
     def inertia_z(self) -> float:
@@ -267,7 +275,9 @@ class Model:
         coefficient, if set, is kept."""
         o = self.object
         return Model(
-            object=Object(shape=o.shape, mass=o.mass, mu=mu, mu_static=o.mu_static),
+            object=Object(
+                shape=o.shape, mass=o.mass, mu=mu, mu_static=o.mu_static, com_height=o.com_height
+            ),
             plate=self.plate,
             gravity=self.gravity,
             cells_across=self.cells_across,

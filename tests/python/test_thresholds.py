@@ -127,3 +127,18 @@ def test_mu_static_is_validated_and_shown() -> None:
     o = hp.Object(shape=hp.Disk(radius=0.034), mass=0.048, mu=0.5, mu_static=0.7)
     assert "mu_static=0.7" in repr(o)
     assert hp.Model(object=o).with_mu(0.6).object.mu_static == 0.7
+
+
+def test_com_height_tips_a_block_at_atan_b_over_h() -> None:
+    # A 40 × 20 mm block with its centre of mass 20 mm up (b/h = 0.5 < μ = 0.8)
+    # tips over at tan Θ = b/h, before it can slide: exact to 1e-4 rad.
+    block = hp.Object(shape=hp.Rectangle(length=0.04, width=0.02), mass=0.1, mu=0.8, com_height=0.02)
+    model = hp.Model(object=block)
+    tip = np.arctan(0.5)
+    below = hp.simulate(model, hp.ConstantPlate(theta=tip - 1e-4), (0.05, 0.0, 0.0), duration=0.2)
+    assert np.all(below.status == hp.ContactStatus.STICK)
+    above = hp.simulate(model, hp.ConstantPlate(theta=tip + 1e-4), (0.05, 0.0, 0.0), steps=1)
+    assert above.status[-1] == hp.ContactStatus.LIFT_OFF
+    with pytest.raises(hp.OutOfRangeError, match="com_height"):
+        hp.Object(shape=hp.Disk(radius=0.034), mass=0.048, mu=0.6, com_height=-0.001)
+    assert "com_height=0.02" in repr(block)

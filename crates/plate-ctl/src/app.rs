@@ -169,6 +169,7 @@ pub fn setup(path: &Path) -> Result<Setup, AppError> {
     if let Some(mu_static) = run.mu_static {
         object = object.with_mu_static(mu_static)?;
     }
+    let object = object.with_com_height(run.com_height)?;
     let [x_min, x_max, y_min, y_max] = run.plate;
     let model = ModelParams {
         object,

@@ -88,6 +88,9 @@ pub struct ObjectSection {
     /// Static friction coefficient μ_s \[-\], at least `mu` (default: equal
     /// to `mu`, the paper's model).
     pub mu_static: Option<f64>,
+    /// Height of the centre of mass above the contact plane \[mm\]
+    /// (default 0: a thin object).
+    pub com_height_mm: Option<f64>,
 }
 
 /// `\[plate\]`: the plate's extent in Σm.
@@ -252,6 +255,8 @@ pub struct RunConfig {
     pub mu: f64,
     /// μ_s (static, ≥ μ) \[-\], if set (otherwise equal to μ).
     pub mu_static: Option<f64>,
+    /// Centre-of-mass height above the contact plane \[m\].
+    pub com_height: f64,
     /// Plate x_min, x_max, y_min, y_max \[m\].
     pub plate: [f64; 4],
     /// X stroke \[m\], speed \[m/s\], accel \[m/s²\].
@@ -465,6 +470,19 @@ impl Config {
             )?),
         };
 
+        let com_height = match o.com_height_mm {
+            None => 0.0,
+            Some(v) => {
+                Checker::range(
+                    "object.com_height_mm",
+                    v,
+                    0.0,
+                    1000.0,
+                    "between 0 and 1000 mm",
+                )? * 1e-3
+            }
+        };
+
         let p = &self.plate;
         for (k, v) in [
             ("plate.x_min_mm", p.x_min_mm),
@@ -670,6 +688,7 @@ impl Config {
             mass,
             mu,
             mu_static,
+            com_height,
             plate,
             x_limits,
             theta_limits,
@@ -815,5 +834,19 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("object.mu_static") && e.contains("2.5"), "{e}");
+    }
+
+    #[test]
+    fn com_height_is_in_mm_and_checked() {
+        assert_eq!(with("mu = 0.6 ", "mu = 0.6 ").unwrap().com_height, 0.0);
+        let c = with("mu = 0.6 ", "mu = 0.6\ncom_height_mm = 5.0 ").unwrap();
+        assert_eq!(c.com_height, 0.005);
+        let e = with("mu = 0.6 ", "mu = 0.6\ncom_height_mm = -1.0 ")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("object.com_height_mm") && e.contains("-1") && e.contains("between 0"),
+            "{e}"
+        );
     }
 }

@@ -110,11 +110,13 @@ pub fn object(obj: &Bound<'_, PyAny>) -> PyResult<ObjectParams> {
     let s = shape(&shape_obj)?;
     let mu = attr_f64(obj, "Object", "mu")?;
     let mu_static = opt_attr_f64(obj, "Object", "mu_static")?;
+    let com_height = opt_attr_f64(obj, "Object", "com_height")?.unwrap_or(0.0);
     ObjectParams::new(s, attr_f64(obj, "Object", "mass")?, mu)
         .and_then(|o| match mu_static {
             Some(v) => o.with_mu_static(v),
             None => Ok(o),
         })
+        .and_then(|o| o.with_com_height(com_height))
         .py_err(py)
 }
 
