@@ -183,3 +183,33 @@ fn rotation_experiment_with_thickness() {
     .unwrap();
     assert_eq!(rates[0].1, r0.object);
 }
+
+#[test]
+fn friction_alone_never_adds_energy_with_thickness() {
+    // Level plate at rest, h = 10 mm: the friction force tilts the pressure
+    // every step, and the step is still a proximal map of a norm.
+    let mut model = block(0.06, 0.02, 0.5, 0.01);
+    let mp = *model.mass_properties();
+    let ke = |s: &ObjectState| {
+        0.5 * mp.mass * (s.vx * s.vx + s.vy * s.vy) + 0.5 * mp.i_z * s.omega * s.omega
+    };
+    let mut s = ObjectState {
+        vx: -0.2,
+        vy: 0.15,
+        omega: 12.0,
+        ..ObjectState::at_rest(0.0, 0.0, 0.4)
+    };
+    let mut e = ke(&s);
+    for _ in 0..3000 {
+        let r = model.step(&mut s, &PlateState::default(), 1e-3).unwrap();
+        assert_ne!(
+            r.status,
+            ContactStatus::LiftOff,
+            "h μ = 5 mm < 10 mm: stands"
+        );
+        let e2 = ke(&s);
+        assert!(e2 <= e, "energy rose: {e} -> {e2}");
+        e = e2;
+    }
+    assert_eq!(e, 0.0, "comes to rest exactly");
+}
