@@ -95,6 +95,10 @@ pub struct SceneParams {
     /// Second moments of the object's footprint about its centre of mass,
     /// per unit mass, in its body frame: (∫x² dm, ∫y² dm, ∫xy dm) / m \[m²\].
     pub second_moments: [f64; 3],
+    /// Height of the centre of mass above the contact plane \[m\], in
+    /// \[0, 1\] (0: the paper's thin object). The body's origin stays on the
+    /// contact plane under the centre of mass, the balls at its bottom face.
+    pub com_height: f64,
     /// Where the contact balls are.
     pub layout: ContactLayout,
     /// The plate rectangle.
@@ -214,6 +218,12 @@ impl SceneParams {
             "0 < mu <= 2",
         )?;
         check("gravity", self.gravity, self.gravity > 0.0, "> 0 m/s^2")?;
+        check(
+            "com_height",
+            self.com_height,
+            (0.0..=1.0).contains(&self.com_height),
+            "0 <= com_height <= 1 m",
+        )?;
         let [sxx, syy, sxy] = self.second_moments;
         check("second_moments.xx", sxx, sxx > 0.0, "> 0 m^2")?;
         check("second_moments.yy", syy, syy > 0.0, "> 0 m^2")?;
@@ -327,7 +337,8 @@ impl Scene {
             Vector::new(-m * sxy, m * sxx, 0.0),
             Vector::new(0.0, 0.0, m * (sxx + syy)),
         );
-        let mprops = MassProperties::with_inertia_matrix(Vector::ZERO, m, inertia);
+        let com = Vector::new(0.0, 0.0, params.com_height);
+        let mprops = MassProperties::with_inertia_matrix(com, m, inertia);
         let object_body = world.bodies.insert(
             RigidBodyBuilder::dynamic()
                 .additional_mass_properties(mprops)
@@ -413,7 +424,16 @@ impl Scene {
         let body = &mut self.world.bodies[self.object_body];
         body.set_position(pos, true);
         let v_rel = pp.rotation * Vector::new(velocity[0], velocity[1], 0.0);
-        body.set_linvel(plate_point_velocity(&plate, pos.translation) + v_rel, true);
+        // rapier's linear velocity is the centre of mass's: for a raised
+        // centre of mass, the plate's velocity there (a relative spin about
+        // the body's z axis moves it no faster than the origin below it).
+        let h = self.params.com_height;
+        let at = if h > 0.0 {
+            pos.transform_point(Vector::new(0.0, 0.0, h))
+        } else {
+            pos.translation
+        };
+        body.set_linvel(plate_point_velocity(&plate, at) + v_rel, true);
         let w_rel = pp.rotation * Vector::new(0.0, 0.0, velocity[2]);
         body.set_angvel(Vector::new(plate.theta_dot, 0.0, 0.0) + w_rel, true);
         self.plate = plate;
@@ -512,8 +532,17 @@ impl Scene {
         let d = heading - prev;
         let wrapped = d - (d / core::f64::consts::TAU).round() * core::f64::consts::TAU;
         self.theta_unwrapped = prev + wrapped;
-        let v = pp.rotation.inverse()
-            * (body.linvel() - plate_point_velocity(&self.plate, pos.translation));
+        // The velocity of the origin (on the contact plane): rapier's linear
+        // velocity is that of the centre of mass, h above it.
+        let h = self.params.com_height;
+        let v_origin = if h > 0.0 {
+            let com = pos.transform_point(Vector::new(0.0, 0.0, h));
+            body.linvel() - body.angvel().cross(com - pos.translation)
+        } else {
+            body.linvel()
+        };
+        let v =
+            pp.rotation.inverse() * (v_origin - plate_point_velocity(&self.plate, pos.translation));
         let w =
             pp.rotation.inverse() * (body.angvel() - Vector::new(self.plate.theta_dot, 0.0, 0.0));
         Measured {

@@ -123,6 +123,7 @@ pub fn scene_params(object: &ObjectParams, rep: &Representation) -> Result<Scene
         mass: object.mass,
         mu: object.mu,
         second_moments: layout::second_moments(&object.shape),
+        com_height: object.com_height,
         layout: ContactLayout::for_shape(&object.shape, rep.balls, rep.ball_radius)?,
         plate: PlateRect {
             x_min: g.x_min,
@@ -594,6 +595,89 @@ pub fn rotation_rectangle(rep: &Representation) -> Result<Row, SimError> {
             "rapier's too-weak spin braking (spin-friction row) plus its 2 % low μ: rapier turns ~40 % faster",
         ),
     )
+}
+
+/// Thickness: the paper's rotation experiment with the disk's centre of
+/// mass raised by h = 2, 5, 10 mm (a genuinely thick body in rapier: balls
+/// at its bottom face, the centre of mass h above them). Compared: the
+/// ratio rate(h) / rate(0) in each simulator, within 5 percentage points
+/// (each simulator's own rate(0) divides out their known difference at
+/// h = 0).
+///
+/// # Errors
+/// Either simulator's error.
+pub fn rotation_thickness(rep: &Representation) -> Result<Vec<Row>, SimError> {
+    let traj = paper_rotation();
+    let (d, t0) = ROTATION_RUN;
+    let rates = |h: f64| -> Result<(f64, f64), SimError> {
+        let mut case = Case::paper_disk([0.05, 0.0, 0.0]);
+        case.object = case.object.with_com_height(h)?;
+        Ok((
+            run_core(&case, &traj, d)?.rate(t0, d),
+            run_rapier(&case, rep, &traj, d)?.rate(t0, d),
+        ))
+    };
+    let (core0, rapier0) = rates(0.0)?;
+    let mut rows = Vec::new();
+    for h_mm in [2.0, 5.0, 10.0] {
+        let (core, rapier) = rates(h_mm * 1e-3)?;
+        rows.push(Row {
+            scenario: format!("rotation, paper disk with its centre of mass {h_mm} mm up"),
+            quantity: "rate(h) / rate(0) [-]",
+            paper: None,
+            core: core / core0,
+            rapier: rapier / rapier0,
+            tolerance: Tolerance::Absolute(0.05),
+            note: "5 percentage points of rate(0): the thickness effect, each simulator's own \
+                   rate(0) divided out"
+                .into(),
+            known_gap: None,
+        });
+    }
+    Ok(rows)
+}
+
+/// Thickness: the tilt at which a block 40 × 40 mm with its centre of mass
+/// 30 mm up (b/h = 2/3 < μ = 0.8) tips over, before it could slide: plate-core's
+/// lift-off against rapier's tilt (by bisection over 0.3 s runs on a held
+/// tilt; closed form atan(b/h) = 33.69°). rapier's balls sit at cell
+/// centres, so its support is narrower than the footprint by half a ball
+/// spacing: 600 balls (1.6 mm apart) keep that under 5 %.
+///
+/// # Errors
+/// Either simulator's error.
+pub fn tipping_threshold(rep: &Representation) -> Result<Row, SimError> {
+    let (b, h) = (0.02, 0.03);
+    let object =
+        ObjectParams::new(Shape::rectangle(2.0 * b, 2.0 * b)?, 0.1, 0.8)?.with_com_height(h)?;
+    let case = Case {
+        object,
+        start: [0.05, 0.0, 0.0],
+        velocity: [0.0; 3],
+    };
+    let fine = Representation { balls: 600, ..*rep };
+    let duration = 0.3;
+    let (lo, hi) = (25f64.to_radians(), 38f64.to_radians());
+    let hold = |th: f64| ConstantAcceleration {
+        x_ddot: 0.0,
+        theta: th,
+    };
+    let core = bisect(lo, hi, 10, |th| {
+        Ok(run_core(&case, &hold(th), duration)?.lifted > 0)
+    })?;
+    let rapier = bisect(lo, hi, 10, |th| {
+        Ok(run_rapier(&case, &fine, &hold(th), duration)?.lifted > 0)
+    })?;
+    Ok(Row {
+        scenario: "tipping threshold, block 40 × 40 mm, h = 30 mm, μ = 0.8".into(),
+        quantity: "|Θ| at tip-over [deg]",
+        paper: Some((b / h).atan().to_degrees()),
+        core: core.to_degrees(),
+        rapier: rapier.to_degrees(),
+        tolerance: Tolerance::Relative(0.05),
+        note: "bisection on a held tilt, 0.3 s runs; 5 %".into(),
+        known_gap: None,
+    })
 }
 
 /// The paper's footnote: a thin stick (80 × 2 mm, 20 g) along x_m has

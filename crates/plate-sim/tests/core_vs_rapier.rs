@@ -188,3 +188,26 @@ fn ball_loads_carry_the_pressure_gradient_of_eq3() {
     show(&r);
     assert!(r.pass(), "{r:?}");
 }
+
+#[test]
+fn thickness_changes_the_rotation_rate_alike() {
+    // A raised centre of mass (h = 2, 5, 10 mm) speeds the disk up in both
+    // simulators by the same fraction of its own h = 0 rate, within 5
+    // percentage points (measured: +6.5/+5.1, +19.5/+16.9, +52.0/+49.0 %).
+    for r in validation::rotation_thickness(&rep()).unwrap() {
+        show(&r);
+        assert!(r.pass(), "{r:?}");
+        assert!(r.core > 1.0 && r.rapier > 1.0, "{r:?}");
+    }
+}
+
+#[test]
+fn tipping_threshold_agrees() {
+    // b/h = 2/3 < μ = 0.8: the block tips at atan(b/h) = 33.69° (plate-core:
+    // exact), rapier within 5 % (measured 32.38°, −3.9 %: its support is the
+    // ball centres, half a ball spacing inside the footprint).
+    let r = validation::tipping_threshold(&rep()).unwrap();
+    show(&r);
+    assert!(r.pass(), "{r:?}");
+    assert!((r.core - r.paper.unwrap()).abs() < 0.01, "{r:?}");
+}

@@ -80,6 +80,15 @@ fn run(args: Args) -> Result<bool, SimError> {
         print_row(&row);
         rows.push(row);
     }
+    if wanted("thickness") {
+        for row in validation::rotation_thickness(&rep)? {
+            print_row(&row);
+            rows.push(row);
+        }
+        let row = validation::tipping_threshold(&rep)?;
+        print_row(&row);
+        rows.push(row);
+    }
     if wanted("goal_set") {
         for row in validation::goal_set_rows(&rep)? {
             print_row(&row);
