@@ -257,6 +257,33 @@ impl Shape {
         }
     }
 
+    /// Smallest width \[m\]: the least distance between two parallel lines
+    /// that enclose the shape (a disk's diameter, a rectangle's shorter side,
+    /// a convex polygon's least edge-to-vertex height).
+    pub fn min_width(&self) -> f64 {
+        match self {
+            Shape::Disk { radius } => 2.0 * radius,
+            Shape::Rectangle { length, width } => length.min(*width),
+            Shape::Polygon(p) => {
+                // For a convex polygon the narrowest strip has one side along
+                // an edge, and its width is the farthest vertex from that edge.
+                let v = p.vertices();
+                let n = v.len();
+                let mut best = f64::INFINITY;
+                for i in 0..n {
+                    let (a, b) = (v[i], v[(i + 1) % n]);
+                    let (ex, ey) = (b[0] - a[0], b[1] - a[1]);
+                    let len = math::hypot(ex, ey);
+                    let far = v.iter().fold(0.0_f64, |m, q| {
+                        m.max(math::abs((q[0] - a[0]) * ey - (q[1] - a[1]) * ex) / len)
+                    });
+                    best = best.min(far);
+                }
+                best
+            }
+        }
+    }
+
     /// Whether the body-frame point `p` \[m\] lies inside or on the outline.
     pub fn contains(&self, p: [f64; 2]) -> bool {
         match self {
@@ -348,24 +375,72 @@ const MAX_MASS_KG: f64 = 1000.0;
 /// Largest friction coefficient accepted.
 const MAX_MU: f64 = 5.0;
 
-/// A thin uniform object: its shape, mass and Coulomb friction coefficient
-/// against the plate (paper Assumption 5: static = kinetic).
+/// A thin uniform object: its shape, mass and Coulomb friction coefficients
+/// against the plate. The paper's Assumption 5 (static = kinetic) is the
+/// default; [`ObjectParams::with_mu_static`] sets a larger static one.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ObjectParams {
     /// Outline.
     pub shape: Shape,
     /// Mass \[kg\], in (0, 1000].
     pub mass: f64,
-    /// Friction coefficient μ \[-\], in \[0, 5\].
+    /// Kinetic friction coefficient μ (μ_k) \[-\], in \[0, 5\]: the friction
+    /// of sliding (eqs. (6), (8)).
     pub mu: f64,
+    /// Static friction coefficient μ_s \[-\], in \[μ, 5\], or `None` for
+    /// μ_s = μ (the default: the paper's model, bit for bit). It decides
+    /// whether an object at rest on the plate starts to slide: the
+    /// thresholds of eqs. (1) and (2) become |Ẍ| > μ_s g and |Θ| > atan μ_s.
+    /// `None` follows `mu` when `mu` is changed.
+    pub mu_static: Option<f64>,
+    /// Height h of the centre of mass above the contact plane \[m\], in
+    /// \[0, 10\] (default 0: the paper's thin object, Assumption 2). The
+    /// in-plane force the contact applies at the plane then tilts the
+    /// pressure (load transfer m·h·a), and the plate's rotation terms act at
+    /// r_z = h. The footprint and the in-plane mass distribution are those of
+    /// the shape.
+    pub com_height: f64,
 }
 
 impl ObjectParams {
-    /// Validates and builds the object.
+    /// Validates and builds the object, with static friction equal to
+    /// kinetic (`mu_static = mu`).
     pub fn new(shape: Shape, mass: f64, mu: f64) -> Result<Self> {
-        let p = Self { shape, mass, mu };
+        let p = Self {
+            shape,
+            mass,
+            mu,
+            mu_static: None,
+            com_height: 0.0,
+        };
         p.validate()?;
         Ok(p)
+    }
+
+    /// The same object with static friction coefficient `mu_static`, in
+    /// \[μ, 5\] (a static coefficient below the kinetic one would let
+    /// friction push a sliding object faster when it stops, so it is refused).
+    pub fn with_mu_static(self, mu_static: f64) -> Result<Self> {
+        let p = Self {
+            mu_static: Some(mu_static),
+            ..self
+        };
+        p.validate()?;
+        Ok(p)
+    }
+
+    /// The same object with its centre of mass at height `com_height` \[m\]
+    /// above the contact plane, in \[0, 10\].
+    pub fn with_com_height(self, com_height: f64) -> Result<Self> {
+        let p = Self { com_height, ..self };
+        p.validate()?;
+        Ok(p)
+    }
+
+    /// The static friction coefficient in force: `mu_static`, or `mu` when
+    /// it is `None`.
+    pub fn static_friction(&self) -> f64 {
+        self.mu_static.unwrap_or(self.mu)
     }
 
     /// Checks every field (the fields are public, so a struct literal can
@@ -383,6 +458,22 @@ impl ObjectParams {
             0.0,
             MAX_MU,
             "mu in [0, 5]",
+        )?;
+        if let Some(mu_static) = self.mu_static {
+            in_range(
+                "static friction coefficient mu_static [-]",
+                mu_static,
+                self.mu,
+                MAX_MU,
+                "mu_static in [mu, 5]: at least the kinetic coefficient mu",
+            )?;
+        }
+        in_range(
+            "centre-of-mass height com_height [m]",
+            self.com_height,
+            0.0,
+            MAX_SIZE_M,
+            "a height in [0, 10] m",
         )?;
         match &self.shape {
             Shape::Disk { radius } => {
@@ -486,6 +577,15 @@ mod tests {
         let d = Shape::disk(0.03).unwrap();
         assert!(ObjectParams::new(d.clone(), 0.0, 0.5).is_err());
         assert!(ObjectParams::new(d.clone(), 0.1, -0.1).is_err());
-        assert!(ObjectParams::new(d, 0.1, f64::INFINITY).is_err());
+        assert!(ObjectParams::new(d.clone(), 0.1, f64::INFINITY).is_err());
+        let o = ObjectParams::new(d, 0.1, 0.5).unwrap();
+        assert_eq!((o.mu_static, o.static_friction()), (None, 0.5));
+        assert!(o.clone().with_mu_static(0.49).is_err());
+        assert!(o.clone().with_mu_static(f64::NAN).is_err());
+        assert!(o.clone().with_mu_static(5.1).is_err());
+        assert!(o.clone().with_com_height(-1e-3).is_err());
+        assert!(o.clone().with_com_height(f64::NAN).is_err());
+        assert_eq!(o.clone().with_com_height(0.01).unwrap().com_height, 0.01);
+        assert_eq!(o.with_mu_static(0.7).unwrap().static_friction(), 0.7);
     }
 }

@@ -123,8 +123,14 @@ pub struct ObjectSection {
     pub vertices_mm: Option<Vec<[f64; 2]>>,
     /// Mass \[g\].
     pub mass_g: f64,
-    /// Coulomb friction coefficient μ \[-\].
+    /// Coulomb friction coefficient μ \[-\] (kinetic: the friction of sliding).
     pub mu: f64,
+    /// Static friction coefficient μ_s \[-\], at least `mu` (default: equal
+    /// to `mu`, the paper's model).
+    pub mu_static: Option<f64>,
+    /// Height of the centre of mass above the contact plane \[mm\]
+    /// (default 0: a thin object).
+    pub com_height_mm: Option<f64>,
 }
 
 /// `\[plate\]`: the plate's extent in Σm.
@@ -285,8 +291,12 @@ pub struct RunConfig {
     pub shape: ShapeSpec,
     /// Mass \[kg\].
     pub mass: f64,
-    /// μ \[-\].
+    /// μ (kinetic) \[-\].
     pub mu: f64,
+    /// μ_s (static, ≥ μ) \[-\], if set (otherwise equal to μ).
+    pub mu_static: Option<f64>,
+    /// Centre-of-mass height above the contact plane \[m\].
+    pub com_height: f64,
     /// Plate x_min, x_max, y_min, y_max \[m\].
     pub plate: [f64; 4],
     /// X stroke \[m\], speed \[m/s\], accel \[m/s²\].
@@ -491,6 +501,29 @@ impl Config {
         };
         let mass = Checker::pos("object.mass_g", o.mass_g, 10_000.0, "g")? * 1e-3;
         let mu = Checker::range("object.mu", o.mu, 0.01, 2.0, "between 0.01 and 2")?;
+        let mu_static = match o.mu_static {
+            None => None,
+            Some(v) => Some(Checker::range(
+                "object.mu_static",
+                v,
+                mu,
+                2.0,
+                &format!("between object.mu = {mu} (static friction is at least kinetic) and 2"),
+            )?),
+        };
+
+        let com_height = match o.com_height_mm {
+            None => 0.0,
+            Some(v) => {
+                Checker::range(
+                    "object.com_height_mm",
+                    v,
+                    0.0,
+                    1000.0,
+                    "between 0 and 1000 mm",
+                )? * 1e-3
+            }
+        };
 
         let p = &self.plate;
         for (k, v) in [
@@ -727,6 +760,8 @@ impl Config {
             shape,
             mass,
             mu,
+            mu_static,
+            com_height,
             plate,
             x_limits,
             theta_limits,
@@ -854,5 +889,38 @@ mod tests {
         assert!(e.contains("goal.x_mm") && e.contains("170"), "{e}");
         let e = with("mu = 0.6 ", "mu = \"high\" ").unwrap_err().to_string();
         assert!(e.contains("mu") && e.contains("invalid type"), "{e}");
+    }
+
+    #[test]
+    fn mu_static_defaults_to_mu_and_is_at_least_mu() {
+        let c = with("mu = 0.6 ", "mu = 0.6 ").unwrap();
+        assert_eq!(c.mu_static, None);
+        let c = with("mu = 0.6 ", "mu = 0.5\nmu_static = 0.7 ").unwrap();
+        assert_eq!((c.mu, c.mu_static), (0.5, Some(0.7)));
+        let e = with("mu = 0.6 ", "mu = 0.6\nmu_static = 0.5 ")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("object.mu_static") && e.contains("0.5") && e.contains("at least kinetic"),
+            "{e}"
+        );
+        let e = with("mu = 0.6 ", "mu = 0.6\nmu_static = 2.5 ")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("object.mu_static") && e.contains("2.5"), "{e}");
+    }
+
+    #[test]
+    fn com_height_is_in_mm_and_checked() {
+        assert_eq!(with("mu = 0.6 ", "mu = 0.6 ").unwrap().com_height, 0.0);
+        let c = with("mu = 0.6 ", "mu = 0.6\ncom_height_mm = 5.0 ").unwrap();
+        assert_eq!(c.com_height, 0.005);
+        let e = with("mu = 0.6 ", "mu = 0.6\ncom_height_mm = -1.0 ")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("object.com_height_mm") && e.contains("-1") && e.contains("between 0"),
+            "{e}"
+        );
     }
 }
