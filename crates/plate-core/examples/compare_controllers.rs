@@ -218,6 +218,8 @@ fn main() {
                 },
                 mass: 0.048,
                 mu: 0.6,
+                mu_static: None,
+                com_height: 0.0,
             }
         }
         "hexagon" => {
@@ -232,6 +234,8 @@ fn main() {
                 shape: Shape::polygon(&v).unwrap(),
                 mass: 0.048,
                 mu: 0.6,
+                mu_static: None,
+                com_height: 0.0,
             };
         }
         o => panic!("unknown object {o}"),
@@ -407,6 +411,10 @@ fn main() {
             );
             fell += o.fell as usize;
             lifted += o.lifted as usize;
+            if o.lifted && lifted <= 3 {
+                let t = o.res.events.iter().find(|e| e.kind == EventKind::LiftOff).map(|e| e.tick);
+                println!("  {kind} lift-off #{k} at tick {t:?}: {s:?} -> {g:?} plant mu {mu:.3}");
+            }
             mu_err.push((o.mu / mu - 1.0).abs());
             match o.settled {
                 Some(t) if t <= horizon && !o.fell => times.push(t),

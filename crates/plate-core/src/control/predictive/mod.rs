@@ -166,7 +166,7 @@ impl Default for PredictiveTuning {
             y_tilt_max_fraction: 0.97,
             y_hold_max: 0.3,
             y_liftoff_fraction: 0.5,
-            min_support: 0.05,
+            min_support: 0.15,
             mu_band_initial: 0.35,
             mu_band_min: 0.06,
             mu_band_shrink: 0.5,
@@ -664,12 +664,16 @@ impl PredictiveController {
 
     /// Ends the μ fit of the segment that just ended.
     fn fit_mu(&mut self) {
-        if let Some(m) = self.mu_fit.finish(self.tuning.sigma_position) {
+        if let Some((m, confirmed)) = self.mu_fit.finish(self.tuning.sigma_position) {
             let lo = 0.4 * self.params.mu;
             let hi = (2.0 * self.params.mu).min(2.0);
             let m = m.clamp(lo, hi);
             self.mu = (self.mu + self.tuning.mu_fit_gain * (m - self.mu)).clamp(lo, hi);
-            self.band = (self.band * self.tuning.mu_band_shrink).max(self.tuning.mu_band_min);
+            // the band narrows only around an estimate the frames confirmed:
+            // a fit at the edge of its reach says μ is further off still
+            if confirmed {
+                self.band = (self.band * self.tuning.mu_band_shrink).max(self.tuning.mu_band_min);
+            }
             let _ = self.observer.model.set_mu(self.mu);
         }
     }

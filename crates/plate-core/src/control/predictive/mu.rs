@@ -99,8 +99,10 @@ impl MuFit {
     }
 
     /// Ends the window: the best-fitting μ, if the window could tell it
-    /// (the copies' mean squared separation above `(k σ)²`).
-    pub fn finish(&mut self, sigma: f64) -> Option<f64> {
+    /// (the copies' mean squared separation above `(3 σ)²`), and whether it
+    /// lies between the outer copies (a confirmed estimate; outside, the
+    /// fit only says which way μ lies, by at least its step).
+    pub fn finish(&mut self, sigma: f64) -> Option<(f64, bool)> {
         let was = self.active;
         self.active = false;
         if !was || self.frames < 10 {
@@ -120,6 +122,6 @@ impl MuFit {
         } else {
             2.0
         };
-        Some(self.mus[1] * (1.0 + self.spread * x))
+        Some((self.mus[1] * (1.0 + self.spread * x), libm::fabs(x) <= 1.0))
     }
 }
