@@ -352,7 +352,62 @@ impl Config {
 
     /// Range checks every value and converts to SI.
     pub fn to_run(&self) -> Result<RunConfig, ConfigError> {
-        let o = &self.object;
+        // Section by section, in the order the errors are reported.
+        let object = self.object.to_si()?;
+        let plate = self.plate.to_si()?;
+        let limits = self.limits.to_si()?;
+        let sensor = self.sensor.to_si()?;
+        let start = pose_si(
+            "start",
+            [self.start.x_mm, self.start.y_mm, self.start.theta_deg],
+            &self.plate,
+        )?;
+        let g = &self.goal;
+        let goal = pose_si("goal", [g.x_mm, g.y_mm, g.theta_deg], &self.plate)?;
+        let tol = g.tolerances_si()?;
+        let timing = self.timing.to_si()?;
+        let model = self.model.to_si()?;
+        Ok(RunConfig {
+            shape: object.shape,
+            mass: object.mass,
+            mu: object.mu,
+            plate,
+            x_limits: limits.x,
+            theta_limits: limits.theta,
+            sensor_rate_hz: sensor.rate_hz,
+            sensor_latency: sensor.latency,
+            noise_xy: sensor.noise_xy,
+            noise_theta: sensor.noise_theta,
+            dropout: sensor.dropout,
+            seed: self.sensor.seed,
+            start,
+            goal,
+            tol_position: tol.position,
+            tol_angle: tol.angle,
+            ctl_tol_position: tol.ctl_position,
+            ctl_tol_angle: tol.ctl_angle,
+            duration: timing.duration,
+            hold: timing.hold,
+            plant_timeout: timing.plant_timeout,
+            fast_plant_timeout: timing.fast_plant_timeout,
+            reply_wait: timing.reply_wait,
+            log_queue: timing.log_queue,
+            gravity: model.gravity,
+            cells_across: model.cells_across,
+        })
+    }
+}
+
+/// `[object]` in SI units.
+struct ObjectSi {
+    shape: ShapeSpec,
+    mass: f64,
+    mu: f64,
+}
+
+impl ObjectSection {
+    fn to_si(&self) -> Result<ObjectSi, ConfigError> {
+        let o = self;
         let mm = 1e-3;
         let shape = match o.shape.as_str() {
             "disk" => {
@@ -449,8 +504,15 @@ impl Config {
         };
         let mass = Checker::pos("object.mass_g", o.mass_g, 10_000.0, "g")? * 1e-3;
         let mu = Checker::range("object.mu", o.mu, 0.01, 2.0, "between 0.01 and 2")?;
+        Ok(ObjectSi { shape, mass, mu })
+    }
+}
 
-        let p = &self.plate;
+impl PlateSection {
+    /// x_min, x_max, y_min, y_max \[m\].
+    fn to_si(&self) -> Result<[f64; 4], ConfigError> {
+        let p = self;
+        let mm = 1e-3;
         for (k, v) in [
             ("plate.x_min_mm", p.x_min_mm),
             ("plate.x_max_mm", p.x_max_mm),
@@ -485,8 +547,20 @@ impl Config {
             p.y_min_mm * mm,
             p.y_max_mm * mm,
         ];
+        Ok(plate)
+    }
+}
 
-        let l = &self.limits;
+/// `[limits]` in SI units: stroke, speed, acceleration of X and of Θ.
+struct LimitsSi {
+    x: [f64; 3],
+    theta: [f64; 3],
+}
+
+impl LimitsSection {
+    fn to_si(&self) -> Result<LimitsSi, ConfigError> {
+        let l = self;
+        let mm = 1e-3;
         let x_limits = [
             Checker::pos("limits.x_stroke_mm", l.x_stroke_mm, 500.0, "mm")? * mm,
             Checker::pos("limits.x_speed_m_s", l.x_speed_m_s, 10.0, "m/s")?,
@@ -507,8 +581,26 @@ impl Config {
                 "rad/s²",
             )?,
         ];
+        Ok(LimitsSi {
+            x: x_limits,
+            theta: theta_limits,
+        })
+    }
+}
 
-        let s = &self.sensor;
+/// `[sensor]` in SI units (the seed is taken as it is).
+struct SensorSi {
+    rate_hz: f64,
+    latency: f64,
+    noise_xy: f64,
+    noise_theta: f64,
+    dropout: f64,
+}
+
+impl SensorSection {
+    fn to_si(&self) -> Result<SensorSi, ConfigError> {
+        let s = self;
+        let mm = 1e-3;
         let sensor_rate_hz = Checker::range(
             "sensor.rate_hz",
             s.rate_hz,
@@ -545,43 +637,61 @@ impl Config {
             0.9,
             "a probability between 0 and 0.9",
         )?;
+        Ok(SensorSi {
+            rate_hz: sensor_rate_hz,
+            latency: sensor_latency,
+            noise_xy,
+            noise_theta,
+            dropout,
+        })
+    }
+}
 
-        let inside = |key: &str, v: f64, lo: f64, hi: f64| {
-            if v.is_finite() && v > lo && v < hi {
-                Ok(v)
-            } else {
-                Err(value_err(
-                    key,
-                    v,
-                    format!("strictly inside the plate, between {lo} and {hi} mm"),
-                ))
-            }
-        };
-        let start = [
-            inside("start.x_mm", self.start.x_mm, p.x_min_mm, p.x_max_mm)? * mm,
-            inside("start.y_mm", self.start.y_mm, p.y_min_mm, p.y_max_mm)? * mm,
-            Checker::range(
-                "start.theta_deg",
-                self.start.theta_deg,
-                -3600.0,
-                3600.0,
-                "a finite angle between -3600 and 3600 deg",
-            )?
-            .to_radians(),
-        ];
-        let g = &self.goal;
-        let goal = [
-            inside("goal.x_mm", g.x_mm, p.x_min_mm, p.x_max_mm)? * mm,
-            inside("goal.y_mm", g.y_mm, p.y_min_mm, p.y_max_mm)? * mm,
-            Checker::range(
-                "goal.theta_deg",
-                g.theta_deg,
-                -3600.0,
-                3600.0,
-                "a finite angle between -3600 and 3600 deg",
-            )?
-            .to_radians(),
-        ];
+/// A pose `[section]` (`start` or `goal`: x_mm, y_mm, theta_deg) in SI
+/// units, its position strictly inside `plate`.
+fn pose_si(
+    section: &str,
+    [x_mm, y_mm, theta_deg]: [f64; 3],
+    p: &PlateSection,
+) -> Result<[f64; 3], ConfigError> {
+    let mm = 1e-3;
+    let inside = |key: &str, v: f64, lo: f64, hi: f64| {
+        if v.is_finite() && v > lo && v < hi {
+            Ok(v)
+        } else {
+            Err(value_err(
+                key,
+                v,
+                format!("strictly inside the plate, between {lo} and {hi} mm"),
+            ))
+        }
+    };
+    Ok([
+        inside(&format!("{section}.x_mm"), x_mm, p.x_min_mm, p.x_max_mm)? * mm,
+        inside(&format!("{section}.y_mm"), y_mm, p.y_min_mm, p.y_max_mm)? * mm,
+        Checker::range(
+            &format!("{section}.theta_deg"),
+            theta_deg,
+            -3600.0,
+            3600.0,
+            "a finite angle between -3600 and 3600 deg",
+        )?
+        .to_radians(),
+    ])
+}
+
+/// The tolerances of `[goal]` in SI units.
+struct TolerancesSi {
+    position: f64,
+    angle: f64,
+    ctl_position: f64,
+    ctl_angle: f64,
+}
+
+impl GoalSection {
+    fn tolerances_si(&self) -> Result<TolerancesSi, ConfigError> {
+        let g = self;
+        let mm = 1e-3;
         let tol_position = Checker::pos("goal.tolerance_mm", g.tolerance_mm, 20.0, "mm")? * mm;
         let tol_angle =
             Checker::pos("goal.tolerance_deg", g.tolerance_deg, 45.0, "deg")?.to_radians();
@@ -606,8 +716,28 @@ impl Config {
             ),
         )?
         .to_radians();
+        Ok(TolerancesSi {
+            position: tol_position,
+            angle: tol_angle,
+            ctl_position: ctl_tol_position,
+            ctl_angle: ctl_tol_angle,
+        })
+    }
+}
 
-        let t = &self.timing;
+/// `[timing]` in SI units.
+struct TimingSi {
+    duration: f64,
+    hold: f64,
+    plant_timeout: f64,
+    fast_plant_timeout: f64,
+    reply_wait: f64,
+    log_queue: usize,
+}
+
+impl TimingSection {
+    fn to_si(&self) -> Result<TimingSi, ConfigError> {
+        let t = self;
         let duration = Checker::pos("timing.duration_s", t.duration_s, 3600.0, "s")?;
         let hold = Checker::range("timing.hold_s", t.hold_s, 0.0, 60.0, "between 0 and 60 s")?;
         let plant_timeout = Checker::range(
@@ -638,45 +768,40 @@ impl Config {
                 "between 16 and 1000000 records",
             ));
         }
-        let gravity = Checker::range(
-            "model.gravity_m_s2",
-            self.model.gravity_m_s2,
-            0.1,
-            100.0,
-            "between 0.1 and 100 m/s²",
-        )?;
-        if let Some(c) = self.model.cells_across
-            && !(2..=200).contains(&c)
-        {
-            return Err(value_err("model.cells_across", c, "between 2 and 200"));
-        }
-        Ok(RunConfig {
-            shape,
-            mass,
-            mu,
-            plate,
-            x_limits,
-            theta_limits,
-            sensor_rate_hz,
-            sensor_latency,
-            noise_xy,
-            noise_theta,
-            dropout,
-            seed: s.seed,
-            start,
-            goal,
-            tol_position,
-            tol_angle,
-            ctl_tol_position,
-            ctl_tol_angle,
+        Ok(TimingSi {
             duration,
             hold,
             plant_timeout,
             fast_plant_timeout,
             reply_wait,
             log_queue: t.log_queue as usize,
+        })
+    }
+}
+
+/// `[model]` in SI units.
+struct ModelSi {
+    gravity: f64,
+    cells_across: Option<u32>,
+}
+
+impl ModelSection {
+    fn to_si(&self) -> Result<ModelSi, ConfigError> {
+        let gravity = Checker::range(
+            "model.gravity_m_s2",
+            self.gravity_m_s2,
+            0.1,
+            100.0,
+            "between 0.1 and 100 m/s²",
+        )?;
+        if let Some(c) = self.cells_across
+            && !(2..=200).contains(&c)
+        {
+            return Err(value_err("model.cells_across", c, "between 2 and 200"));
+        }
+        Ok(ModelSi {
             gravity,
-            cells_across: self.model.cells_across,
+            cells_across: self.cells_across,
         })
     }
 }
