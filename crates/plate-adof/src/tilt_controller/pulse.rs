@@ -5,6 +5,7 @@
 use core::f64::consts::PI;
 
 use crate::motion::Dof;
+use plate_core::control::predict::Slide;
 use plate_core::math;
 
 use super::*;
@@ -193,7 +194,7 @@ pub struct PulsePrediction {
 pub fn predict_pulse(p: &TiltParams, pulse: &Pulse, s0: f64) -> PulsePrediction {
     let h = p.dt;
     let sense = pulse.axis.sense();
-    let (mut s, mut v) = (s0, 0.0f64);
+    let mut slide = Slide { pos: s0, vel: 0.0 };
     let mut min_n = f64::INFINITY;
     let mut stop = 0.0;
     let n_steps = (pulse.duration() / h) as usize + 2000;
@@ -203,26 +204,21 @@ pub fn predict_pulse(p: &TiltParams, pulse: &Pulse, s0: f64) -> PulsePrediction 
         let (sq, cq) = math::sin_cos(q);
         // Along the axis: F = ± g sin Θ + Θ̇² s; normal
         // N = g cos Θ − sense (Θ̈ s + 2 Θ̇ v) (module docs).
+        let (s, v) = (slide.pos, slide.vel);
         let f = sense * p.g * sq + qd * qd * s;
         let n = p.g * cq - sense * (qdd * s + 2.0 * qd * v);
         min_n = min_n.min(n - math::abs(qdd) * p.radius);
-        let v_free = v + h * f;
-        let shrink = h * p.mu * n.max(0.0);
-        v = if math::abs(v_free) > shrink {
-            v_free - shrink * if v_free > 0.0 { 1.0 } else { -1.0 }
-        } else {
-            0.0
-        };
-        s += h * v;
-        if v != 0.0 {
+        // The plant's implicit Coulomb step on one axis (plate-core's own).
+        slide.step(f, n, p.mu, h);
+        if slide.vel != 0.0 {
             stop = t;
         }
-        if t > pulse.duration() && v == 0.0 {
+        if t > pulse.duration() && slide.vel == 0.0 {
             break;
         }
     }
     PulsePrediction {
-        travel: math::abs(s - s0),
+        travel: math::abs(slide.pos - s0),
         min_normal: min_n,
         stop_time: stop,
     }

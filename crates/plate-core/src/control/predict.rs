@@ -1,4 +1,5 @@
-//! One-dimensional Coulomb slide predictor: the primitives size a cycle with it.
+//! One-dimensional Coulomb slide predictor: the primitives size a cycle with
+//! it, and so does plate-adof's tilt controller ([`Slide`] is public for it).
 //!
 //! Along one plate axis, a thin object with Coulomb friction μ moves relative
 //! to the plate with `u̇ = f_t − μ f_n sgn(u)` (f_t the in-plane specific
@@ -14,7 +15,7 @@ use super::util::{abs, cos, sign, sin};
 
 /// Relative position and velocity of the object along one axis.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub(crate) struct Slide {
+pub struct Slide {
     /// Position \[m\] (absolute on the y axis, relative displacement on x).
     pub pos: f64,
     /// Velocity relative to the plate \[m/s\].
