@@ -56,37 +56,18 @@ def trajectory_states(trajectory: Any, t: NDArray[np.float64], /) -> NDArray[np.
 def read_log(path: str, /) -> dict[str, Any]: ...
 def read_transforms(path: str, topic: str, /) -> dict[str, Any]: ...
 
-# closed loop (limits: hyperplate.Limits, sensor: hyperplate.SensorModel;
-# tolerance [position m, angle rad]; goal [x, y, theta]; -1 = no early stop)
+# closed loop (spec: hyperplate.control._RunSpec with limits, tolerance,
+# axes, sensor, goal, max_ticks, stop_after (-1 = no early stop), controller_mu)
 def control_defaults() -> dict[str, float]: ...
 def check_limits(limits: Any, /) -> None: ...
 def check_sensor(sensor: Any, /) -> None: ...
-def run(
-    model: Any,
-    limits: Any,
-    tolerance: list[float],
-    axes: str,
-    sensor: Any,
-    goal: list[float],
-    initial: NDArray[np.float64],
-    max_ticks: int,
-    stop_after_done_ticks: int,
-    controller_mu: float | None,
-    /,
-) -> dict[str, Any]: ...
+def run(model: Any, spec: Any, initial: NDArray[np.float64], /) -> dict[str, Any]: ...
 def run_batch(
     model: Any,
-    limits: Any,
-    tolerance: list[float],
-    axes: str,
-    sensor: Any,
-    goal: list[float],
+    spec: Any,
     initial: NDArray[np.float64],
     mu: NDArray[np.float64],
     seed: NDArray[np.uint64],
-    max_ticks: int,
-    stop_after_done_ticks: int,
-    controller_mu: float | None,
     threads: int,
     record: bool,
     /,

@@ -373,7 +373,11 @@ def _run_from(d: dict[str, Any], goal: Goal, initial: ObjectState) -> Run:
 
 
 @dataclass(frozen=True)
-class _Common:
+class _RunSpec:
+    """Everything a closed-loop run needs besides the model and the initial
+    state, checked: the one typed argument the native ``run`` and
+    ``run_batch`` read (by attribute) instead of ten positional ones."""
+
     limits: Limits
     tolerance: Tolerance
     axes: str
@@ -405,7 +409,7 @@ def _common(
     duration: float,
     stop_after_done: float | None,
     controller_mu: float | None,
-) -> _Common:
+) -> _RunSpec:
     if not isinstance(model, Model):
         raise PlateTypeError(f"model: expected hyperplate.Model, got {type(model).__name__}")
     if isinstance(goal, Goal):
@@ -426,7 +430,7 @@ def _common(
     max_ticks = _ticks("duration", duration)
     stop = -1 if stop_after_done is None else _ticks("stop_after_done", stop_after_done)
     cmu = None if controller_mu is None else real("controller_mu", controller_mu)
-    return _Common(lim, tol, axes, sen, g, max_ticks, stop, cmu)
+    return _RunSpec(lim, tol, axes, sen, g, max_ticks, stop, cmu)
 
 
 def run(
@@ -469,10 +473,7 @@ def run(
     """
     c = _common(model, goal, limits, tolerance, axes, sensor, duration, stop_after_done, controller_mu)
     init = ObjectState.coerce(initial)
-    d = _native.run(
-        model, c.limits, [c.tolerance.position, c.tolerance.angle], c.axes, c.sensor,
-        [c.goal.x, c.goal.y, c.goal.theta], init.as_array(), c.max_ticks, c.stop_after, c.controller_mu,
-    )
+    d = _native.run(model, c, init.as_array())
     return _run_from(d, c.goal, init)
 
 
@@ -607,11 +608,7 @@ def run_batch(
     th = default_threads() if threads is None else i64("threads", threads)
     if not isinstance(record, (bool, np.bool_)):
         raise PlateTypeError(f"record: expected a bool, got {type(record).__name__}")
-    d = _native.run_batch(
-        model, c.limits, [c.tolerance.position, c.tolerance.angle], c.axes, c.sensor,
-        [c.goal.x, c.goal.y, c.goal.theta], init, mus, np.ascontiguousarray(seeds), c.max_ticks, c.stop_after,
-        c.controller_mu, th, bool(record),
-    )
+    d = _native.run_batch(model, c, init, mus, np.ascontiguousarray(seeds), th, bool(record))
     runs = None
     if record:
         runs = [_run_from(r, c.goal, ObjectState(*(float(v) for v in init[i]))) for i, r in enumerate(d["runs"])]

@@ -102,19 +102,76 @@ fn axes(py: Python<'_>, name: &str) -> PyResult<Axes> {
     }
 }
 
-#[allow(clippy::too_many_arguments)]
-fn setup(
-    py: Python<'_>,
-    model: &Bound<'_, PyAny>,
-    lim: &Bound<'_, PyAny>,
+/// The fields of a run spec (`hyperplate.control._RunSpec`, built and
+/// type-checked by the Python layer) that set a run up.
+struct Spec<'py> {
+    limits: Bound<'py, PyAny>,
     tolerance: [f64; 2],
-    axes_name: &str,
-    sens: &Bound<'_, PyAny>,
+    axes: String,
+    sensor: Bound<'py, PyAny>,
     goal: [f64; 3],
     max_ticks: i64,
     stop_after_done_ticks: i64,
+    controller_mu: Option<f64>,
+}
+
+impl<'py> Spec<'py> {
+    fn read(spec: &Bound<'py, PyAny>) -> PyResult<Spec<'py>> {
+        let py = spec.py();
+        let attr = |name: &str| {
+            spec.getattr(name)
+                .map_err(|_| type_error(py, format!("_RunSpec: expected an attribute {name:?}")))
+        };
+        let int = |name: &str| {
+            attr(name)?
+                .extract::<i64>()
+                .map_err(|_| type_error(py, format!("_RunSpec.{name}: expected an integer")))
+        };
+        let tol = attr("tolerance")?;
+        let goal = attr("goal")?;
+        Ok(Spec {
+            limits: attr("limits")?,
+            tolerance: [
+                attr_f64(&tol, "Tolerance", "position")?,
+                attr_f64(&tol, "Tolerance", "angle")?,
+            ],
+            axes: attr("axes")?
+                .extract::<String>()
+                .map_err(|_| type_error(py, "_RunSpec.axes: expected a str".to_string()))?,
+            sensor: attr("sensor")?,
+            goal: [
+                attr_f64(&goal, "Goal", "x")?,
+                attr_f64(&goal, "Goal", "y")?,
+                attr_f64(&goal, "Goal", "theta")?,
+            ],
+            max_ticks: int("max_ticks")?,
+            stop_after_done_ticks: int("stop_after")?,
+            controller_mu: attr("controller_mu")?
+                .extract::<Option<f64>>()
+                .map_err(|_| {
+                    type_error(
+                        py,
+                        "_RunSpec.controller_mu: expected a float or None".to_string(),
+                    )
+                })?,
+        })
+    }
+}
+
+fn setup(
+    py: Python<'_>,
+    model: &Bound<'_, PyAny>,
+    spec: &Spec<'_>,
     record: bool,
 ) -> PyResult<Setup> {
+    let (lim, tolerance, axes_name, sens, goal) = (
+        &spec.limits,
+        spec.tolerance,
+        spec.axes.as_str(),
+        &spec.sensor,
+        spec.goal,
+    );
+    let (max_ticks, stop_after_done_ticks) = (spec.max_ticks, spec.stop_after_done_ticks);
     let model = conv::model(model)?;
     let mut controller = ControllerParams::for_model(&model);
     controller.limits = limits(lim)?;
@@ -262,35 +319,19 @@ fn run_dict<'py>(
     Ok(d)
 }
 
-/// One closed-loop run from `initial` towards `goal`.
+/// One closed-loop run of `model` from `initial` as `spec` (a
+/// `hyperplate.control._RunSpec`: limits, tolerance, axes, sensor, goal,
+/// max_ticks, stop_after, controller_mu) says.
 #[pyfunction]
-#[allow(clippy::too_many_arguments)]
 pub fn run<'py>(
     py: Python<'py>,
     model: &Bound<'py, PyAny>,
-    limits: &Bound<'py, PyAny>,
-    tolerance: [f64; 2],
-    axes: &str,
-    sensor: &Bound<'py, PyAny>,
-    goal: [f64; 3],
+    spec: &Bound<'py, PyAny>,
     initial: [f64; 6],
-    max_ticks: i64,
-    stop_after_done_ticks: i64,
-    controller_mu: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let s = setup(
-        py,
-        model,
-        limits,
-        tolerance,
-        axes,
-        sensor,
-        goal,
-        max_ticks,
-        stop_after_done_ticks,
-        true,
-    )?;
-    let cmu = controller_mu.unwrap_or(s.model.object.mu);
+    let spec = Spec::read(spec)?;
+    let s = setup(py, model, &spec, true)?;
+    let cmu = spec.controller_mu.unwrap_or(s.model.object.mu);
     let (r, cycles) = py
         .detach(|| {
             guarded(|| {
@@ -310,32 +351,16 @@ pub fn run<'py>(
 pub fn run_batch<'py>(
     py: Python<'py>,
     model: &Bound<'py, PyAny>,
-    limits: &Bound<'py, PyAny>,
-    tolerance: [f64; 2],
-    axes: &str,
-    sensor: &Bound<'py, PyAny>,
-    goal: [f64; 3],
+    spec: &Bound<'py, PyAny>,
     initial: PyReadonlyArray2<'py, f64>,
     mu: PyReadonlyArray1<'py, f64>,
     seed: PyReadonlyArray1<'py, u64>,
-    max_ticks: i64,
-    stop_after_done_ticks: i64,
-    controller_mu: Option<f64>,
     threads: i64,
     record: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let s = setup(
-        py,
-        model,
-        limits,
-        tolerance,
-        axes,
-        sensor,
-        goal,
-        max_ticks,
-        stop_after_done_ticks,
-        record,
-    )?;
+    let spec = Spec::read(spec)?;
+    let controller_mu = spec.controller_mu;
+    let s = setup(py, model, &spec, record)?;
     let threads = count(py, "threads", threads, 1, MAX_THREADS)?;
     let init = initial.as_array();
     let (mu, seed) = (mu.as_array(), seed.as_array());
