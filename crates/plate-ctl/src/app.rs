@@ -8,9 +8,8 @@ use std::time::Duration;
 
 use plate_core::control::{
     ActuatorLimits, Controller, ControllerParams, Goal, Sensor, SensorParams, Tolerance,
-    limits::AxisLimits,
 };
-use plate_core::{ModelParams, ObjectParams, PatchResolution, PlateGeometry, Shape};
+use plate_core::{ModelParams, ObjectParams, PatchResolution, Shape};
 use plate_log::{LogWriter, ObjectPose, SceneSpec, SummaryMsg, WriterOptions};
 
 use crate::config::{Config, ConfigError, RunConfig, ShapeSpec};
@@ -166,15 +165,9 @@ pub fn setup(path: &Path) -> Result<Setup, AppError> {
     })?;
     let run = Config::parse(&text, &path.display().to_string())?.to_run()?;
     let object = ObjectParams::new(shape(&run.shape)?, run.mass, run.mu)?;
-    let [x_min, x_max, y_min, y_max] = run.plate;
     let model = ModelParams {
         object,
-        plate: PlateGeometry {
-            x_min,
-            x_max,
-            y_min,
-            y_max,
-        },
+        plate: run.plate,
         gravity: run.gravity,
         resolution: run
             .cells_across
@@ -183,18 +176,7 @@ pub fn setup(path: &Path) -> Result<Setup, AppError> {
         ..ModelParams::paper_disk()
     };
     model.validate()?;
-    let limits = ActuatorLimits {
-        x: AxisLimits {
-            stroke: run.x_limits[0],
-            speed: run.x_limits[1],
-            accel: run.x_limits[2],
-        },
-        theta: AxisLimits {
-            stroke: run.theta_limits[0],
-            speed: run.theta_limits[1],
-            accel: run.theta_limits[2],
-        },
-    };
+    let limits = run.limits;
     limits.validate()?;
     let sensor = SensorParams {
         rate_hz: run.sensor_rate_hz,
@@ -318,7 +300,10 @@ pub fn run(args: &RunArgs, stop: Arc<AtomicBool>) -> Result<RunOutcome, AppError
             meta.insert("started_utc_unix_s".into(), started.to_string());
             let outline = shape(&s.run.shape)?.outline();
             let scene = SceneSpec {
-                plate: s.run.plate,
+                plate: {
+                    let p = s.run.plate;
+                    [p.x_min, p.x_max, p.y_min, p.y_max]
+                },
                 outline,
                 goal: ObjectPose {
                     x: s.run.goal[0],

@@ -9,6 +9,9 @@
 
 use std::path::Path;
 
+use plate_core::PlateGeometry;
+use plate_core::control::ActuatorLimits;
+use plate_core::control::limits::AxisLimits;
 use serde::Deserialize;
 
 /// A bad configuration file. `plate-ctl` prints it and exits with code 2.
@@ -247,12 +250,10 @@ pub struct RunConfig {
     pub mass: f64,
     /// μ \[-\].
     pub mu: f64,
-    /// Plate x_min, x_max, y_min, y_max \[m\].
-    pub plate: [f64; 4],
-    /// X stroke \[m\], speed \[m/s\], accel \[m/s²\].
-    pub x_limits: [f64; 3],
-    /// Θ stroke \[rad\], speed \[rad/s\], accel \[rad/s²\].
-    pub theta_limits: [f64; 3],
+    /// The plate's extent \[m\].
+    pub plate: PlateGeometry,
+    /// Actuator limits: stroke, speed and acceleration of X and Θ (SI).
+    pub limits: ActuatorLimits,
     /// Vision rate \[Hz\].
     pub sensor_rate_hz: f64,
     /// Vision latency \[s\].
@@ -372,8 +373,7 @@ impl Config {
             mass: object.mass,
             mu: object.mu,
             plate,
-            x_limits: limits.x,
-            theta_limits: limits.theta,
+            limits,
             sensor_rate_hz: sensor.rate_hz,
             sensor_latency: sensor.latency,
             noise_xy: sensor.noise_xy,
@@ -509,8 +509,7 @@ impl ObjectSection {
 }
 
 impl PlateSection {
-    /// x_min, x_max, y_min, y_max \[m\].
-    fn to_si(&self) -> Result<[f64; 4], ConfigError> {
+    fn to_si(&self) -> Result<PlateGeometry, ConfigError> {
         let p = self;
         let mm = 1e-3;
         for (k, v) in [
@@ -541,50 +540,43 @@ impl PlateSection {
                 format!("at least 1 mm more than plate.y_min_mm = {}", p.y_min_mm),
             ));
         }
-        let plate = [
-            p.x_min_mm * mm,
-            p.x_max_mm * mm,
-            p.y_min_mm * mm,
-            p.y_max_mm * mm,
-        ];
-        Ok(plate)
+        Ok(PlateGeometry {
+            x_min: p.x_min_mm * mm,
+            x_max: p.x_max_mm * mm,
+            y_min: p.y_min_mm * mm,
+            y_max: p.y_max_mm * mm,
+        })
     }
 }
 
-/// `[limits]` in SI units: stroke, speed, acceleration of X and of Θ.
-struct LimitsSi {
-    x: [f64; 3],
-    theta: [f64; 3],
-}
-
 impl LimitsSection {
-    fn to_si(&self) -> Result<LimitsSi, ConfigError> {
+    fn to_si(&self) -> Result<ActuatorLimits, ConfigError> {
         let l = self;
         let mm = 1e-3;
-        let x_limits = [
-            Checker::pos("limits.x_stroke_mm", l.x_stroke_mm, 500.0, "mm")? * mm,
-            Checker::pos("limits.x_speed_m_s", l.x_speed_m_s, 10.0, "m/s")?,
-            Checker::pos("limits.x_accel_m_s2", l.x_accel_m_s2, 1000.0, "m/s²")?,
-        ];
-        let theta_limits = [
-            Checker::pos("limits.theta_stroke_deg", l.theta_stroke_deg, 80.0, "deg")?.to_radians(),
-            Checker::pos(
+        // Fields are evaluated in the order written: the first bad key is
+        // reported, as before.
+        let x = AxisLimits {
+            stroke: Checker::pos("limits.x_stroke_mm", l.x_stroke_mm, 500.0, "mm")? * mm,
+            speed: Checker::pos("limits.x_speed_m_s", l.x_speed_m_s, 10.0, "m/s")?,
+            accel: Checker::pos("limits.x_accel_m_s2", l.x_accel_m_s2, 1000.0, "m/s²")?,
+        };
+        let theta = AxisLimits {
+            stroke: Checker::pos("limits.theta_stroke_deg", l.theta_stroke_deg, 80.0, "deg")?
+                .to_radians(),
+            speed: Checker::pos(
                 "limits.theta_speed_rad_s",
                 l.theta_speed_rad_s,
                 100.0,
                 "rad/s",
             )?,
-            Checker::pos(
+            accel: Checker::pos(
                 "limits.theta_accel_rad_s2",
                 l.theta_accel_rad_s2,
                 1.0e4,
                 "rad/s²",
             )?,
-        ];
-        Ok(LimitsSi {
-            x: x_limits,
-            theta: theta_limits,
-        })
+        };
+        Ok(ActuatorLimits { x, theta })
     }
 }
 
