@@ -56,41 +56,18 @@ def trajectory_states(trajectory: Any, t: NDArray[np.float64], /) -> NDArray[np.
 def read_log(path: str, /) -> dict[str, Any]: ...
 def read_transforms(path: str, topic: str, /) -> dict[str, Any]: ...
 
-# closed loop (limits: hyperplate.Limits, sensor: hyperplate.SensorModel;
-# tolerance [position m, angle rad]; goal [x, y, theta]; -1 = no early stop)
+# closed loop (spec: hyperplate.control._RunSpec with limits, tolerance,
+# axes, sensor, goal, max_ticks, stop_after (-1 = no early stop), controller_mu)
 def control_defaults() -> dict[str, float]: ...
 def check_limits(limits: Any, /) -> None: ...
 def check_sensor(sensor: Any, /) -> None: ...
-def run(
-    model: Any,
-    limits: Any,
-    tolerance: list[float],
-    axes: str,
-    sensor: Any,
-    goal: list[float],
-    initial: NDArray[np.float64],
-    max_ticks: int,
-    stop_after_done_ticks: int,
-    controller_mu: float | None,
-    controller: str,
-    tuning: dict[str, float] | None,
-    /,
-) -> dict[str, Any]: ...
+def run(model: Any, spec: Any, initial: NDArray[np.float64], /) -> dict[str, Any]: ...
 def run_batch(
     model: Any,
-    limits: Any,
-    tolerance: list[float],
-    axes: str,
-    sensor: Any,
-    goal: list[float],
+    spec: Any,
     initial: NDArray[np.float64],
     mu: NDArray[np.float64],
     seed: NDArray[np.uint64],
-    max_ticks: int,
-    stop_after_done_ticks: int,
-    controller_mu: float | None,
-    controller: str,
-    tuning: dict[str, float] | None,
     threads: int,
     record: bool,
     /,
@@ -99,25 +76,3 @@ def tuning_defaults(controller: str, /) -> dict[str, float]: ...
 def primitive(
     model: Any, limits: Any, kind: str, amount: float, y: float, /
 ) -> dict[str, Any] | None: ...
-
-# environments (hyperplate.gym): N plants stepped together, GIL released
-class EnvBatch:
-    def __init__(
-        self, n: int, models: list[Any], limits: Any, sensor: Any, dt: float, substeps: int, threads: int, /
-    ) -> None: ...
-    def __len__(self) -> int: ...
-    def reset(
-        self,
-        index: NDArray[np.int64],
-        initial: NDArray[np.float64],
-        model_index: NDArray[np.int64],
-        mu: NDArray[np.float64],
-        seed: NDArray[np.uint64],
-        /,
-    ) -> None: ...
-    # {"object", "plate", "frame", "frame_capture_tick", "tick", "status", "clipped"}
-    def step(self, action: NDArray[np.float64], /) -> dict[str, NDArray[Any]]: ...
-
-def env_limit(
-    limits: Any, plate: list[float] | NDArray[np.float64], action: list[float] | NDArray[np.float64], dt: float, /
-) -> tuple[list[float], bool]: ...

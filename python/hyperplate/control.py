@@ -82,16 +82,6 @@ def tuning_defaults(controller: ControllerKind = "paper") -> dict[str, float]:
     if not isinstance(controller, str):
         raise PlateTypeError(f"controller: expected 'predictive' or 'paper', got {type(controller).__name__}")
     return dict(_native.tuning_defaults(controller))
-
-
-def _controller_args(controller: Any, tuning: Any) -> tuple[str, dict[str, float] | None]:
-    if not isinstance(controller, str):
-        raise PlateTypeError(f"controller: expected 'predictive' or 'paper', got {type(controller).__name__}")
-    if tuning is None:
-        return controller, None
-    if not isinstance(tuning, dict):
-        raise PlateTypeError(f"tuning: expected a dict of field name -> number, got {type(tuning).__name__}")
-    return controller, tuning
 """Which axes a goal drives: ``"all"`` (the Fig. 9 scheme), or one alone
 (``"x"``: the Fig. 13 experiment, ``"y"``: Fig. 15, ``"theta"``)."""
 
@@ -408,7 +398,11 @@ def _run_from(d: dict[str, Any], goal: Goal, initial: ObjectState) -> Run:
 
 
 @dataclass(frozen=True)
-class _Common:
+class _RunSpec:
+    """Everything a closed-loop run needs besides the model and the initial
+    state, checked: the one typed argument the native ``run`` and
+    ``run_batch`` read (by attribute) instead of ten positional ones."""
+
     limits: Limits
     tolerance: Tolerance
     axes: str
@@ -417,6 +411,8 @@ class _Common:
     max_ticks: int
     stop_after: int
     controller_mu: float | None
+    controller: str
+    tuning: dict[str, float] | None
 
 
 def _ticks(name: str, seconds: Any) -> int:
@@ -440,7 +436,9 @@ def _common(
     duration: float,
     stop_after_done: float | None,
     controller_mu: float | None,
-) -> _Common:
+    controller: Any = "paper",
+    tuning: Any = None,
+) -> _RunSpec:
     if not isinstance(model, Model):
         raise PlateTypeError(f"model: expected hyperplate.Model, got {type(model).__name__}")
     if isinstance(goal, Goal):
@@ -461,7 +459,11 @@ def _common(
     max_ticks = _ticks("duration", duration)
     stop = -1 if stop_after_done is None else _ticks("stop_after_done", stop_after_done)
     cmu = None if controller_mu is None else real("controller_mu", controller_mu)
-    return _Common(lim, tol, axes, sen, g, max_ticks, stop, cmu)
+    if not isinstance(controller, str):
+        raise PlateTypeError(f"controller: expected 'predictive' or 'paper', got {type(controller).__name__}")
+    if tuning is not None and not isinstance(tuning, dict):
+        raise PlateTypeError(f"tuning: expected a dict of field name -> number, got {type(tuning).__name__}")
+    return _RunSpec(lim, tol, axes, sen, g, max_ticks, stop, cmu, controller, tuning)
 
 
 def run(
@@ -508,14 +510,10 @@ def run(
             initial state off the plate.
         PlateValueError subclasses: the plant rejected its parameters.
     """
-    c = _common(model, goal, limits, tolerance, axes, sensor, duration, stop_after_done, controller_mu)
-    kind, tun = _controller_args(controller, tuning)
+    c = _common(model, goal, limits, tolerance, axes, sensor, duration, stop_after_done, controller_mu, controller,
+                tuning)
     init = ObjectState.coerce(initial)
-    d = _native.run(
-        model, c.limits, [c.tolerance.position, c.tolerance.angle], c.axes, c.sensor,
-        [c.goal.x, c.goal.y, c.goal.theta], init.as_array(), c.max_ticks, c.stop_after, c.controller_mu,
-        kind, tun,
-    )
+    d = _native.run(model, c, init.as_array())
     return _run_from(d, c.goal, init)
 
 
@@ -538,8 +536,8 @@ def plan(
 
     The plan is the plate motion the controller commanded,
     :meth:`Run.plate_trajectory`; the run shows what the plant model
-    predicts it does (for ``controller="predictive"`` the segments it
-    planned on its model, chained). Every argument means what it means for :func:`run`,
+    predicts it does (for ``controller="predictive"``, the segments it
+    planned on its own model, chained). Every argument means what it means for :func:`run`,
     ``controller_mu`` included (the μ the controller plans with; default
     the model's).
 
@@ -640,8 +638,8 @@ def run_batch(
         record: also return every full :class:`Run` (memory: ~200 bytes per tick and run).
         The others: as for :func:`run`.
     """
-    c = _common(model, goal, limits, tolerance, axes, sensor, duration, stop_after_done, controller_mu)
-    kind, tun = _controller_args(controller, tuning)
+    c = _common(model, goal, limits, tolerance, axes, sensor, duration, stop_after_done, controller_mu, controller,
+                tuning)
     init = _initial_batch(initial)
     n = len(init)
     mus = _mu_batch(mu, model, n)
@@ -659,11 +657,7 @@ def run_batch(
     th = default_threads() if threads is None else i64("threads", threads)
     if not isinstance(record, (bool, np.bool_)):
         raise PlateTypeError(f"record: expected a bool, got {type(record).__name__}")
-    d = _native.run_batch(
-        model, c.limits, [c.tolerance.position, c.tolerance.angle], c.axes, c.sensor,
-        [c.goal.x, c.goal.y, c.goal.theta], init, mus, np.ascontiguousarray(seeds), c.max_ticks, c.stop_after,
-        c.controller_mu, kind, tun, th, bool(record),
-    )
+    d = _native.run_batch(model, c, init, mus, np.ascontiguousarray(seeds), th, bool(record))
     runs = None
     if record:
         runs = [_run_from(r, c.goal, ObjectState(*(float(v) for v in init[i]))) for i, r in enumerate(d["runs"])]

@@ -9,6 +9,9 @@
 
 use std::path::Path;
 
+use plate_core::PlateGeometry;
+use plate_core::control::ActuatorLimits;
+use plate_core::control::limits::AxisLimits;
 use serde::Deserialize;
 
 /// A bad configuration file. `plate-ctl` prints it and exits with code 2.
@@ -95,12 +98,45 @@ impl Default for ControllerSection {
     }
 }
 
+impl ControllerSection {
+    fn to_si(&self) -> Result<ControllerKind, ConfigError> {
+        match self.kind.as_str() {
+            "paper" => {
+                if let Some(n) = self.steps_per_tick {
+                    return Err(value_err(
+                        "controller.steps_per_tick",
+                        n,
+                        "only with kind = \"predictive\"",
+                    ));
+                }
+                Ok(ControllerKind::Paper)
+            }
+            "predictive" => {
+                let steps_per_tick = self.steps_per_tick.unwrap_or(32);
+                if !(1..=1000).contains(&steps_per_tick) {
+                    return Err(value_err(
+                        "controller.steps_per_tick",
+                        steps_per_tick,
+                        "between 1 and 1000 model steps per tick",
+                    ));
+                }
+                Ok(ControllerKind::Predictive { steps_per_tick })
+            }
+            other => Err(value_err(
+                "controller.kind",
+                format!("\"{other}\""),
+                "\"predictive\" or \"paper\"",
+            )),
+        }
+    }
+}
+
 /// The goal-set controller a run uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ControllerKind {
     /// The paper's Fig. 9 scheme.
     Paper,
-    /// The model-predictive controller, with its planning budget \[steps per tick\].
+    /// The model-predictive controller, with its planning budget.
     Predictive {
         /// Model steps of planning per tick.
         steps_per_tick: u32,
@@ -297,12 +333,10 @@ pub struct RunConfig {
     pub mu_static: Option<f64>,
     /// Centre-of-mass height above the contact plane \[m\].
     pub com_height: f64,
-    /// Plate x_min, x_max, y_min, y_max \[m\].
-    pub plate: [f64; 4],
-    /// X stroke \[m\], speed \[m/s\], accel \[m/s²\].
-    pub x_limits: [f64; 3],
-    /// Θ stroke \[rad\], speed \[rad/s\], accel \[rad/s²\].
-    pub theta_limits: [f64; 3],
+    /// The plate's extent \[m\].
+    pub plate: PlateGeometry,
+    /// Actuator limits: stroke, speed and acceleration of X and Θ (SI).
+    pub limits: ActuatorLimits,
     /// Vision rate \[Hz\].
     pub sensor_rate_hz: f64,
     /// Vision latency \[s\].
@@ -404,7 +438,66 @@ impl Config {
 
     /// Range checks every value and converts to SI.
     pub fn to_run(&self) -> Result<RunConfig, ConfigError> {
-        let o = &self.object;
+        // Section by section, in the order the errors are reported.
+        let object = self.object.to_si()?;
+        let plate = self.plate.to_si()?;
+        let limits = self.limits.to_si()?;
+        let sensor = self.sensor.to_si()?;
+        let start = pose_si(
+            "start",
+            [self.start.x_mm, self.start.y_mm, self.start.theta_deg],
+            &self.plate,
+        )?;
+        let g = &self.goal;
+        let goal = pose_si("goal", [g.x_mm, g.y_mm, g.theta_deg], &self.plate)?;
+        let tol = g.tolerances_si()?;
+        let timing = self.timing.to_si()?;
+        let model = self.model.to_si()?;
+        Ok(RunConfig {
+            shape: object.shape,
+            mass: object.mass,
+            mu: object.mu,
+            mu_static: object.mu_static,
+            com_height: object.com_height,
+            plate,
+            limits,
+            sensor_rate_hz: sensor.rate_hz,
+            sensor_latency: sensor.latency,
+            noise_xy: sensor.noise_xy,
+            noise_theta: sensor.noise_theta,
+            dropout: sensor.dropout,
+            seed: self.sensor.seed,
+            start,
+            goal,
+            tol_position: tol.position,
+            tol_angle: tol.angle,
+            ctl_tol_position: tol.ctl_position,
+            ctl_tol_angle: tol.ctl_angle,
+            duration: timing.duration,
+            hold: timing.hold,
+            plant_timeout: timing.plant_timeout,
+            fast_plant_timeout: timing.fast_plant_timeout,
+            reply_wait: timing.reply_wait,
+            log_queue: timing.log_queue,
+            gravity: model.gravity,
+            cells_across: model.cells_across,
+            controller: self.controller.to_si()?,
+        })
+    }
+}
+
+/// `[object]` in SI units.
+struct ObjectSi {
+    shape: ShapeSpec,
+    mass: f64,
+    mu: f64,
+    mu_static: Option<f64>,
+    com_height: f64,
+}
+
+impl ObjectSection {
+    fn to_si(&self) -> Result<ObjectSi, ConfigError> {
+        let o = self;
         let mm = 1e-3;
         let shape = match o.shape.as_str() {
             "disk" => {
@@ -511,7 +604,6 @@ impl Config {
                 &format!("between object.mu = {mu} (static friction is at least kinetic) and 2"),
             )?),
         };
-
         let com_height = match o.com_height_mm {
             None => 0.0,
             Some(v) => {
@@ -524,8 +616,20 @@ impl Config {
                 )? * 1e-3
             }
         };
+        Ok(ObjectSi {
+            shape,
+            mass,
+            mu,
+            mu_static,
+            com_height,
+        })
+    }
+}
 
-        let p = &self.plate;
+impl PlateSection {
+    fn to_si(&self) -> Result<PlateGeometry, ConfigError> {
+        let p = self;
+        let mm = 1e-3;
         for (k, v) in [
             ("plate.x_min_mm", p.x_min_mm),
             ("plate.x_max_mm", p.x_max_mm),
@@ -554,36 +658,59 @@ impl Config {
                 format!("at least 1 mm more than plate.y_min_mm = {}", p.y_min_mm),
             ));
         }
-        let plate = [
-            p.x_min_mm * mm,
-            p.x_max_mm * mm,
-            p.y_min_mm * mm,
-            p.y_max_mm * mm,
-        ];
+        Ok(PlateGeometry {
+            x_min: p.x_min_mm * mm,
+            x_max: p.x_max_mm * mm,
+            y_min: p.y_min_mm * mm,
+            y_max: p.y_max_mm * mm,
+        })
+    }
+}
 
-        let l = &self.limits;
-        let x_limits = [
-            Checker::pos("limits.x_stroke_mm", l.x_stroke_mm, 500.0, "mm")? * mm,
-            Checker::pos("limits.x_speed_m_s", l.x_speed_m_s, 10.0, "m/s")?,
-            Checker::pos("limits.x_accel_m_s2", l.x_accel_m_s2, 1000.0, "m/s²")?,
-        ];
-        let theta_limits = [
-            Checker::pos("limits.theta_stroke_deg", l.theta_stroke_deg, 80.0, "deg")?.to_radians(),
-            Checker::pos(
+impl LimitsSection {
+    fn to_si(&self) -> Result<ActuatorLimits, ConfigError> {
+        let l = self;
+        let mm = 1e-3;
+        // Fields are evaluated in the order written: the first bad key is
+        // reported, as before.
+        let x = AxisLimits {
+            stroke: Checker::pos("limits.x_stroke_mm", l.x_stroke_mm, 500.0, "mm")? * mm,
+            speed: Checker::pos("limits.x_speed_m_s", l.x_speed_m_s, 10.0, "m/s")?,
+            accel: Checker::pos("limits.x_accel_m_s2", l.x_accel_m_s2, 1000.0, "m/s²")?,
+        };
+        let theta = AxisLimits {
+            stroke: Checker::pos("limits.theta_stroke_deg", l.theta_stroke_deg, 80.0, "deg")?
+                .to_radians(),
+            speed: Checker::pos(
                 "limits.theta_speed_rad_s",
                 l.theta_speed_rad_s,
                 100.0,
                 "rad/s",
             )?,
-            Checker::pos(
+            accel: Checker::pos(
                 "limits.theta_accel_rad_s2",
                 l.theta_accel_rad_s2,
                 1.0e4,
                 "rad/s²",
             )?,
-        ];
+        };
+        Ok(ActuatorLimits { x, theta })
+    }
+}
 
-        let s = &self.sensor;
+/// `[sensor]` in SI units (the seed is taken as it is).
+struct SensorSi {
+    rate_hz: f64,
+    latency: f64,
+    noise_xy: f64,
+    noise_theta: f64,
+    dropout: f64,
+}
+
+impl SensorSection {
+    fn to_si(&self) -> Result<SensorSi, ConfigError> {
+        let s = self;
+        let mm = 1e-3;
         let sensor_rate_hz = Checker::range(
             "sensor.rate_hz",
             s.rate_hz,
@@ -620,43 +747,61 @@ impl Config {
             0.9,
             "a probability between 0 and 0.9",
         )?;
+        Ok(SensorSi {
+            rate_hz: sensor_rate_hz,
+            latency: sensor_latency,
+            noise_xy,
+            noise_theta,
+            dropout,
+        })
+    }
+}
 
-        let inside = |key: &str, v: f64, lo: f64, hi: f64| {
-            if v.is_finite() && v > lo && v < hi {
-                Ok(v)
-            } else {
-                Err(value_err(
-                    key,
-                    v,
-                    format!("strictly inside the plate, between {lo} and {hi} mm"),
-                ))
-            }
-        };
-        let start = [
-            inside("start.x_mm", self.start.x_mm, p.x_min_mm, p.x_max_mm)? * mm,
-            inside("start.y_mm", self.start.y_mm, p.y_min_mm, p.y_max_mm)? * mm,
-            Checker::range(
-                "start.theta_deg",
-                self.start.theta_deg,
-                -3600.0,
-                3600.0,
-                "a finite angle between -3600 and 3600 deg",
-            )?
-            .to_radians(),
-        ];
-        let g = &self.goal;
-        let goal = [
-            inside("goal.x_mm", g.x_mm, p.x_min_mm, p.x_max_mm)? * mm,
-            inside("goal.y_mm", g.y_mm, p.y_min_mm, p.y_max_mm)? * mm,
-            Checker::range(
-                "goal.theta_deg",
-                g.theta_deg,
-                -3600.0,
-                3600.0,
-                "a finite angle between -3600 and 3600 deg",
-            )?
-            .to_radians(),
-        ];
+/// A pose `[section]` (`start` or `goal`: x_mm, y_mm, theta_deg) in SI
+/// units, its position strictly inside `plate`.
+fn pose_si(
+    section: &str,
+    [x_mm, y_mm, theta_deg]: [f64; 3],
+    p: &PlateSection,
+) -> Result<[f64; 3], ConfigError> {
+    let mm = 1e-3;
+    let inside = |key: &str, v: f64, lo: f64, hi: f64| {
+        if v.is_finite() && v > lo && v < hi {
+            Ok(v)
+        } else {
+            Err(value_err(
+                key,
+                v,
+                format!("strictly inside the plate, between {lo} and {hi} mm"),
+            ))
+        }
+    };
+    Ok([
+        inside(&format!("{section}.x_mm"), x_mm, p.x_min_mm, p.x_max_mm)? * mm,
+        inside(&format!("{section}.y_mm"), y_mm, p.y_min_mm, p.y_max_mm)? * mm,
+        Checker::range(
+            &format!("{section}.theta_deg"),
+            theta_deg,
+            -3600.0,
+            3600.0,
+            "a finite angle between -3600 and 3600 deg",
+        )?
+        .to_radians(),
+    ])
+}
+
+/// The tolerances of `[goal]` in SI units.
+struct TolerancesSi {
+    position: f64,
+    angle: f64,
+    ctl_position: f64,
+    ctl_angle: f64,
+}
+
+impl GoalSection {
+    fn tolerances_si(&self) -> Result<TolerancesSi, ConfigError> {
+        let g = self;
+        let mm = 1e-3;
         let tol_position = Checker::pos("goal.tolerance_mm", g.tolerance_mm, 20.0, "mm")? * mm;
         let tol_angle =
             Checker::pos("goal.tolerance_deg", g.tolerance_deg, 45.0, "deg")?.to_radians();
@@ -681,8 +826,28 @@ impl Config {
             ),
         )?
         .to_radians();
+        Ok(TolerancesSi {
+            position: tol_position,
+            angle: tol_angle,
+            ctl_position: ctl_tol_position,
+            ctl_angle: ctl_tol_angle,
+        })
+    }
+}
 
-        let t = &self.timing;
+/// `[timing]` in SI units.
+struct TimingSi {
+    duration: f64,
+    hold: f64,
+    plant_timeout: f64,
+    fast_plant_timeout: f64,
+    reply_wait: f64,
+    log_queue: usize,
+}
+
+impl TimingSection {
+    fn to_si(&self) -> Result<TimingSi, ConfigError> {
+        let t = self;
         let duration = Checker::pos("timing.duration_s", t.duration_s, 3600.0, "s")?;
         let hold = Checker::range("timing.hold_s", t.hold_s, 0.0, 60.0, "between 0 and 60 s")?;
         let plant_timeout = Checker::range(
@@ -713,79 +878,40 @@ impl Config {
                 "between 16 and 1000000 records",
             ));
         }
-        let gravity = Checker::range(
-            "model.gravity_m_s2",
-            self.model.gravity_m_s2,
-            0.1,
-            100.0,
-            "between 0.1 and 100 m/s²",
-        )?;
-        if let Some(c) = self.model.cells_across
-            && !(2..=200).contains(&c)
-        {
-            return Err(value_err("model.cells_across", c, "between 2 and 200"));
-        }
-        let c = &self.controller;
-        let controller = match c.kind.as_str() {
-            "paper" => {
-                if c.steps_per_tick.is_some() {
-                    return Err(value_err(
-                        "controller.steps_per_tick",
-                        c.steps_per_tick.unwrap_or(0),
-                        "only with kind = \"predictive\"",
-                    ));
-                }
-                ControllerKind::Paper
-            }
-            "predictive" => {
-                let steps_per_tick = c.steps_per_tick.unwrap_or(32);
-                if !(1..=1000).contains(&steps_per_tick) {
-                    return Err(value_err(
-                        "controller.steps_per_tick",
-                        steps_per_tick,
-                        "between 1 and 1000 model steps per tick",
-                    ));
-                }
-                ControllerKind::Predictive { steps_per_tick }
-            }
-            other => {
-                return Err(value_err(
-                    "controller.kind",
-                    format!("\"{other}\""),
-                    "\"predictive\" or \"paper\"",
-                ));
-            }
-        };
-        Ok(RunConfig {
-            shape,
-            mass,
-            mu,
-            mu_static,
-            com_height,
-            plate,
-            x_limits,
-            theta_limits,
-            sensor_rate_hz,
-            sensor_latency,
-            noise_xy,
-            noise_theta,
-            dropout,
-            seed: s.seed,
-            start,
-            goal,
-            tol_position,
-            tol_angle,
-            ctl_tol_position,
-            ctl_tol_angle,
+        Ok(TimingSi {
             duration,
             hold,
             plant_timeout,
             fast_plant_timeout,
             reply_wait,
             log_queue: t.log_queue as usize,
+        })
+    }
+}
+
+/// `[model]` in SI units.
+struct ModelSi {
+    gravity: f64,
+    cells_across: Option<u32>,
+}
+
+impl ModelSection {
+    fn to_si(&self) -> Result<ModelSi, ConfigError> {
+        let gravity = Checker::range(
+            "model.gravity_m_s2",
+            self.gravity_m_s2,
+            0.1,
+            100.0,
+            "between 0.1 and 100 m/s²",
+        )?;
+        if let Some(c) = self.cells_across
+            && !(2..=200).contains(&c)
+        {
+            return Err(value_err("model.cells_across", c, "between 2 and 200"));
+        }
+        Ok(ModelSi {
             gravity,
-            cells_across: self.model.cells_across,
-            controller,
+            cells_across: self.cells_across,
         })
     }
 }

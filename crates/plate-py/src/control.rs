@@ -106,25 +106,91 @@ fn axes(py: Python<'_>, name: &str) -> PyResult<Axes> {
     }
 }
 
-#[allow(clippy::too_many_arguments)]
-fn setup(
-    py: Python<'_>,
-    model: &Bound<'_, PyAny>,
-    lim: &Bound<'_, PyAny>,
+/// The fields of a run spec (`hyperplate.control._RunSpec`, built and
+/// type-checked by the Python layer) that set a run up.
+struct Spec<'py> {
+    limits: Bound<'py, PyAny>,
     tolerance: [f64; 2],
-    axes_name: &str,
-    sens: &Bound<'_, PyAny>,
+    axes: String,
+    sensor: Bound<'py, PyAny>,
     goal: [f64; 3],
     max_ticks: i64,
     stop_after_done_ticks: i64,
+    controller_mu: Option<f64>,
+    controller: String,
+    tuning: Option<Bound<'py, PyDict>>,
+}
+
+impl<'py> Spec<'py> {
+    fn read(spec: &Bound<'py, PyAny>) -> PyResult<Spec<'py>> {
+        let py = spec.py();
+        let attr = |name: &str| {
+            spec.getattr(name)
+                .map_err(|_| type_error(py, format!("_RunSpec: expected an attribute {name:?}")))
+        };
+        let int = |name: &str| {
+            attr(name)?
+                .extract::<i64>()
+                .map_err(|_| type_error(py, format!("_RunSpec.{name}: expected an integer")))
+        };
+        let tol = attr("tolerance")?;
+        let goal = attr("goal")?;
+        Ok(Spec {
+            limits: attr("limits")?,
+            tolerance: [
+                attr_f64(&tol, "Tolerance", "position")?,
+                attr_f64(&tol, "Tolerance", "angle")?,
+            ],
+            axes: attr("axes")?
+                .extract::<String>()
+                .map_err(|_| type_error(py, "_RunSpec.axes: expected a str".to_string()))?,
+            sensor: attr("sensor")?,
+            goal: [
+                attr_f64(&goal, "Goal", "x")?,
+                attr_f64(&goal, "Goal", "y")?,
+                attr_f64(&goal, "Goal", "theta")?,
+            ],
+            max_ticks: int("max_ticks")?,
+            stop_after_done_ticks: int("stop_after")?,
+            controller_mu: attr("controller_mu")?
+                .extract::<Option<f64>>()
+                .map_err(|_| {
+                    type_error(
+                        py,
+                        "_RunSpec.controller_mu: expected a float or None".to_string(),
+                    )
+                })?,
+            controller: attr("controller")?.extract::<String>().map_err(|_| {
+                type_error(py, "_RunSpec.controller: expected a str".to_string())
+            })?,
+            tuning: attr("tuning")?
+                .extract::<Option<Bound<'py, PyDict>>>()
+                .map_err(|_| {
+                    type_error(py, "_RunSpec.tuning: expected a dict or None".to_string())
+                })?,
+        })
+    }
+}
+
+fn setup(
+    py: Python<'_>,
+    model: &Bound<'_, PyAny>,
+    spec: &Spec<'_>,
     record: bool,
-    ctl: &ControllerSpec<'_, '_>,
 ) -> PyResult<Setup> {
+    let (lim, tolerance, axes_name, sens, goal) = (
+        &spec.limits,
+        spec.tolerance,
+        spec.axes.as_str(),
+        &spec.sensor,
+        spec.goal,
+    );
+    let (max_ticks, stop_after_done_ticks) = (spec.max_ticks, spec.stop_after_done_ticks);
     let model = conv::model(model)?;
     let mut controller = ControllerParams::for_model(&model);
     // the controller knows only its own μ: every feasibility check uses it
-    controller.mu = ctl.mu.unwrap_or(model.object.mu);
-    let predictive = match crate::tuning::choice(py, ctl.kind, ctl.tuning)? {
+    controller.mu = spec.controller_mu.unwrap_or(model.object.mu);
+    let predictive = match crate::tuning::choice(py, &spec.controller, spec.tuning.as_ref())? {
         Choice::Paper(t) => {
             controller.tuning = t;
             None
@@ -198,16 +264,6 @@ fn prototype(s: &Setup) -> Result<AnyController, CoreFailure> {
     };
     ctrl.set_goal(s.goal).map_err(CoreFailure::Control)?;
     Ok(ctrl)
-}
-
-/// Which controller a call runs: its kind, the μ it assumes and its tuning overrides.
-pub struct ControllerSpec<'a, 'py> {
-    /// `"paper"` or `"predictive"`.
-    pub kind: &'a str,
-    /// The μ the controller assumes (default: the model's).
-    pub mu: Option<f64>,
-    /// Tuning overrides by field name.
-    pub tuning: Option<&'a Bound<'py, PyDict>>,
 }
 
 /// What one run leaves besides its records: cycles or segments started, and
@@ -314,42 +370,18 @@ fn run_dict<'py>(
     Ok(d)
 }
 
-/// One closed-loop run from `initial` towards `goal`.
+/// One closed-loop run of `model` from `initial` as `spec` (a
+/// `hyperplate.control._RunSpec`: limits, tolerance, axes, sensor, goal,
+/// max_ticks, stop_after, controller_mu, controller, tuning) says.
 #[pyfunction]
-#[allow(clippy::too_many_arguments)]
 pub fn run<'py>(
     py: Python<'py>,
     model: &Bound<'py, PyAny>,
-    limits: &Bound<'py, PyAny>,
-    tolerance: [f64; 2],
-    axes: &str,
-    sensor: &Bound<'py, PyAny>,
-    goal: [f64; 3],
+    spec: &Bound<'py, PyAny>,
     initial: [f64; 6],
-    max_ticks: i64,
-    stop_after_done_ticks: i64,
-    controller_mu: Option<f64>,
-    controller: &str,
-    tuning: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let spec = ControllerSpec {
-        kind: controller,
-        mu: controller_mu,
-        tuning,
-    };
-    let s = setup(
-        py,
-        model,
-        limits,
-        tolerance,
-        axes,
-        sensor,
-        goal,
-        max_ticks,
-        stop_after_done_ticks,
-        true,
-        &spec,
-    )?;
+    let spec = Spec::read(spec)?;
+    let s = setup(py, model, &spec, true)?;
     let (r, tail) = py
         .detach(|| {
             guarded(|| {
@@ -369,40 +401,15 @@ pub fn run<'py>(
 pub fn run_batch<'py>(
     py: Python<'py>,
     model: &Bound<'py, PyAny>,
-    limits: &Bound<'py, PyAny>,
-    tolerance: [f64; 2],
-    axes: &str,
-    sensor: &Bound<'py, PyAny>,
-    goal: [f64; 3],
+    spec: &Bound<'py, PyAny>,
     initial: PyReadonlyArray2<'py, f64>,
     mu: PyReadonlyArray1<'py, f64>,
     seed: PyReadonlyArray1<'py, u64>,
-    max_ticks: i64,
-    stop_after_done_ticks: i64,
-    controller_mu: Option<f64>,
-    controller: &str,
-    tuning: Option<&Bound<'py, PyDict>>,
     threads: i64,
     record: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let spec = ControllerSpec {
-        kind: controller,
-        mu: controller_mu,
-        tuning,
-    };
-    let s = setup(
-        py,
-        model,
-        limits,
-        tolerance,
-        axes,
-        sensor,
-        goal,
-        max_ticks,
-        stop_after_done_ticks,
-        record,
-        &spec,
-    )?;
+    let spec = Spec::read(spec)?;
+    let s = setup(py, model, &spec, record)?;
     let threads = count(py, "threads", threads, 1, MAX_THREADS)?;
     let init = initial.as_array();
     let (mu, seed) = (mu.as_array(), seed.as_array());
