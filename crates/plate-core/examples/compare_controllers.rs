@@ -412,7 +412,12 @@ fn main() {
             fell += o.fell as usize;
             lifted += o.lifted as usize;
             if o.lifted && lifted <= 3 {
-                let t = o.res.events.iter().find(|e| e.kind == EventKind::LiftOff).map(|e| e.tick);
+                let t = o
+                    .res
+                    .events
+                    .iter()
+                    .find(|e| e.kind == EventKind::LiftOff)
+                    .map(|e| e.tick);
                 println!("  {kind} lift-off #{k} at tick {t:?}: {s:?} -> {g:?} plant mu {mu:.3}");
             }
             mu_err.push((o.mu / mu - 1.0).abs());

@@ -8,8 +8,7 @@ use std::time::Duration;
 
 use plate_core::control::{
     ActuatorLimits, AnyController, Controller, ControllerParams, Goal, GoalController,
-    PredictiveController,
-    PredictiveTuning, Sensor, SensorParams, Tolerance,
+    PredictiveController, PredictiveTuning, Sensor, SensorParams, Tolerance,
 };
 use plate_core::{ModelParams, ObjectParams, PatchResolution, Shape};
 use plate_log::{LogWriter, ObjectPose, SceneSpec, SummaryMsg, WriterOptions};

@@ -160,9 +160,9 @@ impl<'py> Spec<'py> {
                         "_RunSpec.controller_mu: expected a float or None".to_string(),
                     )
                 })?,
-            controller: attr("controller")?.extract::<String>().map_err(|_| {
-                type_error(py, "_RunSpec.controller: expected a str".to_string())
-            })?,
+            controller: attr("controller")?
+                .extract::<String>()
+                .map_err(|_| type_error(py, "_RunSpec.controller: expected a str".to_string()))?,
             tuning: attr("tuning")?
                 .extract::<Option<Bound<'py, PyDict>>>()
                 .map_err(|_| {
