@@ -52,9 +52,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-import hyperplate as hp
 import numpy as np
 from numpy.typing import NDArray
+
+import hyperplate as hp
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import mujoco_peer

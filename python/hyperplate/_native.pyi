@@ -76,3 +76,25 @@ def tuning_defaults(controller: str, /) -> dict[str, float]: ...
 def primitive(
     model: Any, limits: Any, kind: str, amount: float, y: float, /
 ) -> dict[str, Any] | None: ...
+
+# environments (hyperplate.gym): N plants stepped together, GIL released
+class EnvBatch:
+    def __init__(
+        self, n: int, models: list[Any], limits: Any, sensor: Any, dt: float, substeps: int, threads: int, /
+    ) -> None: ...
+    def __len__(self) -> int: ...
+    def reset(
+        self,
+        index: NDArray[np.int64],
+        initial: NDArray[np.float64],
+        model_index: NDArray[np.int64],
+        mu: NDArray[np.float64],
+        seed: NDArray[np.uint64],
+        /,
+    ) -> None: ...
+    # {"object", "plate", "frame", "frame_capture_tick", "tick", "status", "clipped"}
+    def step(self, action: NDArray[np.float64], /) -> dict[str, NDArray[Any]]: ...
+
+def env_limit(
+    limits: Any, plate: list[float] | NDArray[np.float64], action: list[float] | NDArray[np.float64], dt: float, /
+) -> tuple[list[float], bool]: ...

@@ -9,9 +9,10 @@ import math
 import sys
 from pathlib import Path
 
-import hyperplate as hp
 import numpy as np
 import pytest
+
+import hyperplate as hp
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benches"))
 import mujoco_peer
