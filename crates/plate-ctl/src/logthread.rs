@@ -108,6 +108,8 @@ impl State {
                 missed: (r.wake_late_ns > crate::runner::MISS_NS) as u64,
                 skipped_slots: r.skipped,
                 dropped_total: r.dropped_total,
+                plant_missed_total: r.plant_missed_total,
+                plant_rejected_total: r.plant_rejected_total,
             })?;
             let object = r.truth.map(|t| ObjectPose {
                 x: t.state.x,

@@ -70,18 +70,32 @@ pub fn wait_until(deadline_ns: u64, spin_ns: u64) -> (u64, Option<u64>) {
 /// high-resolution timer, unlike SO_RCVTIMEO, which the kernel rounds up to
 /// whole scheduler ticks of several ms). Returns whether it is readable.
 pub fn wait_readable(fd: std::os::fd::RawFd, timeout_ns: u64) -> bool {
-    let mut pfd = libc::pollfd {
-        fd,
+    wait_readable_any(&[fd], timeout_ns)
+}
+
+/// As [`wait_readable`], for up to 4 descriptors: returns whether any of
+/// them is readable (a relay that watches both of its sockets).
+pub fn wait_readable_any(fds: &[std::os::fd::RawFd], timeout_ns: u64) -> bool {
+    let mut pfds = [libc::pollfd {
+        fd: -1,
         events: libc::POLLIN,
         revents: 0,
-    };
+    }; 4];
+    let n = fds.len().min(pfds.len());
+    for (p, &fd) in pfds.iter_mut().zip(&fds[..n]) {
+        p.fd = fd;
+    }
     let ts = libc::timespec {
         tv_sec: (timeout_ns / 1_000_000_000) as libc::time_t,
         tv_nsec: (timeout_ns % 1_000_000_000) as libc::c_long,
     };
-    // SAFETY: one valid pollfd, a valid timespec, no signal mask.
-    let r = unsafe { libc::ppoll(&mut pfd, 1, &ts, std::ptr::null()) };
-    r > 0 && (pfd.revents & (libc::POLLIN | libc::POLLERR)) != 0
+    // SAFETY: `n` valid pollfds in a live array, a valid timespec, no
+    // signal mask.
+    let r = unsafe { libc::ppoll(pfds.as_mut_ptr(), n as libc::nfds_t, &ts, std::ptr::null()) };
+    r > 0
+        && pfds[..n]
+            .iter()
+            .any(|p| (p.revents & (libc::POLLIN | libc::POLLERR)) != 0)
 }
 
 /// What real-time setup achieved.

@@ -186,6 +186,10 @@ pub struct TickRecord {
     pub skipped: u64,
     /// Records dropped so far.
     pub dropped_total: u64,
+    /// Ticks so far without a fresh plant reply.
+    pub plant_missed_total: u64,
+    /// Plant datagrams rejected so far ([`Plant::rejected`]).
+    pub plant_rejected_total: u64,
     /// The set-point (after the limiter).
     pub setpoint: PlateState,
     /// Components clamped.
@@ -492,6 +496,8 @@ pub fn run_loop(
             compute_ns,
             skipped,
             dropped_total: out.dropped,
+            plant_missed_total: missed_replies,
+            plant_rejected_total: plant.rejected(),
             setpoint: sp,
             clamped,
             measured: used_plate,

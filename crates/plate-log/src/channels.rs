@@ -471,6 +471,8 @@ json_message! {
         missed: U64, "-", "1 when the tick started more than 0.5 ms late";
         skipped_slots: U64, "-", "deadlines skipped just before this tick after an overrun (no catch-up burst)";
         dropped_total: U64, "-", "log records dropped so far because the log queue was full";
+        plant_missed_total: U64, "-", "ticks so far without a fresh plant reply (lost, late or rejected; 0 for the built-in plant)";
+        plant_rejected_total: U64, "-", "plant datagrams rejected so far: malformed, failed authentication, replayed, from an older command";
     }
 }
 log_message!(TimingMsg, TIMING);

@@ -43,3 +43,6 @@ pub fn texts(o: &Output) -> (String, String) {
 pub fn s(p: &Path) -> &str {
     p.to_str().unwrap()
 }
+
+pub mod chaos;
+pub mod model_plant;
