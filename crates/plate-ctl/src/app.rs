@@ -71,7 +71,7 @@ impl AppError {
             | AppError::Usage(_)
             | AppError::Model(_)
             | AppError::Control(_) => exit::USAGE,
-            AppError::Plant(PlantError::BadSpec(_)) => exit::USAGE,
+            AppError::Plant(PlantError::BadSpec(_) | PlantError::Insecure { .. }) => exit::USAGE,
             AppError::Plant(_) => exit::PLANT,
             AppError::Log(_) => exit::LOG,
             AppError::Internal(_) => exit::FAULT,
@@ -215,6 +215,21 @@ pub fn setup(path: &Path) -> Result<Setup, AppError> {
     })
 }
 
+/// The link to an external plant: version 2 with the key of
+/// `link.key_file` (relative to the config's directory), else version 1.
+pub fn link(s: &Setup, config: &Path) -> Result<plate_wire::Link, AppError> {
+    let Some(k) = &s.run.key_file else {
+        return Ok(plate_wire::Link::Plain);
+    };
+    let path = config.parent().unwrap_or(Path::new(".")).join(k);
+    let key = crate::plant::read_key_file(&path).map_err(|e| ConfigError::Value {
+        key: "link.key_file".into(),
+        value: format!("{k:?}"),
+        allowed: format!("a readable file holding the key in hex ({e})"),
+    })?;
+    Ok(plate_wire::Link::Keyed(key))
+}
+
 /// Builds the controller for a setup and gives it the goal.
 pub fn controller(s: &Setup) -> Result<Box<dyn ControlLaw>, AppError> {
     let mut p = ControllerParams::for_model(&s.model);
@@ -267,7 +282,7 @@ pub fn run(args: &RunArgs, stop: Arc<AtomicBool>) -> Result<RunOutcome, AppError
     };
     let mut plant: Box<dyn Plant> = match args.plant.as_str() {
         "builtin" => Box::new(BuiltinPlant::new(s.model.clone())?),
-        p if p.starts_with("udp://") => Box::new(UdpPlant::connect(p)?),
+        p if p.starts_with("udp://") => Box::new(UdpPlant::connect(p, link(&s, &args.config)?)?),
         p => return Err(PlantError::BadSpec(p.into()).into()),
     };
     let mut ctl = controller(&s)?;

@@ -65,6 +65,22 @@ pub struct Config {
     /// The built-in model.
     #[serde(default)]
     pub model: ModelSection,
+    /// The external plant's link (optional section).
+    #[serde(default)]
+    pub link: LinkSection,
+}
+
+/// `\[link\]`: how the link to an external (UDP) plant is secured
+/// (optional section).
+#[derive(Debug, Clone, PartialEq, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LinkSection {
+    /// Path of the file holding the pre-shared key (hex, 16 to 64 bytes),
+    /// relative to the config file's directory unless absolute. With it, the
+    /// link speaks protocol version 2 (every datagram authenticated); without
+    /// it, version 1, which is allowed for a loopback plant only. The key
+    /// itself never appears in the config, on the command line or in a log.
+    pub key_file: Option<String>,
 }
 
 /// `\[object\]`: shape, mass and friction.
@@ -293,6 +309,8 @@ pub struct RunConfig {
     pub gravity: f64,
     /// Patch resolution, if set.
     pub cells_across: Option<u32>,
+    /// The key file, as written in the config (not yet resolved or read).
+    pub key_file: Option<String>,
 }
 
 struct Checker;
@@ -650,6 +668,15 @@ impl Config {
         {
             return Err(value_err("model.cells_across", c, "between 2 and 200"));
         }
+        if let Some(k) = &self.link.key_file
+            && (k.trim().is_empty() || k.contains('\0'))
+        {
+            return Err(value_err(
+                "link.key_file",
+                format!("{k:?}"),
+                "the path of a file holding the key in hex",
+            ));
+        }
         Ok(RunConfig {
             shape,
             mass,
@@ -677,6 +704,7 @@ impl Config {
             log_queue: t.log_queue as usize,
             gravity,
             cells_across: self.model.cells_across,
+            key_file: self.link.key_file.clone(),
         })
     }
 }

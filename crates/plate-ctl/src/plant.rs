@@ -12,7 +12,7 @@ use std::os::fd::AsRawFd;
 use std::time::Duration;
 
 use plate_core::{ContactStatus, Model, ModelParams, ObjectState, PlateState};
-use plate_wire::{Command, MAX_DATAGRAM_LEN, Reply};
+use plate_wire::{Command, Key, Link, MAX_DATAGRAM_LEN, Reply, WireError};
 
 use crate::rt::now_ns;
 
@@ -68,12 +68,31 @@ pub enum PlantError {
         source: std::io::Error,
     },
     /// The plant did not answer a reset.
-    #[error("plant at udp://{addr} did not answer Reset within {waited_ms} ms; is it running?")]
+    #[error("plant at udp://{addr} did not answer Reset within {waited_ms} ms; {hint}")]
     NoAnswer {
         /// The plant's address.
         addr: String,
         /// How long we waited.
         waited_ms: u64,
+        /// What was seen instead (the last rejected datagram), or a question.
+        hint: String,
+    },
+    /// The plant answers in the other protocol version (one end has a key,
+    /// the other none).
+    #[error("plant at udp://{addr}: {source}")]
+    Version {
+        /// The plant's address.
+        addr: String,
+        /// The mismatch.
+        source: WireError,
+    },
+    /// A remote plant without a key.
+    #[error(
+        "--plant udp://{addr} is not on loopback: the link must be authenticated; set link.key_file in the config to the plant's pre-shared key file"
+    )]
+    Insecure {
+        /// The plant's address.
+        addr: String,
     },
     /// A message could not be encoded (non-finite value).
     #[error("cannot encode a command: {0}")]
@@ -163,23 +182,49 @@ impl Plant for BuiltinPlant {
 
 /// An external plant over UDP (plate-wire protocol). Binds an ephemeral
 /// port on the loopback interface unless the plant's address is elsewhere.
+///
+/// With a [`Link::Keyed`] link every datagram is authenticated (protocol
+/// version 2) and the sequence numbers start at the wall clock in ns, so
+/// they are fresh for a plant that served an earlier session.
 #[derive(Debug)]
 pub struct UdpPlant {
     sock: UdpSocket,
     addr: SocketAddr,
+    link: Link,
     seq: u64,
     last_pose: Option<(u64, [f64; 3])>,
     rejected: u64,
+    last_rejection: Option<WireError>,
     buf: [u8; MAX_DATAGRAM_LEN + 1],
 }
 
+/// Reads a pre-shared key file (hex). The error names the file, never the key.
+pub fn read_key_file(path: &std::path::Path) -> Result<Key, String> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| format!("cannot read key file {}: {e}", path.display()))?;
+    Key::from_hex(&text).map_err(|e| format!("key file {}: {e}", path.display()))
+}
+
 impl UdpPlant {
-    /// Connects to `udp://HOST:PORT`.
-    pub fn connect(spec: &str) -> Result<Self, PlantError> {
+    /// Connects to `udp://HOST:PORT`, speaking protocol version 1 for
+    /// [`Link::Plain`] (loopback only) and version 2 for [`Link::Keyed`].
+    pub fn connect(spec: &str, link: Link) -> Result<Self, PlantError> {
         let rest = spec
             .strip_prefix("udp://")
             .ok_or_else(|| PlantError::BadSpec(spec.into()))?;
         let addr: SocketAddr = rest.parse().map_err(|_| PlantError::BadSpec(spec.into()))?;
+        if link == Link::Plain && !addr.ip().is_loopback() {
+            return Err(PlantError::Insecure {
+                addr: addr.to_string(),
+            });
+        }
+        let seq = match link {
+            Link::Plain => 0,
+            Link::Keyed(_) => std::time::SystemTime::now()
+                .duration_since(std::time::UNIX_EPOCH)
+                .map(|d| d.as_nanos() as u64)
+                .unwrap_or(0),
+        };
         let local = if addr.ip().is_loopback() {
             if addr.is_ipv4() {
                 "127.0.0.1:0"
@@ -201,16 +246,18 @@ impl UdpPlant {
         Ok(Self {
             sock,
             addr,
-            seq: 0,
+            link,
+            seq,
             last_pose: None,
             rejected: 0,
+            last_rejection: None,
             buf: [0; MAX_DATAGRAM_LEN + 1],
         })
     }
 
     fn send(&mut self, cmd: &Command) -> Result<(), PlantError> {
-        let bytes = cmd.encode().map_err(PlantError::Wire)?;
-        match self.sock.send(&bytes) {
+        let d = self.link.encode_command(cmd).map_err(PlantError::Wire)?;
+        match self.sock.send(d.as_bytes()) {
             Ok(_) => Ok(()),
             // A plant that is not (yet) listening gives ECONNREFUSED on a
             // connected UDP socket: that is "no answer", not a failure.
@@ -230,9 +277,13 @@ impl UdpPlant {
             // Drain what is there without blocking.
             match self.sock.recv(&mut self.buf) {
                 Ok(n) => {
-                    match Reply::decode(&self.buf[..n]) {
+                    match self.link.decode_reply(&self.buf[..n]) {
                         Ok(r) if r.seq == seq => return Ok(Some(r)),
-                        _ => self.rejected += 1,
+                        Ok(_) => self.rejected += 1,
+                        Err(e) => {
+                            self.rejected += 1;
+                            self.last_rejection = Some(e);
+                        }
                     }
                     continue;
                 }
@@ -320,10 +371,31 @@ impl Plant for UdpPlant {
                 self.last_pose = None;
                 return Ok(self.measurement(0, &r));
             }
+            if let Some(
+                e @ (WireError::VersionMismatch { .. } | WireError::UnsupportedVersion { .. }),
+            ) = self.last_rejection
+            {
+                return Err(PlantError::Version {
+                    addr: self.addr.to_string(),
+                    source: e,
+                });
+            }
         }
+        let hint = match self.last_rejection {
+            Some(e) => format!("its last datagram was rejected: {e}"),
+            None => format!(
+                "is it running{}?",
+                if self.link == Link::Plain {
+                    ""
+                } else {
+                    ", with the same key file"
+                }
+            ),
+        };
         Err(PlantError::NoAnswer {
             addr: self.addr.to_string(),
             waited_ms: 1000,
+            hint,
         })
     }
 
@@ -346,7 +418,13 @@ impl Plant for UdpPlant {
     }
 
     fn describe(&self) -> String {
-        format!("udp://{} (plate-wire v{})", self.addr, plate_wire::VERSION)
+        match self.link {
+            Link::Plain => format!("udp://{} (plate-wire v1, unauthenticated)", self.addr),
+            Link::Keyed(_) => format!(
+                "udp://{} (plate-wire v2, HMAC-SHA256 pre-shared key)",
+                self.addr
+            ),
+        }
     }
 
     fn rejected(&self) -> u64 {

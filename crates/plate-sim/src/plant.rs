@@ -63,6 +63,10 @@ pub struct Counters {
     pub malformed_non_finite: u64,
     /// Malformed: non-zero padding or unknown flags.
     pub malformed_padding: u64,
+    /// Version 2: failed authentication (wrong key, altered, forged).
+    pub auth_failed: u64,
+    /// Version 2: a `seq` accepted before (replayed or duplicated).
+    pub replayed: u64,
     /// Replies sent.
     pub replies: u64,
     /// Steps after which the object had fallen off the plate.
@@ -84,7 +88,11 @@ impl Counters {
         match e {
             WireError::WrongLength { .. } => self.malformed_length += 1,
             WireError::BadMagic { .. } => self.malformed_magic += 1,
-            WireError::UnsupportedVersion { .. } => self.malformed_version += 1,
+            WireError::UnsupportedVersion { .. } | WireError::VersionMismatch { .. } => {
+                self.malformed_version += 1
+            }
+            WireError::BadTag => self.auth_failed += 1,
+            WireError::Replay { .. } => self.replayed += 1,
             WireError::UnknownKind { .. } => self.malformed_kind += 1,
             WireError::NonFinite { .. } => self.malformed_non_finite += 1,
             WireError::UnknownFlags { .. } | WireError::NonZeroPadding { .. } => {

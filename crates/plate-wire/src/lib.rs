@@ -5,7 +5,11 @@
 //! (the rapier scene in `plate-sim`, or hardware later). This crate is a pure
 //! codec: no I/O, no allocation, no clock; `#![no_std]` outside its tests.
 //!
-//! Two directions, one datagram size each:
+//! Version 2 appends a 16-byte HMAC-SHA256 tag to every datagram under a
+//! pre-shared key; see [`Link`], [`ReplayWindow`] and the plant-side
+//! [`Gate`] (ownership, freshness, limits).
+//!
+//! Two directions, one datagram size each (version 1; version 2 adds the tag):
 //! - controller → plant: a [`Command`], always [`COMMAND_LEN`] = 72 bytes;
 //! - plant → controller: a [`Reply`], always [`REPLY_LEN`] = 104 bytes.
 //!
@@ -28,7 +32,7 @@
 //! | offset | size | type | field |
 //! |---|---|---|---|
 //! | 0 | 4 | `[u8; 4]` | magic, [`MAGIC`] = `b"HPLT"` |
-//! | 4 | 2 | `u16` | protocol version, [`VERSION`] = 1 |
+//! | 4 | 2 | `u16` | protocol version: [`VERSION`] = 1 (no key) or [`VERSION_AUTH`] = 2 (pre-shared key, see [`Link`]) |
 //! | 6 | 2 | `u16` | kind, see below |
 //! | 8 | 8 | `u64` | `seq`: sequence number (commands: chosen by the controller; replies: echo of the command's) |
 //!
@@ -72,8 +76,9 @@
 //!
 //! ## Validation
 //!
-//! `decode` checks, in this order: the exact length, the magic, the version,
-//! the kind (and that it belongs to the decoder's direction), every `f64` is
+//! `decode` checks, in this order: at least the 8 header bytes, the magic,
+//! the version (known, and the one this end speaks: [`WireError::VersionMismatch`]
+//! otherwise), the exact length, version 2's tag (see [`Link`]), the kind (and that it belongs to the decoder's direction), every `f64` is
 //! finite, flags carry no unknown bit, padding is zero. The first failure is
 //! returned as a [`WireError`] that names it. `encode` refuses non-finite
 //! values, so a valid message always round-trips bit for bit.
@@ -91,15 +96,29 @@ use thiserror::Error;
 
 /// The 4 magic bytes that open every datagram.
 pub const MAGIC: [u8; 4] = *b"HPLT";
-/// The protocol version this crate speaks.
+/// Protocol version 1: no authentication, for loopback only.
 pub const VERSION: u16 = 1;
+/// Protocol version 2: every datagram ends with a [`TAG_LEN`]-byte
+/// HMAC-SHA256 tag over everything before it, under a pre-shared [`Key`]
+/// (see [`Link`]).
+pub const VERSION_AUTH: u16 = 2;
+/// Length of a version 2 authentication tag \[bytes\] (HMAC-SHA256, truncated).
+pub const TAG_LEN: usize = 16;
 /// Length of every controller → plant datagram \[bytes\].
 pub const COMMAND_LEN: usize = 72;
 /// Length of every plant → controller datagram \[bytes\].
 pub const REPLY_LEN: usize = 104;
+/// Length of a version 2 controller → plant datagram \[bytes\].
+pub const COMMAND_LEN_AUTH: usize = COMMAND_LEN + TAG_LEN;
+/// Length of a version 2 plant → controller datagram \[bytes\].
+pub const REPLY_LEN_AUTH: usize = REPLY_LEN + TAG_LEN;
 /// A receive buffer of this size holds any valid datagram of either
-/// direction (and lets an over-long one be detected as such).
-pub const MAX_DATAGRAM_LEN: usize = REPLY_LEN;
+/// direction and version (one byte more lets an over-long one be detected
+/// as such).
+pub const MAX_DATAGRAM_LEN: usize = REPLY_LEN_AUTH;
+
+mod auth;
+pub use auth::{Datagram, Gate, GateCounters, Key, KeyError, Link, Rejection, ReplayWindow};
 
 /// Wire value of the `kind` field of a `SetPoint` command.
 pub const KIND_SET_POINT: u16 = 1;
@@ -109,6 +128,11 @@ pub const KIND_RESET: u16 = 2;
 pub const KIND_PING: u16 = 3;
 /// Wire value of the `kind` field of a `Reply`.
 pub const KIND_REPLY: u16 = 0x8001;
+/// Wire value of the `kind` field of a version notice: the 16-byte header
+/// alone, in the plant's version, that a plant sends back (rate-limited)
+/// for a datagram of the other version, so that the controller can name
+/// the mismatch ([`Link::version_notice`]).
+pub const KIND_VERSION_NOTICE: u16 = 0x8002;
 
 const FLAG_POSE_VALID: u32 = 1 << 0;
 const FLAG_FELL: u32 = 1 << 1;
@@ -132,11 +156,42 @@ pub enum WireError {
         /// The 4 bytes found.
         found: [u8; 4],
     },
-    /// The version field is not [`VERSION`].
-    #[error("unsupported protocol version {found}, this build speaks version {VERSION}")]
+    /// The version field is neither [`VERSION`] nor [`VERSION_AUTH`].
+    #[error(
+        "unsupported protocol version {found}, this build speaks version {VERSION} (no key) and {VERSION_AUTH} (pre-shared key)"
+    )]
     UnsupportedVersion {
         /// The version found.
         found: u16,
+    },
+    /// The peer speaks the other version than this end: one has a key and
+    /// the other has none.
+    #[error(
+        "protocol version mismatch: the peer sent version {found} ({}), this end speaks version {expected} ({}); give both ends the same key file, or neither",
+        version_name(*found),
+        version_name(*expected)
+    )]
+    VersionMismatch {
+        /// The version found.
+        found: u16,
+        /// The version this end is configured for.
+        expected: u16,
+    },
+    /// A version 2 datagram whose tag does not match.
+    #[error("authentication tag does not match: wrong key, or the datagram was altered or forged")]
+    BadTag,
+    /// A version 2 command whose `seq` was already accepted or is older
+    /// than the receive window.
+    #[error(
+        "seq {seq} is not fresh (highest accepted {highest}, window {window}): a replayed or duplicated datagram"
+    )]
+    Replay {
+        /// The `seq` found.
+        seq: u64,
+        /// The highest `seq` accepted so far.
+        highest: u64,
+        /// The window size.
+        window: u64,
     },
     /// The kind field is not one of this direction's kinds.
     #[error("unknown message kind {found:#06x} for {direction}, allowed: {allowed}")]
@@ -172,6 +227,14 @@ pub enum WireError {
         /// The byte found.
         value: u8,
     },
+}
+
+fn version_name(v: u16) -> &'static str {
+    match v {
+        VERSION => "unauthenticated",
+        VERSION_AUTH => "authenticated with a pre-shared key",
+        _ => "unknown",
+    }
 }
 
 /// The plate's kinematic state on the wire: X along the bar, Θ the roll.
@@ -331,7 +394,11 @@ impl Command {
     /// # Errors
     /// [`WireError::NonFinite`] if any `f64` field is NaN or infinite.
     pub fn encode(&self) -> Result<[u8; COMMAND_LEN], WireError> {
-        let mut w = Writer::<COMMAND_LEN>::new();
+        self.encode_as(VERSION)
+    }
+
+    pub(crate) fn encode_as(&self, version: u16) -> Result<[u8; COMMAND_LEN], WireError> {
+        let mut w = Writer::<COMMAND_LEN>::new(version);
         match *self {
             Command::SetPoint { seq, tick, plate } => {
                 w.header(KIND_SET_POINT, seq);
@@ -362,9 +429,15 @@ impl Command {
     ///
     /// # Errors
     /// The first thing found wrong, in the order of the crate docs'
-    /// "Validation" section: length, magic, version, kind (a reply's kind is
+    /// "Validation" section: header length, magic, version 1 (a version 2
+    /// datagram needs [`Link::decode_command`]), length, kind (a reply's kind is
     /// rejected here too), non-finite values, non-zero padding.
     pub fn decode(bytes: &[u8]) -> Result<Command, WireError> {
+        Link::Plain.decode_command(bytes)
+    }
+
+    /// Decodes the first [`COMMAND_LEN`] bytes, whose header was checked.
+    pub(crate) fn decode_body(bytes: &[u8]) -> Result<Command, WireError> {
         let mut r = Reader::new(bytes, COMMAND_LEN)?;
         let kind = r.header()?;
         let seq = r.u64();
@@ -411,7 +484,11 @@ impl Reply {
     /// # Errors
     /// [`WireError::NonFinite`] if any `f64` field is NaN or infinite.
     pub fn encode(&self) -> Result<[u8; REPLY_LEN], WireError> {
-        let mut w = Writer::<REPLY_LEN>::new();
+        self.encode_as(VERSION)
+    }
+
+    pub(crate) fn encode_as(&self, version: u16) -> Result<[u8; REPLY_LEN], WireError> {
+        let mut w = Writer::<REPLY_LEN>::new(version);
         w.header(KIND_REPLY, self.seq);
         w.u64(self.tick);
         for (v, name) in self.plate.to_array().into_iter().zip(PlateSample::FIELDS) {
@@ -441,6 +518,11 @@ impl Reply {
     /// [`KIND_REPLY`] is allowed), non-finite values, unknown flag bits,
     /// non-zero padding.
     pub fn decode(bytes: &[u8]) -> Result<Reply, WireError> {
+        Link::Plain.decode_reply(bytes)
+    }
+
+    /// Decodes the first [`REPLY_LEN`] bytes, whose header was checked.
+    pub(crate) fn decode_body(bytes: &[u8]) -> Result<Reply, WireError> {
         let mut r = Reader::new(bytes, REPLY_LEN)?;
         let kind = r.header()?;
         if kind != KIND_REPLY {
@@ -484,11 +566,16 @@ impl Reply {
 struct Writer<const N: usize> {
     buf: [u8; N],
     at: usize,
+    version: u16,
 }
 
 impl<const N: usize> Writer<N> {
-    fn new() -> Self {
-        Self { buf: [0; N], at: 0 }
+    fn new(version: u16) -> Self {
+        Self {
+            buf: [0; N],
+            at: 0,
+            version,
+        }
     }
 
     fn put(&mut self, b: &[u8]) {
@@ -498,7 +585,7 @@ impl<const N: usize> Writer<N> {
 
     fn header(&mut self, kind: u16, seq: u64) {
         self.put(&MAGIC);
-        self.put(&VERSION.to_le_bytes());
+        self.put(&self.version.to_le_bytes());
         self.put(&kind.to_le_bytes());
         self.u64(seq);
     }
@@ -544,16 +631,9 @@ impl<'a> Reader<'a> {
         out
     }
 
-    /// Magic, version; returns the kind.
+    /// Skips magic and version (checked by the [`Link`]); returns the kind.
     fn header(&mut self) -> Result<u16, WireError> {
-        let magic: [u8; 4] = self.take();
-        if magic != MAGIC {
-            return Err(WireError::BadMagic { found: magic });
-        }
-        let version = u16::from_le_bytes(self.take());
-        if version != VERSION {
-            return Err(WireError::UnsupportedVersion { found: version });
-        }
+        let _: [u8; 6] = self.take();
         Ok(u16::from_le_bytes(self.take()))
     }
 
@@ -749,10 +829,19 @@ mod tests {
             Err(WireError::BadMagic { found: *b"XPLT" })
         );
         let mut b = good;
+        b[4..6].copy_from_slice(&3u16.to_le_bytes());
+        assert_eq!(
+            Command::decode(&b),
+            Err(WireError::UnsupportedVersion { found: 3 })
+        );
+        let mut b = good;
         b[4..6].copy_from_slice(&2u16.to_le_bytes());
         assert_eq!(
             Command::decode(&b),
-            Err(WireError::UnsupportedVersion { found: 2 })
+            Err(WireError::VersionMismatch {
+                found: 2,
+                expected: 1
+            })
         );
         for kind in [0u16, 4, KIND_REPLY, 0xffff] {
             let mut b = good;

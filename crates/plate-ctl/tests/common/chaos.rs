@@ -125,6 +125,7 @@ pub struct ChaosProxy {
     /// The port the controller talks to (127.0.0.1).
     pub port: u16,
     stats: Arc<Mutex<ChaosStats>>,
+    captured: Arc<Mutex<Vec<Vec<u8>>>>,
     stop: Arc<AtomicBool>,
     handle: Option<JoinHandle<()>>,
 }
@@ -251,7 +252,8 @@ impl ChaosProxy {
         back.set_nonblocking(true).unwrap();
         let stats = Arc::new(Mutex::new(ChaosStats::default()));
         let stop = Arc::new(AtomicBool::new(false));
-        let (st, sp) = (stats.clone(), stop.clone());
+        let captured = Arc::new(Mutex::new(Vec::new()));
+        let (st, sp, cap) = (stats.clone(), stop.clone(), captured.clone());
         let handle = std::thread::spawn(move || {
             // Forward like a network would, not like a busy process: above
             // the plant thread, below the controller's loop.
@@ -285,6 +287,12 @@ impl ChaosProxy {
                 while let Ok((n, from)) = front.recv_from(&mut buf) {
                     controller = Some(from);
                     let bytes = &buf[..n];
+                    {
+                        let mut c = cap.lock().unwrap();
+                        if c.len() < 256 {
+                            c.push(bytes.to_vec());
+                        }
+                    }
                     match decode(bytes) {
                         Some(cmd) => {
                             wire.commands += 1;
@@ -342,6 +350,7 @@ impl ChaosProxy {
         Self {
             port,
             stats,
+            captured,
             stop,
             handle: Some(handle),
         }
@@ -350,6 +359,11 @@ impl ChaosProxy {
     /// The counters so far.
     pub fn stats(&self) -> ChaosStats {
         *self.stats.lock().unwrap()
+    }
+
+    /// The first 256 controller datagrams, as received (for replay attacks).
+    pub fn captured(&self) -> Vec<Vec<u8>> {
+        self.captured.lock().unwrap().clone()
     }
 
     /// Stops the proxy and returns its final counters.

@@ -3,7 +3,10 @@
 //! by a thread with the plant-side rules of plate-sim's plant: a `SetPoint`
 //! whose `seq` is not above the last accepted one is stale (a duplicate or
 //! reordered datagram) and is answered with the current state without a
-//! step; a datagram that does not decode gets no reply and is counted.
+//! step. In front of it, plate-wire's [`Gate`]: a datagram that does not
+//! decode, fails authentication, is replayed, comes from an address that
+//! does not own the plant, or is beyond the plant's limits gets no reply
+//! and is counted; one of the other protocol version gets a version notice.
 
 use std::net::UdpSocket;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -12,7 +15,7 @@ use std::thread::JoinHandle;
 use std::time::Duration;
 
 use plate_core::{Model, ModelParams, ObjectState, PlateState};
-use plate_wire::{Command, ObjectPose, PlateSample, Reply};
+use plate_wire::{Command, Gate, GateCounters, Link, ObjectPose, PlateSample, Rejection, Reply};
 
 /// What the plant saw.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -23,8 +26,10 @@ pub struct PlantStats {
     pub stepped: u64,
     /// Stale `SetPoint`s (answered without a step).
     pub stale: u64,
-    /// Datagrams that did not decode (no reply).
-    pub rejected: u64,
+    /// The gate's counters (every rejection by reason).
+    pub gate: GateCounters,
+    /// Version notices sent.
+    pub notices: u64,
 }
 
 /// A running model plant. Dropping it stops it.
@@ -37,8 +42,14 @@ pub struct ModelPlant {
 }
 
 impl ModelPlant {
-    /// Starts the paper-disk model plant; it stops by itself after `lifetime`.
+    /// Starts the paper-disk model plant on a version 1 link; it stops by
+    /// itself after `lifetime`.
     pub fn start(lifetime: Duration) -> Self {
+        Self::start_with(lifetime, Gate::new(Link::Plain))
+    }
+
+    /// As [`ModelPlant::start`], behind `gate`.
+    pub fn start_with(lifetime: Duration, mut gate: Gate) -> Self {
         let sock = UdpSocket::bind("127.0.0.1:0").unwrap();
         let port = sock.local_addr().unwrap().port();
         let stats = Arc::new(Mutex::new(PlantStats::default()));
@@ -53,6 +64,7 @@ impl ModelPlant {
             let (mut tick, mut last_seq) = (0u64, None::<u64>);
             let mut s = PlantStats::default();
             let mut buf = [0u8; 512];
+            let mut last_notice = 0u64;
             while !sp.load(Ordering::Relaxed) && plate_ctl::rt::now_ns() < end {
                 if !plate_ctl::rt::wait_readable(std::os::fd::AsRawFd::as_raw_fd(&sock), 20_000_000)
                 {
@@ -62,10 +74,23 @@ impl ModelPlant {
                     continue;
                 };
                 s.received += 1;
-                let cmd = match Command::decode(&buf[..n]) {
+                let now = plate_ctl::rt::now_ns();
+                let admitted = gate.admit(&buf[..n], from, now);
+                s.gate = *gate.counters();
+                let cmd = match admitted {
                     Ok(c) => c,
-                    Err(_) => {
-                        s.rejected += 1;
+                    Err(e) => {
+                        // A version notice at most every 100 ms.
+                        if let Rejection::Version(_) = e
+                            && now.saturating_sub(last_notice) >= 100_000_000
+                        {
+                            last_notice = now;
+                            let seq = buf
+                                .get(8..16)
+                                .map_or(0, |b| u64::from_le_bytes(b.try_into().unwrap()));
+                            let _ = sock.send_to(&gate.link().version_notice(seq), from);
+                            s.notices += 1;
+                        }
                         *st.lock().unwrap() = s;
                         continue;
                     }
@@ -104,7 +129,7 @@ impl ModelPlant {
                     fell: false,
                     lift_off: false,
                 };
-                let _ = sock.send_to(&reply.encode().unwrap(), from);
+                let _ = sock.send_to(gate.link().encode_reply(&reply).unwrap().as_bytes(), from);
                 *st.lock().unwrap() = s;
             }
         });
