@@ -93,6 +93,7 @@ fn spawn_plant_opts(
                 object_pose_valid: true,
                 fell: tick >= fell_at,
                 lift_off: false,
+                watchdog: false,
             };
             sock.send_to(&reply.encode().unwrap(), from).unwrap();
         }

@@ -21,6 +21,12 @@ pub enum SimError {
     /// plate-core's controller refused its parameters or goal.
     #[error("controller: {0}")]
     Control(#[from] plate_core::control::ControlError),
+    /// A command-line combination that is not allowed (the message says why).
+    #[error("{message}")]
+    Usage {
+        /// What is wrong and what to do.
+        message: String,
+    },
     /// Writing the validation report failed.
     #[error("writing {path}: {source}")]
     Io {

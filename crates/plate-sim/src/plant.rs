@@ -19,13 +19,31 @@
 //!   reply; a well-formed command the scene refuses (|Θ| ≥ 90°) is counted
 //!   as rejected and gets no reply either. Nothing a peer sends can crash
 //!   the plant.
+//!
+//! In front of that, plate-wire's [`Gate`] ([`PlantOptions`]): protocol
+//! version 2 with a pre-shared key when one is given (tag and freshness
+//! checked, a replay counted and unanswered), one controller session at a
+//! time (a `Reset` or `Ping` makes its sender the owner; commands from any
+//! other address are counted as `foreign` and unanswered, until the owner
+//! has been silent for `takeover`), and the plant's own copy of the
+//! actuator limits (a set-point beyond them is counted and unanswered). A
+//! datagram of the other protocol version is answered with a version notice
+//! (at most every 100 ms), so the controller can name the mismatch.
+//!
+//! The watchdog: once the owner's commands stop for longer than
+//! `watchdog` (default 50 ms), [`Plant::watch`] steps the scene itself,
+//! braking each axis to rest within the plant's limits, and every reply from
+//! then on until the next `Reset` carries the `watchdog` flag.
 
-use std::net::UdpSocket;
+use std::net::{SocketAddr, UdpSocket};
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use plate_core::PlateState;
-use plate_wire::{Command, MAX_DATAGRAM_LEN, ObjectPose, PlateSample, REPLY_LEN, Reply, WireError};
+use plate_wire::{
+    Command, Datagram, Gate, Link, MAX_DATAGRAM_LEN, ObjectPose, PlateSample, Rejection, Reply,
+    WireError,
+};
 
 use crate::error::SimError;
 use crate::scene::{Measured, Scene};
@@ -34,7 +52,9 @@ use crate::scene::{Measured, Scene};
 pub const CONTROL_PERIOD: f64 = 1e-3;
 
 /// What the plant has seen. Every received datagram lands in exactly one of
-/// `set_points`, `resets`, `pings`, `stale`, `rejected` or one `malformed_*`.
+/// `set_points`, `resets`, `pings`, `stale`, `rejected`, `auth_failed`,
+/// `replayed`, `foreign`, `beyond_limits` or one `malformed_*`
+/// ([`Counters::accounted`]).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct Counters {
     /// Datagrams received.
@@ -67,6 +87,16 @@ pub struct Counters {
     pub auth_failed: u64,
     /// Version 2: a `seq` accepted before (replayed or duplicated).
     pub replayed: u64,
+    /// From an address that does not own the plant.
+    pub foreign: u64,
+    /// Set-points (or reset poses) beyond the plant's limits.
+    pub beyond_limits: u64,
+    /// Version notices sent (for datagrams of the other version).
+    pub notices: u64,
+    /// Times the watchdog took over (the owner's commands stopped).
+    pub watchdog_stops: u64,
+    /// Scene steps the watchdog made to bring the plate to rest.
+    pub watchdog_steps: u64,
     /// Replies sent.
     pub replies: u64,
     /// Steps after which the object had fallen off the plate.
@@ -74,6 +104,21 @@ pub struct Counters {
 }
 
 impl Counters {
+    /// The sum of the counters every datagram lands in exactly one of
+    /// (equal to `received`).
+    pub fn accounted(&self) -> u64 {
+        self.set_points
+            + self.resets
+            + self.pings
+            + self.stale
+            + self.rejected
+            + self.auth_failed
+            + self.replayed
+            + self.foreign
+            + self.beyond_limits
+            + self.malformed()
+    }
+
     /// Sum of all `malformed_*` counters.
     pub fn malformed(&self) -> u64 {
         self.malformed_length
@@ -108,7 +153,8 @@ impl core::fmt::Display for Counters {
             f,
             "received {} | set_points {} resets {} pings {} stale {} tick_gaps {} rejected {} | \
              malformed {} (length {}, magic {}, version {}, kind {}, non_finite {}, padding {}) | \
-             replies {} fell_steps {}",
+             auth_failed {} replayed {} foreign {} beyond_limits {} notices {} | \
+             watchdog_stops {} watchdog_steps {} | replies {} fell_steps {}",
             self.received,
             self.set_points,
             self.resets,
@@ -123,9 +169,54 @@ impl core::fmt::Display for Counters {
             self.malformed_kind,
             self.malformed_non_finite,
             self.malformed_padding,
+            self.auth_failed,
+            self.replayed,
+            self.foreign,
+            self.beyond_limits,
+            self.notices,
+            self.watchdog_stops,
+            self.watchdog_steps,
             self.replies,
             self.fell_steps,
         )
+    }
+}
+
+/// The plant's own safety settings.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlantOptions {
+    /// Protocol version 1 (no key) or 2 (pre-shared key).
+    pub link: Link,
+    /// The plant's own copy of the actuator limits: |X| \[m\], |Ẋ| \[m/s\],
+    /// |Ẍ| \[m/s²\], |Θ| \[rad\], |Θ̇| \[rad/s\], |Θ̈| \[rad/s²\]. Set-points
+    /// beyond them are rejected; the watchdog brakes within them.
+    pub limits: [f64; 6],
+    /// The owner's commands may stop this long before the watchdog takes over.
+    pub watchdog: Duration,
+    /// The owner must have been silent this long before another address
+    /// may take the plant over with a `Reset` or `Ping`.
+    pub takeover: Duration,
+}
+
+/// The paper's actuator limits (as in `configs/paper.toml`): X 15 mm,
+/// 0.5 m/s, 20 m/s²; Θ 40°, 10 rad/s, 400 rad/s².
+pub const PAPER_LIMITS: [f64; 6] = [
+    0.015,
+    0.5,
+    20.0,
+    40.0 * core::f64::consts::PI / 180.0,
+    10.0,
+    400.0,
+];
+
+impl Default for PlantOptions {
+    fn default() -> Self {
+        Self {
+            link: Link::Plain,
+            limits: PAPER_LIMITS,
+            watchdog: Duration::from_millis(50),
+            takeover: Duration::from_secs(1),
+        }
     }
 }
 
@@ -133,27 +224,104 @@ impl core::fmt::Display for Counters {
 #[derive(Debug)]
 pub struct Plant {
     scene: Scene,
+    gate: Gate,
+    limits: [f64; 6],
+    watchdog_ns: u64,
     counters: Counters,
     last_seq: Option<u64>,
     last_tick: Option<u64>,
     measured: Measured,
     fell: bool,
     lifted: bool,
+    /// The watchdog has taken over since the last reset.
+    watchdog: bool,
+    /// The watchdog's brake is done (the plate is at rest).
+    braked: bool,
+    last_notice_ns: Option<u64>,
 }
 
 impl Plant {
-    /// Wraps a scene (its current state is the plant's initial state).
-    pub fn new(mut scene: Scene) -> Plant {
+    /// Wraps a scene (its current state is the plant's initial state),
+    /// with [`PlantOptions::default`].
+    pub fn new(scene: Scene) -> Plant {
+        Plant::with_options(scene, PlantOptions::default())
+    }
+
+    /// Wraps a scene with these options.
+    pub fn with_options(mut scene: Scene, o: PlantOptions) -> Plant {
         let measured = scene.measure();
         Plant {
             scene,
+            gate: Gate::new(o.link)
+                .with_limits(o.limits)
+                .with_takeover_after(o.takeover.as_nanos() as u64),
+            limits: o.limits,
+            watchdog_ns: o.watchdog.as_nanos() as u64,
             counters: Counters::default(),
             last_seq: None,
             last_tick: None,
             measured,
             fell: false,
             lifted: false,
+            watchdog: false,
+            braked: false,
+            last_notice_ns: None,
         }
+    }
+
+    /// The controller that owns the plant, if any.
+    pub fn owner(&self) -> Option<SocketAddr> {
+        self.gate.owner()
+    }
+
+    /// Whether the watchdog has taken over since the last reset.
+    pub fn watchdog_active(&self) -> bool {
+        self.watchdog
+    }
+
+    /// The watchdog: call it often (every millisecond or so) with the same
+    /// clock as [`Plant::handle_datagram`]. Once the owner has sent nothing
+    /// for longer than the watchdog timeout, each call makes one 1 ms step
+    /// that brakes the plate towards rest within the plant's limits, until
+    /// it is at rest. Returns whether it stepped.
+    pub fn watch(&mut self, now_ns: u64) -> bool {
+        let Some(idle) = self.gate.idle_ns(now_ns) else {
+            return false;
+        };
+        if idle <= self.watchdog_ns || self.braked {
+            return false;
+        }
+        if !self.watchdog {
+            self.watchdog = true;
+            self.counters.watchdog_stops += 1;
+        }
+        let p = self.scene.plate();
+        let l = self.limits;
+        let (x, x_dot, x_ddot) = brake(p.x, p.x_dot, l[0], l[2], CONTROL_PERIOD);
+        let (theta, theta_dot, theta_ddot) =
+            brake(p.theta, p.theta_dot, l[3], l[5], CONTROL_PERIOD);
+        let end = PlateState {
+            x,
+            x_dot,
+            x_ddot,
+            theta,
+            theta_dot,
+            theta_ddot,
+        };
+        match self.scene.step(&end, CONTROL_PERIOD) {
+            Ok(m) => {
+                self.measured = m;
+                self.fell = self.scene.fell(&self.measured);
+                self.lifted = Scene::lifted(&self.measured);
+                self.counters.watchdog_steps += 1;
+            }
+            // A scene that refuses the brake cannot be moved: stop trying.
+            Err(_) => self.braked = true,
+        }
+        if x_dot == 0.0 && theta_dot == 0.0 {
+            self.braked = true;
+        }
+        true
     }
 
     /// The counters so far.
@@ -166,19 +334,54 @@ impl Plant {
         &self.scene
     }
 
-    /// Handles one received datagram: returns the encoded reply, or `None`
-    /// for a datagram that gets none (malformed or rejected; counted).
-    pub fn handle_datagram(&mut self, bytes: &[u8]) -> Option<[u8; REPLY_LEN]> {
+    /// Handles one datagram from `from`, received at `now_ns` (any
+    /// monotonic clock, the same as for [`Plant::watch`]): returns the
+    /// datagram to send back (the encoded reply, or a version notice), or
+    /// `None` for a datagram that gets none (counted by reason).
+    pub fn handle_datagram(
+        &mut self,
+        bytes: &[u8],
+        from: SocketAddr,
+        now_ns: u64,
+    ) -> Option<Datagram> {
         self.counters.received += 1;
-        let cmd = match Command::decode(bytes) {
+        let cmd = match self.gate.admit(bytes, from, now_ns) {
             Ok(c) => c,
-            Err(e) => {
-                self.counters.count_malformed(&e);
+            Err(r) => {
+                let c = &mut self.counters;
+                match r {
+                    Rejection::Malformed(e) => c.count_malformed(&e),
+                    Rejection::Version(e) => {
+                        c.count_malformed(&e);
+                        // A notice for the other known version only, not
+                        // for garbage that happens to start with the magic.
+                        if matches!(e, WireError::VersionMismatch { .. })
+                            && self
+                                .last_notice_ns
+                                .is_none_or(|t| now_ns.saturating_sub(t) >= 100_000_000)
+                        {
+                            self.last_notice_ns = Some(now_ns);
+                            c.notices += 1;
+                            let seq = bytes
+                                .get(8..16)
+                                .and_then(|b| b.try_into().ok())
+                                .map_or(0, u64::from_le_bytes);
+                            return Some(self.gate.link().version_notice(seq));
+                        }
+                    }
+                    Rejection::Auth => c.auth_failed += 1,
+                    Rejection::Replay(_) => c.replayed += 1,
+                    Rejection::Foreign { .. } => c.foreign += 1,
+                    Rejection::BeyondLimits { .. } => c.beyond_limits += 1,
+                }
                 return None;
             }
         };
+        // A command from the owner: the watchdog re-arms (its flag stays
+        // until the next reset).
+        self.braked = false;
         match self.handle(&cmd) {
-            Ok(reply) => match reply.encode() {
+            Ok(reply) => match self.gate.link().encode_reply(&reply) {
                 Ok(b) => {
                     self.counters.replies += 1;
                     Some(b)
@@ -246,6 +449,7 @@ impl Plant {
                 // A pose off the plate is accepted (the reply says so).
                 self.fell = self.scene.fell(&self.measured);
                 self.lifted = false;
+                self.watchdog = false;
                 self.counters.resets += 1;
                 Ok(self.reply(seq))
             }
@@ -275,13 +479,28 @@ impl Plant {
             object_pose_valid: valid,
             fell: self.fell,
             lift_off: self.lifted,
+            watchdog: self.watchdog,
         }
     }
 }
 
+/// One axis of the watchdog's brake: from (p, v), the velocity goes to 0
+/// at up to `accel`; the position stays within ±`stroke`.
+fn brake(p: f64, v: f64, stroke: f64, accel: f64, dt: f64) -> (f64, f64, f64) {
+    let a = (-v / dt).clamp(-accel, accel);
+    let v1 = if (v + a * dt).abs() < 1e-12 {
+        0.0
+    } else {
+        v + a * dt
+    };
+    let p1 = (p + 0.5 * (v + v1) * dt).clamp(-stroke, stroke);
+    (p1, v1, (v1 - v) / dt)
+}
+
 /// Serves `plant` on `socket` until `stop` is set or, with `idle_exit`,
 /// until no datagram arrived for that long. Replies go to each datagram's
-/// sender. Returns the final counters.
+/// sender; between datagrams the plant's watchdog runs every millisecond.
+/// Returns the final counters.
 ///
 /// # Errors
 /// [`SimError::Io`] if the socket fails (other than timeouts and the
@@ -292,8 +511,10 @@ pub fn serve(
     stop: &AtomicBool,
     idle_exit: Option<Duration>,
 ) -> Result<Counters, SimError> {
-    // Poll the stop flag every 100 ms at most.
-    let poll = Duration::from_millis(100);
+    // Poll the stop flag and run the watchdog every millisecond.
+    let poll = Duration::from_millis(1);
+    let t0 = Instant::now();
+    let now = || t0.elapsed().as_nanos() as u64;
     let io = |source: std::io::Error| SimError::Io {
         path: socket
             .local_addr()
@@ -304,13 +525,19 @@ pub fn serve(
     socket.set_read_timeout(Some(poll)).map_err(io)?;
     // One byte more than any valid datagram, so over-long ones are seen as such.
     let mut buf = [0u8; MAX_DATAGRAM_LEN + 1];
-    let mut idle = Duration::ZERO;
+    let mut last_datagram = now();
+    let mut last_watch = 0u64;
     while !stop.load(Ordering::Relaxed) {
+        let t = now();
+        if t.saturating_sub(last_watch) >= 1_000_000 {
+            last_watch = t;
+            plant.watch(t);
+        }
         match socket.recv_from(&mut buf) {
             Ok((n, from)) => {
-                idle = Duration::ZERO;
-                if let Some(reply) = plant.handle_datagram(&buf[..n]) {
-                    match socket.send_to(&reply, from) {
+                last_datagram = now();
+                if let Some(reply) = plant.handle_datagram(&buf[..n], from, now()) {
+                    match socket.send_to(reply.as_bytes(), from) {
                         Ok(_) => {}
                         Err(e) if e.kind() == std::io::ErrorKind::ConnectionRefused => {}
                         Err(e) => return Err(io(e)),
@@ -323,7 +550,7 @@ pub fn serve(
                     std::io::ErrorKind::WouldBlock | std::io::ErrorKind::TimedOut
                 ) =>
             {
-                idle += poll;
+                let idle = Duration::from_nanos(now().saturating_sub(last_datagram));
                 if idle_exit.is_some_and(|limit| idle >= limit) {
                     break;
                 }

@@ -178,13 +178,16 @@ impl Link {
     /// sends it back for a datagram of the other version; it carries nothing
     /// but the version, so it needs no tag, and the controller's decoder
     /// reports it as [`WireError::VersionMismatch`].
-    pub fn version_notice(&self, seq: u64) -> [u8; 16] {
-        let mut b = [0u8; 16];
-        b[..4].copy_from_slice(&MAGIC);
-        b[4..6].copy_from_slice(&self.version().to_le_bytes());
-        b[6..8].copy_from_slice(&crate::KIND_VERSION_NOTICE.to_le_bytes());
-        b[8..].copy_from_slice(&seq.to_le_bytes());
-        b
+    pub fn version_notice(&self, seq: u64) -> Datagram {
+        let mut d = Datagram {
+            buf: [0; MAX_DATAGRAM_LEN],
+            len: 16,
+        };
+        d.buf[..4].copy_from_slice(&MAGIC);
+        d.buf[4..6].copy_from_slice(&self.version().to_le_bytes());
+        d.buf[6..8].copy_from_slice(&crate::KIND_VERSION_NOTICE.to_le_bytes());
+        d.buf[8..16].copy_from_slice(&seq.to_le_bytes());
+        d
     }
 
     /// Encodes a command for this link.
@@ -643,6 +646,7 @@ mod tests {
             object_pose_valid: true,
             fell: false,
             lift_off: false,
+            watchdog: false,
         };
         let d = l.encode_reply(&r).unwrap();
         assert_eq!(d.as_bytes().len(), REPLY_LEN_AUTH);
@@ -707,14 +711,14 @@ mod tests {
     fn a_version_notice_names_the_mismatch() {
         let v2 = Link::Keyed(key());
         assert_eq!(
-            Link::Plain.decode_reply(&v2.version_notice(5)),
+            Link::Plain.decode_reply(v2.version_notice(5).as_bytes()),
             Err(WireError::VersionMismatch {
                 found: 2,
                 expected: 1
             })
         );
         assert_eq!(
-            v2.decode_reply(&Link::Plain.version_notice(5)),
+            v2.decode_reply(Link::Plain.version_notice(5).as_bytes()),
             Err(WireError::VersionMismatch {
                 found: 1,
                 expected: 2

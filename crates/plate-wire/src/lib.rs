@@ -71,7 +71,7 @@
 //! | 16 | 8 | `u64` | `tick`: the plant's step count since its last reset |
 //! | 24 | 48 | 6 × `f64` | measured plate X, Ẋ, Ẍ, Θ, Θ̇, Θ̈ (as in `SetPoint`) |
 //! | 72 | 24 | 3 × `f64` | object x \[m\], y \[m\], θ \[rad\] (zeros when not valid) |
-//! | 96 | 4 | `u32` | flags: bit 0 `object_pose_valid`, bit 1 `fell`, bit 2 `lift_off`; other bits zero |
+//! | 96 | 4 | `u32` | flags: bit 0 `object_pose_valid`, bit 1 `fell`, bit 2 `lift_off`, bit 3 `watchdog`; other bits zero |
 //! | 100 | 4 | zeros | padding, must be zero |
 //!
 //! ## Validation
@@ -137,7 +137,8 @@ pub const KIND_VERSION_NOTICE: u16 = 0x8002;
 const FLAG_POSE_VALID: u32 = 1 << 0;
 const FLAG_FELL: u32 = 1 << 1;
 const FLAG_LIFT_OFF: u32 = 1 << 2;
-const KNOWN_FLAGS: u32 = FLAG_POSE_VALID | FLAG_FELL | FLAG_LIFT_OFF;
+const FLAG_WATCHDOG: u32 = 1 << 3;
+const KNOWN_FLAGS: u32 = FLAG_POSE_VALID | FLAG_FELL | FLAG_LIFT_OFF | FLAG_WATCHDOG;
 
 /// What is wrong with a datagram (decode) or a message (encode).
 #[derive(Debug, Clone, Copy, PartialEq, Error)]
@@ -211,9 +212,9 @@ pub enum WireError {
         /// The value found.
         value: f64,
     },
-    /// The flags word has bits outside bits 0..=2.
+    /// The flags word has bits outside bits 0..=3.
     #[error(
-        "unknown flag bits {bits:#010x} set, only bits 0 (object_pose_valid), 1 (fell), 2 (lift_off) are defined"
+        "unknown flag bits {bits:#010x} set, only bits 0 (object_pose_valid), 1 (fell), 2 (lift_off), 3 (watchdog) are defined"
     )]
     UnknownFlags {
         /// The unknown bits.
@@ -377,6 +378,10 @@ pub struct Reply {
     pub fell: bool,
     /// The object lost (part of) its contact with the plate this step.
     pub lift_off: bool,
+    /// The plant's own watchdog took over since the last `Reset`: the
+    /// commands stopped for longer than its timeout, and it brought the
+    /// plate to rest within its own limits (set until the next `Reset`).
+    pub watchdog: bool,
 }
 
 impl Command {
@@ -507,6 +512,9 @@ impl Reply {
         if self.lift_off {
             flags |= FLAG_LIFT_OFF;
         }
+        if self.watchdog {
+            flags |= FLAG_WATCHDOG;
+        }
         w.u32(flags);
         Ok(w.buf)
     }
@@ -558,6 +566,7 @@ impl Reply {
             object_pose_valid: flags & FLAG_POSE_VALID != 0,
             fell: flags & FLAG_FELL != 0,
             lift_off: flags & FLAG_LIFT_OFF != 0,
+            watchdog: flags & FLAG_WATCHDOG != 0,
         })
     }
 }
@@ -706,6 +715,7 @@ mod tests {
             object_pose_valid: true,
             fell: false,
             lift_off: true,
+            watchdog: false,
         }
     }
 
@@ -777,11 +787,12 @@ mod tests {
 
     #[test]
     fn reply_round_trips_with_every_flag_combination() {
-        for bits in 0..8u8 {
+        for bits in 0..16u8 {
             let r = Reply {
                 object_pose_valid: bits & 1 != 0,
                 fell: bits & 2 != 0,
                 lift_off: bits & 4 != 0,
+                watchdog: bits & 8 != 0,
                 ..reply()
             };
             let b = r.encode().unwrap();
@@ -911,10 +922,10 @@ mod tests {
     #[test]
     fn unknown_flags_and_padding_are_rejected() {
         let mut r = reply().encode().unwrap();
-        r[96] |= 0b1000;
+        r[96] |= 0b1_0000;
         assert_eq!(
             Reply::decode(&r),
-            Err(WireError::UnknownFlags { bits: 0b1000 })
+            Err(WireError::UnknownFlags { bits: 0b1_0000 })
         );
         let mut r = reply().encode().unwrap();
         r[103] = 1;

@@ -81,14 +81,14 @@ impl ModelPlant {
                     Ok(c) => c,
                     Err(e) => {
                         // A version notice at most every 100 ms.
-                        if let Rejection::Version(_) = e
+                        if let Rejection::Version(plate_wire::WireError::VersionMismatch { .. }) = e
                             && now.saturating_sub(last_notice) >= 100_000_000
                         {
                             last_notice = now;
                             let seq = buf
                                 .get(8..16)
                                 .map_or(0, |b| u64::from_le_bytes(b.try_into().unwrap()));
-                            let _ = sock.send_to(&gate.link().version_notice(seq), from);
+                            let _ = sock.send_to(gate.link().version_notice(seq).as_bytes(), from);
                             s.notices += 1;
                         }
                         *st.lock().unwrap() = s;
@@ -128,6 +128,7 @@ impl ModelPlant {
                     object_pose_valid: true,
                     fell: false,
                     lift_off: false,
+                    watchdog: false,
                 };
                 let _ = sock.send_to(gate.link().encode_reply(&reply).unwrap().as_bytes(), from);
                 *st.lock().unwrap() = s;

@@ -6,6 +6,15 @@
 //! rejected and counted. Ctrl-C (or `--idle-exit-s` of silence) stops it and
 //! prints the counters.
 //!
+//! Security: `--key-file PATH` (hex, 16 to 64 bytes; the key is read from
+//! the file only, never from the command line, and never printed) switches
+//! to protocol version 2, every datagram authenticated. Bound to an address
+//! that is not loopback, the plant refuses to start without a key unless
+//! `--insecure` is given, and then warns at every start. One controller
+//! session at a time; its own copy of the actuator limits (`--x-stroke-mm`
+//! ...); a watchdog (`--watchdog-ms`, default 50) that brakes the plate to
+//! rest when the commands stop.
+//!
 //! Speed (criterion bench `scene_step`, 2-core machine under load): one
 //! 1 ms step takes about 4 ms of wall time at the default 150 balls and
 //! 125 µs substeps, 1.4 ms at `--balls 50`. The plant therefore runs slower
@@ -22,8 +31,10 @@ use std::time::Duration;
 
 use clap::{Parser, ValueEnum};
 use plate_core::{ObjectParams, PlateState, Shape};
+use plate_sim::plant::PlantOptions;
 use plate_sim::validation::{Representation, scene_params};
 use plate_sim::{Plant, Scene, SimError};
+use plate_wire::{Key, Link};
 
 /// The object's outline.
 #[derive(Debug, Clone, Copy, ValueEnum)]
@@ -38,10 +49,40 @@ enum ShapeArg {
 #[derive(Parser, Debug)]
 #[command(version, about, allow_negative_numbers = true)]
 struct Args {
-    /// Address to bind (loopback by default: the protocol has no
-    /// authentication).
+    /// Address to bind (loopback by default). Any other address needs
+    /// `--key-file` (or `--insecure`).
     #[arg(long, default_value = "127.0.0.1")]
     bind: IpAddr,
+    /// File holding the pre-shared key in hex (16 to 64 bytes): protocol
+    /// version 2, every datagram authenticated. Without it, version 1.
+    #[arg(long)]
+    key_file: Option<std::path::PathBuf>,
+    /// Allow a non-loopback `--bind` without a key (warns at every start:
+    /// anyone who can reach the port can move the plate).
+    #[arg(long)]
+    insecure: bool,
+    /// The owner's commands may stop this long before the plant brakes the
+    /// plate to rest by itself (ms).
+    #[arg(long, default_value_t = 50.0)]
+    watchdog_ms: f64,
+    /// The plant's own limit |X| (mm); set-points beyond any limit are rejected.
+    #[arg(long, default_value_t = 15.0)]
+    x_stroke_mm: f64,
+    /// Limit |Ẋ| (m/s).
+    #[arg(long, default_value_t = 0.5)]
+    x_speed_m_s: f64,
+    /// Limit |Ẍ| (m/s²).
+    #[arg(long, default_value_t = 20.0)]
+    x_accel_m_s2: f64,
+    /// Limit |Θ| (deg).
+    #[arg(long, default_value_t = 40.0)]
+    theta_stroke_deg: f64,
+    /// Limit |Θ̇| (rad/s).
+    #[arg(long, default_value_t = 10.0)]
+    theta_speed_rad_s: f64,
+    /// Limit |Θ̈| (rad/s²).
+    #[arg(long, default_value_t = 400.0)]
+    theta_accel_rad_s2: f64,
     /// UDP port.
     #[arg(long, default_value_t = 47800)]
     port: u16,
@@ -116,7 +157,76 @@ fn run(a: Args) -> Result<(), SimError> {
         [a.x_mm * 1e-3, a.y_mm * 1e-3, a.theta_deg.to_radians()],
         PlateState::default(),
     )?;
-    let mut plant = Plant::new(scene);
+    let link = match &a.key_file {
+        Some(path) => {
+            let text = std::fs::read_to_string(path).map_err(|source| SimError::Io {
+                path: path.display().to_string(),
+                source,
+            })?;
+            let key = Key::from_hex(&text).map_err(|e| SimError::Usage {
+                message: format!("--key-file {}: {e}", path.display()),
+            })?;
+            Link::Keyed(key)
+        }
+        None => Link::Plain,
+    };
+    if link == Link::Plain && !a.bind.is_loopback() {
+        if !a.insecure {
+            return Err(SimError::Usage {
+                message: format!(
+                    "--bind {} is not a loopback address: give --key-file (protocol version 2, authenticated), or --insecure to serve without authentication",
+                    a.bind
+                ),
+            });
+        }
+        eprintln!(
+            "plant: WARNING: --insecure: serving on {} without authentication; anyone who can reach this port can move the plate",
+            a.bind
+        );
+    }
+    let limits = [
+        ("--x-stroke-mm", a.x_stroke_mm, 1e-3),
+        ("--x-speed-m-s", a.x_speed_m_s, 1.0),
+        ("--x-accel-m-s2", a.x_accel_m_s2, 1.0),
+        ("--theta-stroke-deg", a.theta_stroke_deg, 1f64.to_radians()),
+        ("--theta-speed-rad-s", a.theta_speed_rad_s, 1.0),
+        ("--theta-accel-rad-s2", a.theta_accel_rad_s2, 1.0),
+    ];
+    let mut lim = [0.0; 6];
+    for (l, (name, v, unit)) in lim.iter_mut().zip(limits) {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(SimError::InvalidParameter {
+                name,
+                value: v,
+                allowed: "a finite limit greater than 0",
+            });
+        }
+        *l = v * unit;
+    }
+    if lim[3] >= 89f64.to_radians() {
+        return Err(SimError::InvalidParameter {
+            name: "--theta-stroke-deg",
+            value: a.theta_stroke_deg,
+            allowed: "greater than 0 and below 89 deg",
+        });
+    }
+    if !(a.watchdog_ms.is_finite() && a.watchdog_ms >= 1.0 && a.watchdog_ms <= 10_000.0) {
+        return Err(SimError::InvalidParameter {
+            name: "--watchdog-ms",
+            value: a.watchdog_ms,
+            allowed: "between 1 and 10000 ms",
+        });
+    }
+    let version = link.version();
+    let mut plant = Plant::with_options(
+        scene,
+        PlantOptions {
+            link,
+            limits: lim,
+            watchdog: Duration::from_secs_f64(a.watchdog_ms * 1e-3),
+            ..PlantOptions::default()
+        },
+    );
     let addr = SocketAddr::new(a.bind, a.port);
     let io = |source| SimError::Io {
         path: format!("udp://{addr}"),
@@ -135,10 +245,15 @@ fn run(a: Args) -> Result<(), SimError> {
         }
     }
     eprintln!(
-        "plant: rapier ({}) on udp://{} (plate-wire v{})",
+        "plant: rapier ({}) on udp://{} (plate-wire v{version}, {}; watchdog {} ms)",
         rep.label(),
         socket.local_addr().map_err(io)?,
-        plate_wire::VERSION
+        if version == plate_wire::VERSION {
+            "unauthenticated"
+        } else {
+            "HMAC-SHA256 pre-shared key"
+        },
+        a.watchdog_ms
     );
     let idle = (a.idle_exit_s > 0.0).then(|| Duration::from_secs_f64(a.idle_exit_s));
     let counters = plate_sim::plant::serve(&socket, &mut plant, &stop, idle)?;
