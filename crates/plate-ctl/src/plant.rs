@@ -412,8 +412,13 @@ impl Plant for UdpPlant {
             tick,
             plate: plate_wire::PlateSample::from(*sp),
         })?;
+        // A plant whose own watchdog took over (the `watchdog` flag, set
+        // until the next Reset) no longer follows the set-points: its replies
+        // are not used, so the loop faults on the silence within
+        // `plant_timeout_ms` like for a silent plant.
         Ok(self
             .recv(seq, wait)?
+            .filter(|r| !r.watchdog)
             .map(|r| self.measurement(tick + 1, &r)))
     }
 

@@ -32,13 +32,15 @@ fn serial() -> std::sync::MutexGuard<'static, ()> {
 /// actuators (what the built-in plant does), answering at most
 /// `answer_setpoints` SetPoint commands.
 fn spawn_plant(answer_setpoints: u64) -> (u16, Arc<AtomicBool>, std::thread::JoinHandle<()>) {
-    spawn_plant_opts(answer_setpoints, u64::MAX)
+    spawn_plant_opts(answer_setpoints, u64::MAX, u64::MAX)
 }
 
-/// As [`spawn_plant`], and reporting the object fallen from step `fell_at` on.
+/// As [`spawn_plant`], and reporting the object fallen from step `fell_at`
+/// on, and its own watchdog as having taken over from step `watchdog_at` on.
 fn spawn_plant_opts(
     answer_setpoints: u64,
     fell_at: u64,
+    watchdog_at: u64,
 ) -> (u16, Arc<AtomicBool>, std::thread::JoinHandle<()>) {
     let sock = UdpSocket::bind("127.0.0.1:0").unwrap();
     let port = sock.local_addr().unwrap().port();
@@ -93,7 +95,7 @@ fn spawn_plant_opts(
                 object_pose_valid: true,
                 fell: tick >= fell_at,
                 lift_off: false,
-                watchdog: false,
+                watchdog: tick >= watchdog_at,
             };
             sock.send_to(&reply.encode().unwrap(), from).unwrap();
         }
@@ -294,7 +296,7 @@ fn no_plant_at_all_is_a_clear_error() {
 fn a_fallen_object_ends_the_run() {
     let _serial = serial();
     let dir = tempfile::tempdir().unwrap();
-    let (port, stop, h) = spawn_plant_opts(u64::MAX, 700);
+    let (port, stop, h) = spawn_plant_opts(u64::MAX, 700, u64::MAX);
     let log_path = dir.path().join("fell.mcap");
     let plant = format!("udp://127.0.0.1:{port}");
     let cfg = paper_config();
@@ -329,4 +331,41 @@ fn a_fallen_object_ends_the_run() {
         .position(|k| k == "fell")
         .expect("no fell event");
     assert_eq!(ev.u64("tick").unwrap()[i], 700);
+}
+
+#[test]
+fn a_plant_whose_watchdog_took_over_is_not_followed() {
+    let _serial = serial();
+    let dir = tempfile::tempdir().unwrap();
+    let (port, stop, h) = spawn_plant_opts(u64::MAX, u64::MAX, 600);
+    let log_path = dir.path().join("watchdog.mcap");
+    let plant = format!("udp://127.0.0.1:{port}");
+    let o = run(&[
+        "run",
+        "--config",
+        s(&paper_config()),
+        "--log",
+        s(&log_path),
+        "--fast",
+        "--quiet",
+        "--plant",
+        &plant,
+    ]);
+    let (out, err) = texts(&o);
+    stop.store(true, Ordering::Relaxed);
+    h.join().unwrap();
+    // Its flagged replies are not used: the loop faults as on a silent
+    // plant and brings the set-point to rest.
+    assert_eq!(o.status.code(), Some(3), "{out}\n{err}");
+    let log = read_log(&log_path).unwrap();
+    assert!(log.complete);
+    let sum: SummaryMsg = read_messages(&log_path).unwrap().remove(0);
+    assert_eq!(sum.end_reason, "plant_timeout");
+    let stale = log
+        .channel("/plate/measured")
+        .unwrap()
+        .u64("stale")
+        .unwrap();
+    // The reply to command 599 (plant step 600) is the first flagged one.
+    assert_eq!(stale.iter().position(|&s| s == 1), Some(600));
 }
