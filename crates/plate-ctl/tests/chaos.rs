@@ -315,5 +315,22 @@ fn a_200_ms_outage_faults_in_time_and_brings_the_plate_to_rest() {
     for k in ["plant_silent", "plant_timeout"] {
         assert!(ev.iter().any(|e| e == k), "no {k}: {ev:?}");
     }
+    // When the link comes back, the fault stays latched: the replies are
+    // used again as measurements, the controller stays in its fault state
+    // to the end, and the set-point keeps going to rest.
+    let evc = o.log.channel("/events").unwrap();
+    let ticks = evc.u64("tick").unwrap();
+    let timeout_tick = ticks[ev.iter().position(|e| e == "plant_timeout").unwrap()];
+    assert!(
+        ev.iter().any(|e| e == "plant_back"),
+        "the link did not come back before the plate was at rest: {ev:?}"
+    );
+    let back_tick = ticks[ev.iter().rposition(|e| e == "plant_back").unwrap()];
+    assert!(back_tick > timeout_tick);
+    assert!(
+        names[first_fault..].iter().all(|n| n == "plant_timeout"),
+        "the fault was released"
+    );
+    assert!(stale[back_tick as usize + 1..].contains(&0));
     check_no_stale_reply_used(&o.log);
 }
