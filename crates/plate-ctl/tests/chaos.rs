@@ -96,6 +96,16 @@ fn chaos_run(dir: &Path, faults: Faults) -> Outcome {
         chaos,
     };
     check_wire(&o);
+    let (c, m) = (&o.chaos, &o.summary);
+    eprintln!(
+        "chaos: end {} after {} ticks | up {:?} | down {:?} | missed replies {} | wire max |sp|/limit {:.3}",
+        m.end_reason,
+        m.tick + 1,
+        c.up,
+        c.down,
+        m.plant_missed_replies,
+        c.wire.max_ratio
+    );
     o
 }
 
