@@ -71,6 +71,9 @@ pub struct Config {
     /// Which controller runs.
     #[serde(default)]
     pub controller: ControllerSection,
+    /// The external plant's link (optional section).
+    #[serde(default)]
+    pub link: LinkSection,
 }
 
 /// `\[controller\]`: which goal-set controller runs (optional section).
@@ -141,6 +144,19 @@ pub enum ControllerKind {
         /// Model steps of planning per tick.
         steps_per_tick: u32,
     },
+}
+
+/// `\[link\]`: how the link to an external (UDP) plant is secured
+/// (optional section).
+#[derive(Debug, Clone, PartialEq, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LinkSection {
+    /// Path of the file holding the pre-shared key (hex, 16 to 64 bytes),
+    /// relative to the config file's directory unless absolute. With it, the
+    /// link speaks protocol version 2 (every datagram authenticated); without
+    /// it, version 1, which is allowed for a loopback plant only. The key
+    /// itself never appears in the config, on the command line or in a log.
+    pub key_file: Option<String>,
 }
 
 /// `\[object\]`: shape, mass and friction.
@@ -379,6 +395,8 @@ pub struct RunConfig {
     pub cells_across: Option<u32>,
     /// The controller.
     pub controller: ControllerKind,
+    /// The key file, as written in the config (not yet resolved or read).
+    pub key_file: Option<String>,
 }
 
 struct Checker;
@@ -453,6 +471,15 @@ impl Config {
         let tol = g.tolerances_si()?;
         let timing = self.timing.to_si()?;
         let model = self.model.to_si()?;
+        if let Some(k) = &self.link.key_file
+            && (k.trim().is_empty() || k.contains('\0'))
+        {
+            return Err(value_err(
+                "link.key_file",
+                format!("{k:?}"),
+                "the path of a file holding the key in hex",
+            ));
+        }
         Ok(RunConfig {
             shape: object.shape,
             mass: object.mass,
@@ -482,6 +509,7 @@ impl Config {
             gravity: model.gravity,
             cells_across: model.cells_across,
             controller: self.controller.to_si()?,
+            key_file: self.link.key_file.clone(),
         })
     }
 }
