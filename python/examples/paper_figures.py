@@ -4,7 +4,8 @@
 - Fig. 15: y-directional motion, closed loop on y alone, -30.1 mm -> 20.0 mm;
 - Fig. 17: rotation, open loop, X = 8 sin 10πt mm and Θ = -12 sin 10πt deg
   from (50 mm, 0) (the paper: counter-clockwise at about 27 deg/s);
-- Fig. 19: the goal set (70 mm, 20 mm, 120 deg) by rotate, x, y (Fig. 9);
+- Fig. 19: the goal set (70 mm, 20 mm, 120 deg) by rotate, x, y (Fig. 9),
+  and the same goal set with the predictive controller;
 - and a top view of the goal-set run (like the photo series of Fig. 18).
 
 The object is the paper's disk (48 g, r = 34 mm, μ = 0.6) with the default
@@ -69,6 +70,16 @@ def main() -> None:
     save(plot.fig19(r19, goal=(goal.x, goal.y, goal.theta), title="Fig. 19 (simulated): goal set (70 mm, 20 mm, 120 deg)"), "fig19_goal_set.png")
     save(plot.top_view(r19, model.object.shape, model.plate, count=6, goal=(goal.x, goal.y, goal.theta),
                        title="goal-set run seen from above (cf. Fig. 18)"), "fig18_top_view.png")
+
+    # The same goal set with the predictive controller, from (30, -20) mm, 0 deg.
+    tol = hp.Tolerance(position=0.002, angle=np.deg2rad(3.0))
+    r19p = hp.run(model, goal, (0.030, -0.020, 0.0), tolerance=tol, duration=12.0, controller="predictive")
+    print(f"Fig. 19, predictive: {r19p}; mu estimate {r19p.mu_estimate:.3f}")
+    save(plot.fig19(r19p, goal=(goal.x, goal.y, goal.theta),
+                    title=f"predictive controller: goal set reached at {r19p.settled_time:.2f} s"),
+         "fig19_goal_set_predictive.png")
+    save(plot.top_view(r19p, model.object.shape, model.plate, count=6, goal=(goal.x, goal.y, goal.theta),
+                       title="predictive goal-set run seen from above"), "fig18_top_view_predictive.png")
 
 
 if __name__ == "__main__":
