@@ -53,18 +53,6 @@ struct Setup {
     options: RunOptions,
 }
 
-/// A `hyperplate.Limits`.
-fn limits(obj: &Bound<'_, PyAny>) -> PyResult<ActuatorLimits> {
-    let mut l = ActuatorLimits::default();
-    l.x.stroke = attr_f64(obj, "Limits", "x_stroke")?;
-    l.x.speed = attr_f64(obj, "Limits", "x_speed")?;
-    l.x.accel = attr_f64(obj, "Limits", "x_accel")?;
-    l.theta.stroke = attr_f64(obj, "Limits", "theta_stroke")?;
-    l.theta.speed = attr_f64(obj, "Limits", "theta_speed")?;
-    l.theta.accel = attr_f64(obj, "Limits", "theta_accel")?;
-    Ok(l)
-}
-
 /// A `hyperplate.SensorModel` (the seed is set per rollout).
 fn sensor(obj: &Bound<'_, PyAny>) -> PyResult<SensorParams> {
     let py = obj.py();
@@ -79,13 +67,8 @@ fn sensor(obj: &Bound<'_, PyAny>) -> PyResult<SensorParams> {
         )
     })?;
     Ok(SensorParams {
-        rate_hz: attr_f64(obj, "SensorModel", "rate_hz")?,
-        latency: attr_f64(obj, "SensorModel", "latency")?,
-        sigma_position: attr_f64(obj, "SensorModel", "sigma_position")?,
-        sigma_angle: attr_f64(obj, "SensorModel", "sigma_angle")?,
-        dropout_probability: attr_f64(obj, "SensorModel", "dropout_probability")?,
         seed,
-        ..SensorParams::default()
+        ..conv::sensor_unseeded(obj)?
     })
 }
 
@@ -200,7 +183,7 @@ fn setup(
             Some(p)
         }
     };
-    controller.limits = limits(lim)?;
+    controller.limits = conv::limits(lim)?;
     controller.tolerance = Tolerance {
         position: tolerance[0],
         angle: tolerance[1],
@@ -518,7 +501,7 @@ pub fn control_defaults(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
 /// Validates a `hyperplate.Limits` with the core's rules.
 #[pyfunction]
 pub fn check_limits(py: Python<'_>, limits_obj: &Bound<'_, PyAny>) -> PyResult<()> {
-    limits(limits_obj)?
+    conv::limits(limits_obj)?
         .validate()
         .map_err(|e| crate::errors::control_error_of(py, &e, ""))
 }
@@ -549,7 +532,7 @@ pub fn primitive<'py>(
     use plate_core::control::primitives::{rotation, x_translation, y_translation};
     let model = conv::model(model)?;
     let mut params = ControllerParams::for_model(&model);
-    params.limits = limits(limits_obj)?;
+    params.limits = conv::limits(limits_obj)?;
     let cyc = match kind {
         "x" => x_translation(&params, amount),
         "y" => y_translation(&params, amount, y),

@@ -304,3 +304,27 @@ pub fn object_row(s: &ObjectState) -> [f64; 6] {
 pub fn plate_row(s: &PlateState) -> [f64; 6] {
     [s.x, s.x_dot, s.x_ddot, s.theta, s.theta_dot, s.theta_ddot]
 }
+
+/// A `hyperplate.Limits` (actuator limits, SI).
+pub fn limits(obj: &Bound<'_, PyAny>) -> PyResult<plate_core::control::ActuatorLimits> {
+    let mut l = plate_core::control::ActuatorLimits::default();
+    l.x.stroke = attr_f64(obj, "Limits", "x_stroke")?;
+    l.x.speed = attr_f64(obj, "Limits", "x_speed")?;
+    l.x.accel = attr_f64(obj, "Limits", "x_accel")?;
+    l.theta.stroke = attr_f64(obj, "Limits", "theta_stroke")?;
+    l.theta.speed = attr_f64(obj, "Limits", "theta_speed")?;
+    l.theta.accel = attr_f64(obj, "Limits", "theta_accel")?;
+    Ok(l)
+}
+
+/// A `hyperplate.SensorModel` without its seed (set per run or reset).
+pub fn sensor_unseeded(obj: &Bound<'_, PyAny>) -> PyResult<plate_core::control::SensorParams> {
+    Ok(plate_core::control::SensorParams {
+        rate_hz: attr_f64(obj, "SensorModel", "rate_hz")?,
+        latency: attr_f64(obj, "SensorModel", "latency")?,
+        sigma_position: attr_f64(obj, "SensorModel", "sigma_position")?,
+        sigma_angle: attr_f64(obj, "SensorModel", "sigma_angle")?,
+        dropout_probability: attr_f64(obj, "SensorModel", "dropout_probability")?,
+        ..plate_core::control::SensorParams::default()
+    })
+}

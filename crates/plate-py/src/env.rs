@@ -27,7 +27,7 @@ use plate_core::{Model, ModelParams, ObjectState, PlateState};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::conv::{self, attr_f64};
+use crate::conv;
 use crate::errors::{CoreFailure, control_error_of, guarded, type_error};
 use crate::sim::{MAX_THREADS, count, status_code};
 
@@ -153,30 +153,6 @@ pub struct EnvBatch {
     plants: Vec<Option<Plant>>,
 }
 
-/// A `hyperplate.Limits` (the same attributes the closed loop reads).
-fn limits_of(obj: &Bound<'_, PyAny>) -> PyResult<ActuatorLimits> {
-    let mut l = ActuatorLimits::default();
-    l.x.stroke = attr_f64(obj, "Limits", "x_stroke")?;
-    l.x.speed = attr_f64(obj, "Limits", "x_speed")?;
-    l.x.accel = attr_f64(obj, "Limits", "x_accel")?;
-    l.theta.stroke = attr_f64(obj, "Limits", "theta_stroke")?;
-    l.theta.speed = attr_f64(obj, "Limits", "theta_speed")?;
-    l.theta.accel = attr_f64(obj, "Limits", "theta_accel")?;
-    Ok(l)
-}
-
-/// A `hyperplate.SensorModel` without its seed (set per reset).
-fn sensor_of(obj: &Bound<'_, PyAny>) -> PyResult<SensorParams> {
-    Ok(SensorParams {
-        rate_hz: attr_f64(obj, "SensorModel", "rate_hz")?,
-        latency: attr_f64(obj, "SensorModel", "latency")?,
-        sigma_position: attr_f64(obj, "SensorModel", "sigma_position")?,
-        sigma_angle: attr_f64(obj, "SensorModel", "sigma_angle")?,
-        dropout_probability: attr_f64(obj, "SensorModel", "dropout_probability")?,
-        ..SensorParams::default()
-    })
-}
-
 /// Runs `f` on every element of `items` on `threads` scoped threads, in
 /// contiguous chunks (each element is independent, so the result does not
 /// depend on `threads`); returns the first failure by index.
@@ -254,13 +230,13 @@ impl EnvBatch {
             .iter()
             .map(conv::model)
             .collect::<PyResult<Vec<_>>>()?;
-        let limits = limits_of(limits)?;
+        let limits = conv::limits(limits)?;
         limits
             .validate()
             .map_err(|e| control_error_of(py, &e, ""))?;
         let sensor = SensorParams {
             dt,
-            ..sensor_of(sensor)?
+            ..conv::sensor_unseeded(sensor)?
         };
         sensor
             .validate()
@@ -452,7 +428,7 @@ pub fn env_limit(
     action: [f64; 2],
     dt: f64,
 ) -> PyResult<([f64; 6], bool)> {
-    let lim = limits_of(limits)?;
+    let lim = conv::limits(limits)?;
     lim.validate().map_err(|e| control_error_of(py, &e, ""))?;
     if !(dt > 0.0 && dt <= 0.01) {
         return Err(CoreFailure::from(plate_core::PlateError::OutOfRange {
