@@ -20,13 +20,9 @@ use proptest::prelude::*;
 fn load(text: &str) -> Result<(), TestCaseError> {
     match Config::parse(text, "fuzz.toml").and_then(|c| c.to_run()) {
         Ok(r) => {
-            for v in r
-                .x_limits
-                .iter()
-                .chain(&r.theta_limits)
-                .chain(&r.start)
-                .chain(&r.goal)
-            {
+            let (x, t) = (r.limits.x, r.limits.theta);
+            let limits = [x.stroke, x.speed, x.accel, t.stroke, t.speed, t.accel];
+            for v in limits.iter().chain(&r.start).chain(&r.goal) {
                 prop_assert!(v.is_finite());
             }
             prop_assert!(r.reply_wait > 0.0 && r.reply_wait < 1e-3);

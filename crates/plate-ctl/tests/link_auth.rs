@@ -23,7 +23,6 @@ use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::time::Duration;
 
-use plate_ctl::config::Config;
 use plate_log::{SummaryMsg, read_log, read_messages};
 use plate_wire::{Command, Gate, Key, Link, PlateSample};
 
@@ -38,15 +37,6 @@ fn serial() -> std::sync::MutexGuard<'static, ()> {
 
 fn key(hex: &str) -> Key {
     Key::from_hex(hex).unwrap()
-}
-
-fn paper_limits() -> [f64; 6] {
-    let r = Config::parse(&paper_text(), "paper.toml")
-        .unwrap()
-        .to_run()
-        .unwrap();
-    let (x, t) = (r.x_limits, r.theta_limits);
-    [x[0], x[1], x[2], t[0], t[1], t[2]]
 }
 
 /// The paper config with the longest reply wait and, if given, a

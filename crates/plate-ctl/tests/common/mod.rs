@@ -46,3 +46,14 @@ pub fn s(p: &Path) -> &str {
 
 pub mod chaos;
 pub mod model_plant;
+
+/// The paper config's actuator limits: X stroke, speed, accel, Θ stroke,
+/// speed, accel (SI).
+pub fn paper_limits() -> [f64; 6] {
+    let r = plate_ctl::config::Config::parse(&paper_text(), "paper.toml")
+        .unwrap()
+        .to_run()
+        .unwrap();
+    let (x, t) = (r.limits.x, r.limits.theta);
+    [x.stroke, x.speed, x.accel, t.stroke, t.speed, t.accel]
+}
