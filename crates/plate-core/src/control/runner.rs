@@ -1,5 +1,5 @@
 //! The closed loop at 1 kHz: plant ([`crate::Model`]) + vision
-//! ([`Sensor`]) + [`Controller`], returning the whole trajectory and events.
+//! ([`Sensor`]) + any [`GoalController`], returning the whole trajectory and events.
 //!
 //! Per tick k (time k·dt at its start):
 //! 1. the sensor sees the true object state at k·dt and maybe delivers a frame;
