@@ -379,8 +379,13 @@ pub fn run_loop(
             break EndReason::Duration;
         }
 
-        // Sense.
-        let (used_plate, used_stale) = (meas.plate, meas_stale);
+        // Sense. A missed reply leaves no measurement of the last tick: the
+        // controller is given the state it commanded (what the plant was told
+        // to reach), so its tracking check waits for the next fresh reply
+        // instead of comparing a stale one; a plant silent for longer than
+        // the plant timeout faults the loop anyway.
+        let used_plate = if meas_stale { last_sp } else { meas.plate };
+        let used_stale = meas_stale;
         let truth = meas.object;
         let obs = truth.and_then(|t| sensor.sample(tick, &t.state));
         if obs.is_some() {
@@ -411,7 +416,7 @@ pub fn run_loop(
                 },
             )
         } else {
-            let sp = ctl.update(obs.as_ref(), &meas.plate, tick);
+            let sp = ctl.update(obs.as_ref(), &used_plate, tick);
             let st = ctl.status();
             last_mu = st.mu_estimate;
             (sp, st)
