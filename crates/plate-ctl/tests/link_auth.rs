@@ -42,7 +42,12 @@ fn key(hex: &str) -> Key {
 /// The paper config with the longest reply wait and, if given, a
 /// `[link]` section naming a key file (written next to it) holding `hex`.
 fn keyed_config(dir: &Path, hex: Option<&str>) -> PathBuf {
-    let mut text = paper_text().replacen("reply_wait_us = 600.0", "reply_wait_us = 900.0", 1);
+    // The paper's scheme, as in the chaos tests: these are link tests, and its
+    // lighter ticks leave the 2-core machine's other core to the plant.
+    let mut text = paper_text()
+        .replacen("reply_wait_us = 600.0", "reply_wait_us = 900.0", 1)
+        .replacen("kind = \"predictive\"", "kind = \"paper\"", 1)
+        .replacen("steps_per_tick = 32", "", 1);
     if let Some(h) = hex {
         std::fs::write(dir.join("plant.key"), format!("{h}\n")).unwrap();
         text.push_str("\n[link]\nkey_file = \"plant.key\"\n");
