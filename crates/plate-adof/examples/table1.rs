@@ -32,7 +32,13 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     let mount = PlateMount::at_centre(&params.plate);
     let cfg = SweepConfig::standard();
     let t0 = Instant::now();
-    let table = TableI::compute(&params, &mount, &cfg)?;
+    // a spinner on a terminal (stderr) while the sweep runs; nothing elsewhere
+    let spinner = indicatif::ProgressBar::new_spinner();
+    spinner.set_message("sweeping the 15 pairs of active DOFs (about 2,500 runs)...");
+    spinner.enable_steady_tick(std::time::Duration::from_millis(120));
+    let table = TableI::compute(&params, &mount, &cfg);
+    spinner.finish_and_clear();
+    let table = table?;
     println!("# Table I computed from the model\n");
     println!(
         "Paper's disk (48 g, r = 34 mm, mu = 0.6), rotations about the plate centre, start at rest at ({:.0} mm, {:.0} mm, 0 deg). \

@@ -179,7 +179,8 @@ fn main() -> ExitCode {
                 fast: false,
                 plant: "builtin".into(),
                 duration_s: Some(seconds),
-                progress: false,
+                // the run's progress line, once a second, on a terminal only
+                progress: std::io::IsTerminal::is_terminal(&std::io::stderr()),
                 rt_priority,
                 cpu,
                 spin_us,

@@ -11,6 +11,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::Parser;
+use indicatif::{ProgressBar, ProgressStyle};
 use plate_sim::SimError;
 use plate_sim::validation::{self, Representation, Row};
 
@@ -72,15 +73,32 @@ fn run(args: Args) -> Result<bool, SimError> {
     let wanted = |key: &str| args.only.as_deref().is_none_or(|o| key.contains(o));
     let mut rows = Vec::new();
     println!("rapier representation: {}", rep.label());
+    // a progress bar on a terminal (stderr); indicatif draws nothing when
+    // stderr is not one, so CI and pipes stay quiet
+    let groups = ["thickness", "goal_set"]
+        .iter()
+        .filter(|k| wanted(k))
+        .count()
+        + usize::from(!args.no_study && wanted("study"));
+    let steps = scenarios.iter().filter(|(k, _)| wanted(k)).count() + groups;
+    let bar = ProgressBar::new(steps as u64);
+    bar.set_style(
+        ProgressStyle::with_template("{bar:30} {pos}/{len} scenarios, {elapsed} elapsed: {msg}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let print_row = |row: &Row| bar.suspend(|| print_row(row));
     for (key, f) in scenarios {
         if !wanted(key) {
             continue;
         }
+        bar.set_message(key);
         let row = f(&rep)?;
         print_row(&row);
         rows.push(row);
+        bar.inc(1);
     }
     if wanted("thickness") {
+        bar.set_message("thickness");
         for row in validation::rotation_thickness(&rep)? {
             print_row(&row);
             rows.push(row);
@@ -88,14 +106,18 @@ fn run(args: Args) -> Result<bool, SimError> {
         let row = validation::tipping_threshold(&rep)?;
         print_row(&row);
         rows.push(row);
+        bar.inc(1);
     }
     if wanted("goal_set") {
+        bar.set_message("goal_set");
         for row in validation::goal_set_rows(&rep)? {
             print_row(&row);
             rows.push(row);
         }
+        bar.inc(1);
     }
     if !args.no_study && wanted("study") {
+        bar.set_message("studies");
         for row in validation::representation_study(&validation::study_representations())? {
             print_row(&row);
             rows.push(row);
@@ -108,7 +130,9 @@ fn run(args: Args) -> Result<bool, SimError> {
             print_row(&row);
             rows.push(row);
         }
+        bar.inc(1);
     }
+    bar.finish_and_clear();
     let md = validation::markdown(&rows);
     println!("\n{md}");
     std::fs::create_dir_all(&args.out).map_err(|source| SimError::Io {
