@@ -13,7 +13,10 @@
 //!   17 ms latency; 30 % dropout with 10 ms latency
 //! - `--object disk|rectangle|hexagon`
 //! - `--only predictive|paper`
-//! - `--trace` prints a coarse trace of the goal set
+//! - `--trace` prints a coarse trace of the goal set (`--trace-every N`: a
+//!   line every N ticks, default 100)
+//! - `--task X Y TH XG YG THG MU` runs and traces one task (mm, deg, plant
+//!   μ; `--sensor-seed S` for the camera's noise seed, as a pair's is 1000 + its index)
 
 use std::time::Instant;
 
@@ -153,6 +156,8 @@ fn main() {
     let mut object = "disk".to_string();
     let mut only: Option<String> = None;
     let mut trace = false;
+    let mut trace_every = 100u64;
+    let mut sensor_seed: Option<u64> = None;
     let mut i = 1;
     while i < args.len() {
         match args[i].as_str() {
@@ -181,11 +186,23 @@ fn main() {
                 i += 1;
             }
             "--trace" => trace = true,
+            "--trace-every" => {
+                trace_every = args[i + 1].parse().unwrap();
+                trace = true;
+                i += 1;
+            }
+            "--sensor-seed" => {
+                sensor_seed = Some(args[i + 1].parse().unwrap());
+                i += 1;
+            }
             "--task" => {
                 let v: Vec<f64> = (1..=7).map(|j| args[i + j].parse().unwrap()).collect();
                 let base = Setup {
                     model: ModelParams::paper_disk(),
-                    sensor: SensorParams::default(),
+                    sensor: SensorParams {
+                        seed: sensor_seed.unwrap_or(SensorParams::default().seed),
+                        ..SensorParams::default()
+                    },
                     axes: Axes::ALL,
                     pos_tol: 2e-3,
                     ang_tol: 3f64.to_radians(),
@@ -200,7 +217,7 @@ fn main() {
                     false,
                 );
                 println!("settled {:?} fell {}", o.settled, o.fell);
-                print_trace(&o.res);
+                print_trace(&o.res, trace_every);
                 return;
             }
             a => panic!("unknown argument {a}"),
@@ -297,7 +314,7 @@ fn main() {
             o.mu
         );
         if trace {
-            print_trace(&o.res);
+            print_trace(&o.res, trace_every);
         }
         let xs = Setup {
             axes: Axes::X_ONLY,
@@ -318,7 +335,7 @@ fn main() {
             o.settled, o.fell
         );
         if trace {
-            print_trace(&o.res);
+            print_trace(&o.res, trace_every);
         }
         let ys = Setup {
             axes: Axes::Y_ONLY,
@@ -339,7 +356,7 @@ fn main() {
             o.settled, o.fell
         );
         if trace {
-            print_trace(&o.res);
+            print_trace(&o.res, trace_every);
         }
         if false {
             for r in o.res.records.iter().step_by(50) {
@@ -453,10 +470,10 @@ fn main() {
     }
 }
 
-fn print_trace(res: &RunResult) {
+fn print_trace(res: &RunResult, every: u64) {
     let mut last = None;
     for r in res.records.iter() {
-        if Some(r.mode) != last || r.tick % 100 == 0 {
+        if Some(r.mode) != last || r.tick % every == 0 {
             println!(
                 "  t={:6.3} X={:6.2} Th={:6.2}  x={:6.2} y={:6.2} th={:7.2} {:?} {:?}",
                 r.tick as f64 * 1e-3,

@@ -48,7 +48,7 @@ use super::{ControllerParams, FaultReason, Goal, Mode, Observation, Progress, Se
 use crate::{Model, ModelParams, PlateGeometry, PlateState};
 use mu::MuFit;
 use observer::Observer;
-use rollout::Checks;
+use rollout::{Checks, Rollout};
 use search::{Job, MuBand, Outcome, Plan};
 use segments::SegmentCtx;
 
@@ -61,7 +61,7 @@ pub struct PredictiveTuning {
     pub steps_per_tick: u32,
     /// Rotation: frequency of the X and Θ sinusoids \[Hz\] (default 5, range (0, 20]).
     pub rot_frequency: f64,
-    /// Rotation: X amplitude \[m\] at full strength (default 0.014, range (0, stroke]).
+    /// Rotation: X amplitude \[m\] at full strength (default 0.0145, range (0, stroke]).
     pub rot_x_amplitude: f64,
     /// Rotation: largest Θ amplitude \[rad\] (default 14°, range (0, stroke]).
     pub rot_theta_max: f64,
@@ -100,10 +100,11 @@ pub struct PredictiveTuning {
     /// y: longest hold at the largest tilt \[s\] (default 0.3, range [0, 2]).
     pub y_hold_max: f64,
     /// y: |Θ̈| · (reach of the object from the bar axis) at most this
-    /// fraction of g cos Θ (default 0.5, range (0, 1)).
+    /// fraction of g cos Θ, times the object's spare support at rest
+    /// (default 0.65, range (0, 1)).
     pub y_liftoff_fraction: f64,
     /// Smallest predicted contact pressure over a segment, relative to the
-    /// mean at rest (default 0.05, range [0, 1)).
+    /// mean at rest (default 0.1, range [0, 1)).
     pub min_support: f64,
     /// Half-width of the μ band at the start, relative (default 0.35,
     /// range [0, 0.9)).
@@ -151,7 +152,7 @@ impl Default for PredictiveTuning {
         PredictiveTuning {
             steps_per_tick: 32,
             rot_frequency: 5.0,
-            rot_x_amplitude: 0.014,
+            rot_x_amplitude: 0.0145,
             rot_theta_max: 14.0_f64.to_radians(),
             rot_phase: -0.8,
             rot_ramp_periods: 0.5,
@@ -165,8 +166,8 @@ impl Default for PredictiveTuning {
             x_fine_below: 0.008,
             y_tilt_max_fraction: 0.97,
             y_hold_max: 0.3,
-            y_liftoff_fraction: 0.5,
-            min_support: 0.15,
+            y_liftoff_fraction: 0.65,
+            min_support: 0.1,
             mu_band_initial: 0.35,
             mu_band_min: 0.06,
             mu_band_shrink: 0.5,
@@ -364,6 +365,19 @@ impl PredictiveTuning {
     }
 }
 
+/// A mid-segment fit is taken only when this many of its standard
+/// deviations fit in half the band (the fit's own spread; the start pose's
+/// error is not in it).
+const BAND_SIGMAS: f64 = 5.0;
+/// The μ fit's copies span this fraction of the band.
+const FIT_SPAN: f64 = 0.5;
+
+/// Model steps per tick of the running burst's replay (out of the tick's budget).
+const WATCH_STEPS: u32 = 8;
+
+/// Ticks between the mid-segment looks at the μ fit.
+const EARLY_FIT_EVERY: u64 = 50;
+
 /// The running segment.
 #[derive(Debug, Clone, Copy)]
 struct Running {
@@ -386,9 +400,14 @@ pub struct PredictiveController {
     mu_fit: MuFit,
     planner: Model,
     job: Option<Job>,
+    watcher: Model,
+    watch: Option<Rollout>,
+    faded: u32,
     running: Option<Running>,
     mu: f64,
     band: f64,
+    confirmed: bool,
+    fitted_early: bool,
     init: ([f64; 4], u32),
     segments: u32,
     stuck: u32,
@@ -443,6 +462,9 @@ impl PredictiveController {
                 tuning.observer_gain_angle,
             ),
             mu_fit: MuFit::new(&planner, tuning.mu_fit_spread, params.object_radius),
+            watcher: planner.clone(),
+            watch: None,
+            faded: 0,
             planner,
             region: reachable(&params),
             params,
@@ -456,6 +478,8 @@ impl PredictiveController {
             running: None,
             mu: params.mu,
             band: tuning.mu_band_initial,
+            confirmed: false,
+            fitted_early: false,
             init: ([0.0; 4], 0),
             segments: 0,
             stuck: 0,
@@ -515,6 +539,12 @@ impl PredictiveController {
     /// Model steps spent on planning so far.
     pub fn planning_steps(&self) -> u64 {
         self.plan_steps
+    }
+
+    /// Rotation bursts faded out early so far, because a replay from the
+    /// estimate predicted lift-off or the centre leaving the safe region.
+    pub fn faded_bursts(&self) -> u32 {
+        self.faded
     }
 
     /// The reachable rectangle of goal centres (as
@@ -606,6 +636,7 @@ impl PredictiveController {
         }
         self.running = None;
         self.job = None;
+        self.watch = None;
         self.mode = Mode::Fault(self.fault.unwrap_or(why));
     }
 
@@ -626,7 +657,9 @@ impl PredictiveController {
         }
     }
 
-    fn start_job(&mut self, prefix: Option<Cycle>) {
+    /// Starts planning from the estimate; `prefix` is the running segment
+    /// and how many of its samples have been played.
+    fn start_job(&mut self, prefix: Option<(Cycle, u64)>) {
         let Some(goal) = self.goal else {
             return;
         };
@@ -636,13 +669,14 @@ impl PredictiveController {
             goal,
             self.band(),
             self.done,
+            !self.confirmed,
             self.stuck,
             self.per_count,
             self.tuning.tail_max_ticks,
         ));
     }
 
-    fn advance_job(&mut self) {
+    fn advance_job(&mut self, budget: u32) {
         let Some(job) = self.job.as_mut() else {
             return;
         };
@@ -651,7 +685,7 @@ impl PredictiveController {
         let aim = [self.tuning.aim_fraction, self.tuning.reenter_fraction];
         job.advance(
             &mut self.planner,
-            self.tuning.steps_per_tick,
+            budget,
             &ctx,
             &self.checks,
             &self.params.tolerance,
@@ -664,14 +698,115 @@ impl PredictiveController {
 
     /// Ends the μ fit of the segment that just ended.
     fn fit_mu(&mut self) {
-        if let Some((m, confirmed)) = self.mu_fit.finish(self.tuning.sigma_position) {
+        if let Some(fit) = self.mu_fit.finish(self.tuning.sigma_position) {
+            // the window's evidence narrows the band once
+            let fit = mu::MuFitResult {
+                confirmed: fit.confirmed && !self.fitted_early,
+                ..fit
+            };
+            self.apply_fit(fit);
+        }
+        self.fitted_early = false;
+    }
+
+    /// Mid-segment: when the frames so far already narrow the band to half
+    /// or less, take the estimate now and plan the next segment again with
+    /// it (from the estimate after the `k − 1` samples played).
+    fn fit_mu_early(&mut self, r: Running, k: u64) {
+        if self.fitted_early {
+            return;
+        }
+        let Some(fit) = self.mu_fit.peek(self.tuning.sigma_position) else {
+            return;
+        };
+        let before = self.band;
+        if !fit.confirmed
+            || BAND_SIGMAS
+                * fit
+                    .relative_sigma
+                    .max(self.tuning.mu_band_min / BAND_SIGMAS)
+                > 0.5 * before
+        {
+            return;
+        }
+        self.apply_fit(fit);
+        self.fitted_early = true;
+        if self.band <= 0.5 * before {
+            self.start_job(Some((r.cycle, k - 1)));
+        }
+    }
+
+    /// While a rotation burst runs, its remainder is played again and again
+    /// from the latest estimate (a share of the tick's budget). When a replay
+    /// predicts lift-off or a centre outside the safe region, the burst is
+    /// faded out now (its window ramps down from here, as at a planned end)
+    /// and the next segment is planned from there. Returns the steps spent.
+    fn watch_running(&mut self, r: Running, k: u64) -> u32 {
+        if r.cycle.step != Step::Rotate {
+            return 0;
+        }
+        let dt = self.params.dt;
+        let w = match self.watch.as_mut() {
+            Some(w) => w,
+            None => {
+                let _ = self.watcher.set_mu(self.mu);
+                self.watcher.reset();
+                self.watch.insert(Rollout::from_tick(
+                    r.cycle,
+                    self.observer.state,
+                    k - 1,
+                    0,
+                    true,
+                ))
+            }
+        };
+        let mut budget = WATCH_STEPS.min(self.tuning.steps_per_tick / 2);
+        let before = budget;
+        let done = w.advance(&mut self.watcher, &mut budget, dt, &self.checks);
+        let used = before - budget;
+        if let Some(pred) = done {
+            self.watch = None;
+            if pred.min_support < 0.0 || !pred.inside {
+                self.fade(r, k);
+            }
+        }
+        used
+    }
+
+    /// Fades out the running burst from sample `k` on (see
+    /// [`PredictiveController::watch_running`]), if its fade stays inside
+    /// the limits and brakeable.
+    fn fade(&mut self, r: Running, k: u64) {
+        let dt = self.params.dt;
+        let Some(c) = segments::fade_out(&r.cycle, k - 1, dt) else {
+            return;
+        };
+        let l = &self.checks.limits;
+        let b = self.checks.brake;
+        let feasible = (k..=c.motion_ticks).all(|j| {
+            let sp = c.sample(j, dt);
+            l.contains(&sp)
+                && super::limits::braking_excursion(sp.x, sp.x_dot, b[0]) <= l.x.stroke
+                && super::limits::braking_excursion(sp.theta, sp.theta_dot, b[1]) <= l.theta.stroke
+        });
+        if !feasible {
+            return;
+        }
+        self.faded += 1;
+        self.running = Some(Running { cycle: c, ..r });
+        self.start_job(Some((c, k - 1)));
+    }
+
+    fn apply_fit(&mut self, fit: mu::MuFitResult) {
+        {
             let lo = 0.4 * self.params.mu;
             let hi = (2.0 * self.params.mu).min(2.0);
-            let m = m.clamp(lo, hi);
+            let m = fit.mu.clamp(lo, hi);
             self.mu = (self.mu + self.tuning.mu_fit_gain * (m - self.mu)).clamp(lo, hi);
             // the band narrows only around an estimate the frames confirmed:
             // a fit at the edge of its reach says μ is further off still
-            if confirmed {
+            if fit.confirmed {
+                self.confirmed = true;
                 self.band = (self.band * self.tuning.mu_band_shrink).max(self.tuning.mu_band_min);
             }
             let _ = self.observer.model.set_mu(self.mu);
@@ -691,6 +826,23 @@ impl PredictiveController {
         {
             return false;
         }
+        // a plan made from a predicted start is kept only if the estimate
+        // still calls for the same kind of segment
+        if plan.from_prefix
+            && let Some(goal) = self.goal
+        {
+            let c = search::Choice {
+                tol: &self.params.tolerance,
+                axes: self.params.axes,
+                aim: [self.tuning.aim_fraction, self.tuning.reenter_fraction],
+                was_done: self.done,
+                learning: !self.confirmed,
+            };
+            match search::choose(s, &goal, &c, t) {
+                Some((step, _, _)) if step == plan.cycle.step => {}
+                _ => return false,
+            }
+        }
         self.running = Some(Running {
             cycle: plan.cycle,
             start_tick: tick,
@@ -701,8 +853,9 @@ impl PredictiveController {
             Step::TranslateX => Mode::TranslateX,
             Step::TranslateY => Mode::TranslateY,
         };
-        self.mu_fit.start(self.observer.state, self.mu, tick);
-        self.start_job(Some(plan.cycle));
+        self.mu_fit
+            .start(self.observer.state, self.mu, FIT_SPAN * self.band, tick);
+        self.start_job(Some((plan.cycle, 0)));
         true
     }
 
@@ -780,10 +933,16 @@ impl PredictiveController {
         if let Some(r) = self.running {
             let k = tick - r.start_tick + 1;
             if k < r.cycle.motion_ticks {
-                self.advance_job();
-                return r.cycle.sample(k, self.params.dt);
+                if k.is_multiple_of(EARLY_FIT_EVERY) && self.band > self.tuning.mu_band_min {
+                    self.fit_mu_early(r, k);
+                }
+                let used = self.watch_running(r, k);
+                self.advance_job(self.tuning.steps_per_tick.saturating_sub(used));
+                let c = self.running.map(|r| r.cycle).unwrap_or(r.cycle);
+                return c.sample(k, self.params.dt);
             }
             self.running = None;
+            self.watch = None;
             self.fit_mu();
             self.mode = Mode::Hold;
         }
@@ -799,7 +958,7 @@ impl PredictiveController {
         if self.job.is_none() {
             self.start_job(None);
         }
-        self.advance_job();
+        self.advance_job(self.tuning.steps_per_tick);
         match self.job.and_then(|j| j.outcome()) {
             Some(Outcome::Move(plan)) => {
                 self.job = None;

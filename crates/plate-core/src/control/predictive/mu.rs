@@ -11,6 +11,20 @@ use crate::control::util::wrap_angle;
 use crate::control::{Observation, SetPoint};
 use crate::{Model, ObjectState};
 
+/// What one window's fit says of μ.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct MuFitResult {
+    /// The best-fitting μ.
+    pub mu: f64,
+    /// It lies between the outer copies.
+    pub confirmed: bool,
+    /// Its standard deviation relative to μ, from the curvature of the fit.
+    pub relative_sigma: f64,
+}
+
+/// Least summed squared separation of the outer copies, in camera variances.
+const MIN_INFO: f64 = 100.0;
+
 #[derive(Debug, Clone)]
 pub(crate) struct MuFit {
     models: [Model; 3],
@@ -18,11 +32,12 @@ pub(crate) struct MuFit {
     history: [[[f64; 3]; 3]; HISTORY],
     mus: [f64; 3],
     ssr: [f64; 3],
-    info: f64,
+    info: [f64; 2],
     frames: u32,
     start_tick: u64,
     active: bool,
     spread: f64,
+    min_spread: f64,
     radius: f64,
 }
 
@@ -34,17 +49,22 @@ impl MuFit {
             history: [[[0.0; 3]; 3]; HISTORY],
             mus: [0.0; 3],
             ssr: [0.0; 3],
-            info: 0.0,
+            info: [0.0; 2],
             frames: 0,
             start_tick: 0,
             active: false,
             spread,
+            min_spread: spread,
             radius,
         }
     }
 
     /// Starts a fit window at `tick` from `start` with the estimate `mu`.
-    pub fn start(&mut self, start: ObjectState, mu: f64, tick: u64) {
+    /// `spread` is the copies' relative offset (at least the one given at
+    /// construction): while μ is uncertain the copies span the band, so that
+    /// the fit sees the μ it is looking for, not only a slope near μ̂.
+    pub fn start(&mut self, start: ObjectState, mu: f64, spread: f64, tick: u64) {
+        self.spread = spread.max(self.min_spread);
         let e = self.spread;
         self.mus = [mu * (1.0 - e), mu, mu * (1.0 + e)];
         for i in 0..3 {
@@ -54,7 +74,7 @@ impl MuFit {
             self.states[i] = start;
         }
         self.ssr = [0.0; 3];
-        self.info = 0.0;
+        self.info = [0.0; 2];
         self.frames = 0;
         self.start_tick = tick;
         self.active = true;
@@ -92,26 +112,40 @@ impl MuFit {
             let dt = r * wrap_angle(obs.theta - p[2]);
             self.ssr[i] += dx * dx + dy * dy + dt * dt;
         }
-        let (lo, hi) = (slot[0], slot[2]);
-        let (dx, dy, dt) = (hi[0] - lo[0], hi[1] - lo[1], r * (hi[2] - lo[2]));
-        self.info += dx * dx + dy * dy + dt * dt;
+        // how far each outer copy is from the middle one: a side where the
+        // two coincide (no slip either way) can bound μ but not place it
+        for (k, j) in [(0, 0), (1, 2)] {
+            let (a, b) = (slot[1], slot[j]);
+            let (dx, dy, dt) = (b[0] - a[0], b[1] - a[1], r * (b[2] - a[2]));
+            self.info[k] += dx * dx + dy * dy + dt * dt;
+        }
         self.frames += 1;
     }
 
     /// Ends the window: the best-fitting μ, if the window could tell it
-    /// (the copies' mean squared separation above `(3 σ)²`), and whether it
-    /// lies between the outer copies (a confirmed estimate; outside, the
-    /// fit only says which way μ lies, by at least its step).
-    pub fn finish(&mut self, sigma: f64) -> Option<(f64, bool)> {
-        let was = self.active;
+    /// (the copies' summed squared separation above MIN_INFO σ²), and whether it
+    /// lies between the outer copies with each of them told apart from the
+    /// middle one (a confirmed estimate; otherwise the fit only says which
+    /// way μ lies).
+    pub fn finish(&mut self, sigma: f64) -> Option<MuFitResult> {
+        let fit = self.peek(sigma);
         self.active = false;
-        if !was || self.frames < 10 {
+        fit
+    }
+
+    /// The fit so far, the window staying open (see [`MuFit::finish`]).
+    pub fn peek(&self, sigma: f64) -> Option<MuFitResult> {
+        if !self.active || self.frames < 10 {
             return None;
         }
-        let n = self.frames as f64;
-        if self.info / n < 9.0 * sigma * sigma {
+        // the copies must have drifted apart by more than the camera can
+        // blur, summed over the frames (with many frames a small separation
+        // still tells)
+        let need = MIN_INFO * sigma * sigma;
+        if self.info[0] + self.info[1] < need {
             return None;
         }
+        let both_sides = self.info[0] >= 0.25 * need && self.info[1] >= 0.25 * need;
         let [s0, s1, s2] = self.ssr;
         let a = 0.5 * (s0 + s2) - s1;
         let b = 0.5 * (s2 - s0);
@@ -122,6 +156,17 @@ impl MuFit {
         } else {
             2.0
         };
-        Some((self.mus[1] * (1.0 + self.spread * x), libm::fabs(x) <= 1.0))
+        // one standard deviation: where the sum of squares, in units of the
+        // camera's variance, rises by one above its minimum
+        let relative_sigma = if a > 0.0 {
+            self.spread * sigma / libm::sqrt(a)
+        } else {
+            f64::INFINITY
+        };
+        Some(MuFitResult {
+            mu: self.mus[1] * (1.0 + self.spread * x),
+            confirmed: libm::fabs(x) <= 1.0 && both_sides,
+            relative_sigma,
+        })
     }
 }

@@ -61,9 +61,20 @@ pub(crate) struct Rollout {
 
 impl Rollout {
     pub fn new(cycle: Cycle, start: ObjectState, tail_max: u64, motion_only: bool) -> Rollout {
+        Rollout::from_tick(cycle, start, 0, tail_max, motion_only)
+    }
+
+    /// A rollout of `cycle` from `start` after its first `k` samples.
+    pub fn from_tick(
+        cycle: Cycle,
+        start: ObjectState,
+        k: u64,
+        tail_max: u64,
+        motion_only: bool,
+    ) -> Rollout {
         Rollout {
             cycle,
-            k: 0,
+            k,
             state: start,
             at_motion_end: start,
             min_support: f64::INFINITY,
@@ -91,7 +102,8 @@ impl Rollout {
                     self.at_motion_end = self.state;
                 }
                 let s = &self.state;
-                let resting = s.vx == 0.0 && s.vy == 0.0 && s.omega == 0.0;
+                // one step at least: at rest it measures the object's own support
+                let resting = s.vx == 0.0 && s.vy == 0.0 && s.omega == 0.0 && self.k > 0;
                 if self.motion_only || resting || self.k >= motion + self.tail_max {
                     return Some(self.prediction());
                 }

@@ -31,6 +31,9 @@ pub(crate) struct Plan {
     pub start: ObjectState,
     /// The nominal prediction.
     pub prediction: Prediction,
+    /// Planned from where the running segment was predicted to leave the
+    /// object (not from the estimate at rest).
+    pub from_prefix: bool,
 }
 
 /// What a finished job found.
@@ -90,6 +93,11 @@ pub(crate) struct Job {
     was_done: bool,
     stuck: u32,
     fresh: bool,
+    from_prefix: bool,
+    learning: bool,
+    /// Least support over the coast to rest (at rest: the object's own,
+    /// relative to the mean pressure).
+    support0: f64,
     /// Model steps spent so far.
     pub steps: u64,
     /// Learned effect of one count at full strength: \[rad per flat period, m per x stroke\].
@@ -103,21 +111,26 @@ const MAX_ITERATIONS: u32 = 6;
 const MAX_RESTARTS: u32 = 8;
 
 impl Job {
-    /// A job from `start`; `prefix` is the running segment (if any) and the
-    /// estimate at its start, `was_done` whether the controller was at the goal.
+    /// A job from `start`; `prefix` is the running segment (if any) and how
+    /// many of its samples `start` is after, `was_done` whether the
+    /// controller was at the goal, `learning` whether μ is still unconfirmed.
     #[allow(clippy::too_many_arguments)]
     pub fn new(
         start: ObjectState,
-        prefix: Option<Cycle>,
+        prefix: Option<(Cycle, u64)>,
         goal: Goal,
         mu: MuBand,
         was_done: bool,
+        learning: bool,
         stuck: u32,
         per_count: [f64; 2],
         tail: u64,
     ) -> Job {
         let (phase, rollout) = match prefix {
-            Some(c) => (Phase::Prefix, Some(Rollout::new(c, start, 0, true))),
+            Some((c, k)) => (
+                Phase::Prefix,
+                Some(Rollout::from_tick(c, start, k, 0, true)),
+            ),
             None => (
                 Phase::Coast,
                 Some(Rollout::new(rest_cycle(), start, tail, false)),
@@ -143,6 +156,9 @@ impl Job {
             was_done,
             stuck,
             fresh: true,
+            from_prefix: prefix.is_some(),
+            learning,
+            support0: 1.0,
             steps: 0,
             per_count,
         }
@@ -214,7 +230,16 @@ impl Job {
             Step::TranslateX if self.count == 0 => step_x(ctx, self.dir, s, self.mu.nominal),
             Step::TranslateX => slide_x(ctx, self.dir, s, self.count),
             Step::TranslateY => {
-                slide_y(ctx, self.dir, s, self.rest.y, self.target, self.mu.nominal)
+                let margin = (self.support0 - ctx.tuning.min_support).clamp(0.05, 1.0);
+                slide_y(
+                    ctx,
+                    self.dir,
+                    s,
+                    self.rest.y,
+                    self.target,
+                    self.mu.nominal,
+                    margin,
+                )
             }
         }
     }
@@ -272,10 +297,18 @@ impl Job {
             }
             Phase::Coast => {
                 self.rest = pred.at_rest;
+                self.support0 = pred.min_support.min(1.0);
                 let choice = if self.stuck % 2 == 1 {
                     probe(&self.rest, &self.goal, t)
                 } else {
-                    choose(&self.rest, &self.goal, tol, axes, aim, self.was_done, t)
+                    let c = Choice {
+                        tol,
+                        axes,
+                        aim,
+                        was_done: self.was_done,
+                        learning: self.learning,
+                    };
+                    choose(&self.rest, &self.goal, &c, t)
                 };
                 match choice {
                     None => self.finish(Outcome::AtGoal),
@@ -408,6 +441,7 @@ impl Job {
                         cycle: c,
                         start: self.start,
                         prediction: nominal,
+                        from_prefix: self.from_prefix,
                     }));
                 } else {
                     self.finish(Outcome::Stuck);
@@ -444,23 +478,38 @@ fn rest_cycle() -> Cycle {
     }
 }
 
+/// What the choice of the next segment depends on besides the poses.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Choice<'a> {
+    pub tol: &'a Tolerance,
+    pub axes: Axes,
+    /// \[entry, re-entry\] as fractions of the tolerance: once at the goal,
+    /// only an error beyond the re-entry fraction starts a new segment.
+    pub aim: [f64; 2],
+    pub was_done: bool,
+    /// μ is not yet confirmed by a fit: segments whose effect depends little
+    /// on μ (x-slides) go first, and teach it.
+    pub learning: bool,
+}
+
+/// Turns at most this large \[rad\] are made where the object is: a short
+/// burst swings it little, and the rollout's checks still hold.
+const SMALL_TURN: f64 = 0.35;
+
 /// Which segment comes next from the resting pose `rest`, in which
 /// direction and by how much (a magnitude); None when the pose is inside
 /// the tolerance. Rotations are done near the bar axis, where the Θ̈ y term
 /// of the normal force (paper eq. 3) lets them be fastest, so an object far
-/// from it is first slid towards it. `aim` is \[entry, re-entry\] as
-/// fractions of the tolerance: once at the goal, only an error beyond the
-/// re-entry fraction starts a new segment.
+/// from it is first slid towards it (and, for a large turn, towards the
+/// plate's middle along x, since the burst swings the object along x).
 pub(crate) fn choose(
     rest: &ObjectState,
     goal: &Goal,
-    tol: &Tolerance,
-    axes: Axes,
-    aim: [f64; 2],
-    was_done: bool,
+    c: &Choice,
     t: &PredictiveTuning,
 ) -> Option<(Step, f64, f64)> {
-    let f = if was_done { aim[1] } else { aim[0] };
+    let (tol, axes) = (c.tol, c.axes);
+    let f = if c.was_done { c.aim[1] } else { c.aim[0] };
     let e = [
         goal.x - rest.x,
         goal.y - rest.y,
@@ -472,24 +521,28 @@ pub(crate) fn choose(
         axes.theta && abs(e[2]) > f * tol.angle,
     ];
     if need[2] {
-        if axes.y && abs(rest.y) > t.rot_spot_half_width {
-            let h = 0.5 * t.rot_spot_half_width;
-            let d = goal.y.clamp(-h, h) - rest.y;
-            return Some((Step::TranslateY, sign(d), abs(d)));
-        }
-        // the burst swings the object along x: near an x edge it would overhang
         let xc = 0.5 * (t.plate_x[0] + t.plate_x[1]);
-        if axes.x && abs(rest.x - xc) > t.rot_spot_half_length {
+        let recentre_x =
+            axes.x && abs(e[2]) > SMALL_TURN && abs(rest.x - xc) > t.rot_spot_half_length;
+        let recentre_y = axes.y && abs(rest.y) > t.rot_spot_half_width;
+        // the x move first: it depends little on μ and teaches it
+        if recentre_x {
             let h = 0.5 * t.rot_spot_half_length;
             let d = (goal.x - xc).clamp(-h, h) + xc - rest.x;
             return Some((Step::TranslateX, sign(d), abs(d)));
         }
+        if recentre_y {
+            let h = 0.5 * t.rot_spot_half_width;
+            let d = goal.y.clamp(-h, h) - rest.y;
+            return Some((Step::TranslateY, sign(d), abs(d)));
+        }
         return Some((Step::Rotate, sign(e[2]), abs(e[2])));
     }
-    // the larger translation first (in units of what a segment does per second)
+    // the larger translation first (in units of what a segment does per
+    // second); while μ is unconfirmed, x first
     let wx = abs(e[0]) / t.x_speed_estimate;
     let wy = abs(e[1]) / t.y_speed_estimate;
-    if need[1] && (!need[0] || wy >= wx) {
+    if need[1] && (!need[0] || (wy >= wx && !c.learning)) {
         return Some((Step::TranslateY, sign(e[1]), abs(e[1])));
     }
     if need[0] {

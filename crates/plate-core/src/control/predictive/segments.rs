@@ -66,7 +66,7 @@ pub(crate) fn rotation(c: &SegmentCtx, dir: f64, s: f64, flat: u32) -> Cycle {
     let f = t.rot_frequency;
     // weaker bursts shake less too: safe while the μ band is still wide
     let x = BurstProfile {
-        amplitude: t.rot_x_amplitude * (0.6 + 0.4 * s),
+        amplitude: t.rot_x_amplitude * (0.9 + 0.1 * s),
         frequency: f,
         phase: 0.0,
         ramp: t.rot_ramp_periods / f,
@@ -136,8 +136,20 @@ pub(crate) const MAX_X_STROKES: u32 = 4;
 /// A y-slide: `dir` +1 towards +y (the plate tilts Θ < 0), strength `s`,
 /// for an object whose centre starts at `y0` and should move by about
 /// `distance` (sizes the cap on Θ̈: the Θ̈·y term of the normal force,
-/// paper eq. 3, must not lift the far edge), with friction `mu`.
-pub(crate) fn slide_y(c: &SegmentCtx, dir: f64, s: f64, y0: f64, distance: f64, mu: f64) -> Cycle {
+/// paper eq. 3, must not lift the far edge), with friction `mu`; `margin`
+/// is the fraction of the mean pressure the Θ̈·y term may take away (the
+/// object's least support at rest less the required minimum: an object
+/// overhanging an edge has less to give).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn slide_y(
+    c: &SegmentCtx,
+    dir: f64,
+    s: f64,
+    y0: f64,
+    distance: f64,
+    mu: f64,
+    margin: f64,
+) -> Cycle {
     let t = c.tuning;
     let l = &c.limits.theta;
     let hi = t.y_tilt_max_fraction * l.stroke;
@@ -149,7 +161,7 @@ pub(crate) fn slide_y(c: &SegmentCtx, dir: f64, s: f64, y0: f64, distance: f64, 
         (hi, (u - 1.0) * t.y_hold_max)
     };
     let reach = abs(y0).max(abs(y0 + dir * distance)) + c.radius;
-    let cap = t.y_liftoff_fraction * c.g * cos(tilt) / reach.max(1e-3);
+    let cap = t.y_liftoff_fraction * margin * c.g * cos(tilt) / reach.max(1e-3);
     let accel = cap.min(0.9 * l.accel);
     let speed = 0.9 * l.speed;
     let mut b = BangProfile::empty();
@@ -165,4 +177,32 @@ pub(crate) fn slide_y(c: &SegmentCtx, dir: f64, s: f64, y0: f64, distance: f64, 
         c.dt,
         s,
     )
+}
+
+/// The rotation burst `c` ended early: its window starts ramping down at
+/// the sample after `k` (the window's value and slope are continuous there,
+/// as at a planned end). None when `c` is not a burst or is already ramping
+/// down.
+pub(crate) fn fade_out(c: &Cycle, k: u64, dt: f64) -> Option<Cycle> {
+    let (AxisProfile::Burst(x), AxisProfile::Burst(th)) = (c.x, c.theta) else {
+        return None;
+    };
+    let t = k as f64 * dt;
+    if t >= x.ramp + x.flat {
+        return None;
+    }
+    let flat = (t - x.ramp).max(0.0);
+    // a whole number of ticks, so the ramp-down starts on a sample
+    let flat = libm::round(flat / dt) * dt;
+    let x = BurstProfile { flat, ..x };
+    let th = BurstProfile { flat, ..th };
+    let mut out = cycle(
+        c.step,
+        AxisProfile::Burst(x),
+        AxisProfile::Burst(th),
+        dt,
+        c.amplitude,
+    );
+    out.predicted = c.predicted;
+    Some(out)
 }
