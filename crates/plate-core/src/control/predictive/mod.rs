@@ -492,7 +492,7 @@ impl PredictiveController {
         // the rotation burst must fit the limits and be brakeable at all
         if params.axes.theta {
             let ctx = SegmentCtx::of(&ctl.params, &ctl.tuning);
-            let c = segments::rotation(&ctx, 1.0, 1.0, 0);
+            let c = segments::rotation(&ctx, 1.0, 1.0, 0, segments::ROT_MU_REFERENCE);
             let l = &params.limits;
             for k in 1..=c.motion_ticks {
                 let sp = c.sample(k, params.dt);

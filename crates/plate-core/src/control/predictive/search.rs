@@ -226,7 +226,7 @@ impl Job {
 
     fn candidate(&self, ctx: &SegmentCtx, s: f64) -> Cycle {
         match self.step {
-            Step::Rotate => rotation(ctx, self.dir, s, self.count),
+            Step::Rotate => rotation(ctx, self.dir, s, self.count, self.mu.nominal),
             Step::TranslateX if self.count == 0 => step_x(ctx, self.dir, s, self.mu.nominal),
             Step::TranslateX => slide_x(ctx, self.dir, s, self.count),
             Step::TranslateY => {
@@ -492,8 +492,9 @@ pub(crate) struct Choice<'a> {
     pub learning: bool,
 }
 
-/// Turns at most this large \[rad\] are made where the object is: a short
-/// burst swings it little, and the rollout's checks still hold.
+/// Turns at most this large \[rad\] are made where the object is: a short,
+/// weak burst swings it little and needs little support, and the rollout's
+/// checks still hold.
 const SMALL_TURN: f64 = 0.35;
 
 /// Which segment comes next from the resting pose `rest`, in which
@@ -501,7 +502,8 @@ const SMALL_TURN: f64 = 0.35;
 /// the tolerance. Rotations are done near the bar axis, where the Θ̈ y term
 /// of the normal force (paper eq. 3) lets them be fastest, so an object far
 /// from it is first slid towards it (and, for a large turn, towards the
-/// plate's middle along x, since the burst swings the object along x).
+/// plate's middle along x, since the burst swings the object along x);
+/// small turns are made where the object is.
 pub(crate) fn choose(
     rest: &ObjectState,
     goal: &Goal,
@@ -524,7 +526,7 @@ pub(crate) fn choose(
         let xc = 0.5 * (t.plate_x[0] + t.plate_x[1]);
         let recentre_x =
             axes.x && abs(e[2]) > SMALL_TURN && abs(rest.x - xc) > t.rot_spot_half_length;
-        let recentre_y = axes.y && abs(rest.y) > t.rot_spot_half_width;
+        let recentre_y = axes.y && abs(e[2]) > SMALL_TURN && abs(rest.y) > t.rot_spot_half_width;
         // the x move first: it depends little on μ and teaches it
         if recentre_x {
             let h = 0.5 * t.rot_spot_half_length;

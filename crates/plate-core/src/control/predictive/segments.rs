@@ -58,15 +58,20 @@ fn cycle(step: Step, x: AxisProfile, theta: AxisProfile, dt: f64, s: f64) -> Cyc
     }
 }
 
+/// The friction coefficient the rotation's X amplitude is tuned for (the paper's).
+pub(crate) const ROT_MU_REFERENCE: f64 = 0.6;
+
 /// A rotation burst: `dir` +1 counter-clockwise, strength `s` (the Θ
-/// amplitude, and the X amplitude from 0.6 to 1 of its largest), `flat`
-/// flat periods.
-pub(crate) fn rotation(c: &SegmentCtx, dir: f64, s: f64, flat: u32) -> Cycle {
+/// amplitude, and the X amplitude from 0.9 to 1 of its largest), `flat`
+/// flat periods, for friction `mu`: below [`ROT_MU_REFERENCE`] the X
+/// amplitude shrinks in proportion, since the object's slip answers Ẍ / (μ g)
+/// and a burst tuned for more friction swings it off the middle.
+pub(crate) fn rotation(c: &SegmentCtx, dir: f64, s: f64, flat: u32, mu: f64) -> Cycle {
     let t = c.tuning;
     let f = t.rot_frequency;
-    // weaker bursts shake less too: safe while the μ band is still wide
+    let friction = (mu / ROT_MU_REFERENCE).clamp(0.1, 1.0);
     let x = BurstProfile {
-        amplitude: t.rot_x_amplitude * (0.9 + 0.1 * s),
+        amplitude: t.rot_x_amplitude * (0.9 + 0.1 * s) * friction,
         frequency: f,
         phase: 0.0,
         ramp: t.rot_ramp_periods / f,
