@@ -84,6 +84,7 @@ fields!(Tuning {
     liftoff_margin,
     rot_liftoff_margin,
     liftoff_min_normal,
+    fall_mu_band,
     rot_frequency,
     rot_x_amplitude,
     rot_ramp_periods,

@@ -20,6 +20,17 @@ use super::util::{abs, sign, wrap_angle};
 use super::{FaultReason, Goal, Mode, SetPoint};
 use crate::PlateState;
 
+/// A y slide at least this long, predicted and observed \[m\], narrows the
+/// fall check's μ band to 0.35 of itself...
+const FALL_BAND_SLIDE: f64 = 2e-3;
+/// ... and one at least this long (over the camera's noise) to 0.7 of itself.
+const FALL_BAND_SHORT_SLIDE: f64 = 0.5e-3;
+/// Below this band μ counts as placed by the slides (two long ones from the
+/// default 0.35) and the fall check stops: the estimate's scatter on the
+/// model is then far smaller (0.2 % at p90 over random pairs) than the
+/// nominal design's own margins.
+const FALL_BAND_PLACED: f64 = 0.06;
+
 /// How far the controller has got, for displays and logs.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Progress {
@@ -118,6 +129,7 @@ pub struct Controller {
     last_amp: f64,
     stalled: u32,
     mu_y: f64,
+    fall_band: f64,
     adapt: [f64; 3],
     cycles: u32,
     fault: Option<FaultReason>,
@@ -192,6 +204,7 @@ impl Controller {
             last_amp: 0.0,
             stalled: 0,
             mu_y: params.mu,
+            fall_band: params.tuning.fall_mu_band,
             adapt: [1.0; 3],
             cycles: 0,
             fault: None,
@@ -456,10 +469,14 @@ impl Controller {
         let (sn, cs) = (libm::sin(tilt), libm::cos(tilt));
         let (target, gain) = if abs(pred) >= 0.3e-3 {
             let r = (obs / pred).clamp(0.0, 5.0);
-            (
-                (sn - r * (sn - self.mu_y * cs)) / cs,
-                0.6 * (abs(pred) / 5e-3).min(1.0),
-            )
+            let t = (sn - r * (sn - self.mu_y * cs)) / cs;
+            // an object that did not slide says only μ ≥ tan Θ_p: no lower
+            let t = if abs(obs) < FALL_BAND_SHORT_SLIDE {
+                t.max(self.mu_y)
+            } else {
+                t
+            };
+            (t, 0.6 * (abs(pred) / 5e-3).min(1.0))
         } else if abs(obs) >= 0.5e-3 {
             // slid although none was predicted: μ is lower
             (self.mu_y - 0.05 * mu0, 0.6)
@@ -468,6 +485,13 @@ impl Controller {
         };
         self.mu_y = (self.mu_y + gain * (target - self.mu_y)).clamp(0.5 * mu0, 1.5 * mu0);
         self.adapt[2] = self.mu_y / mu0;
+        // a slide placed μ: the fall check's band narrows, by half after a
+        // slide of some millimetres, less after a short one
+        let slid = abs(pred).min(abs(obs));
+        if slid >= FALL_BAND_SHORT_SLIDE {
+            let f = if slid >= FALL_BAND_SLIDE { 0.35 } else { 0.7 };
+            self.fall_band *= f;
+        }
     }
 
     fn decide(&mut self, goal: Goal, est: [f64; 3], tick: u64) {
@@ -550,6 +574,12 @@ impl Controller {
         };
         let mut ctx = Ctx::of(&self.params);
         ctx.mu = self.mu_y;
+        // once slides have placed μ, the nominal design's own margins remain
+        ctx.fall_band = if self.fall_band > FALL_BAND_PLACED {
+            self.fall_band
+        } else {
+            0.0
+        };
         match search.advance(&ctx) {
             YStep::Searching => self.pending_y = Some((search, est)),
             YStep::Found(cyc) => self.start_cycle(Step::TranslateY, Some(cyc), est, tick),

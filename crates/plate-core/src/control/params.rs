@@ -49,6 +49,14 @@ pub struct Tuning {
     /// A y cycle is refused if the predicted normal specific force anywhere
     /// on the object drops below this fraction of g (default 0.2, range [0, 1)).
     pub liftoff_min_normal: f64,
+    /// Fall safety: a y cycle is refused unless, with μ lowered by this
+    /// fraction (the slide is longest there), the object still comes to rest
+    /// inside the plate shrunk by `goal_margin`, keeping `liftoff_min_normal`
+    /// on its path (default 0.35, range [0, 0.9); 0 is the paper's scheme
+    /// without the check). The controller's μ is an estimate: this covers
+    /// the plant's μ being up to that much lower. The band narrows as y
+    /// slides place μ, and the check stops once they have.
+    pub fall_mu_band: f64,
     /// Rotation: frequency of the X and Θ sinusoids \[Hz\] (default 5, as the
     /// paper's 10π rad/s; range (0, 50]).
     pub rot_frequency: f64,
@@ -131,6 +139,7 @@ impl Default for Tuning {
             liftoff_margin: 0.5,
             rot_liftoff_margin: 0.7,
             liftoff_min_normal: 0.2,
+            fall_mu_band: 0.35,
             rot_frequency: 5.0,
             rot_x_amplitude: 0.012,
             rot_ramp_periods: 1.0,
@@ -204,6 +213,7 @@ impl Tuning {
             0.0,
             0.999,
         )?;
+        check_range("tuning.fall_mu_band [-]", self.fall_mu_band, 0.0, 0.899)?;
         check_range("tuning.rot_frequency [Hz]", self.rot_frequency, 1e-3, 50.0)?;
         check_range(
             "tuning.rot_x_amplitude [m]",

@@ -54,6 +54,8 @@ pub(crate) struct Ctx<'a> {
     pub plate: &'a crate::PlateGeometry,
     /// Tuning.
     pub tuning: &'a Tuning,
+    /// The fall check's relative band below μ (see [`Tuning::fall_mu_band`]).
+    pub fall_band: f64,
 }
 
 impl Ctx<'_> {
@@ -335,6 +337,9 @@ fn build_y(ctx: &Ctx, dir: f64, s: f64, x0: f64, y0: f64, target: f64) -> Option
     if min_n < t.liftoff_min_normal * ctx.g {
         return None;
     }
+    if ctx.fall_band > 0.0 && !safe_at_low_mu(ctx, &th, motion, y0) {
+        return None;
+    }
     let moved = sl.pos - y0;
     let cyc = Cycle {
         step: Step::TranslateY,
@@ -349,6 +354,31 @@ fn build_y(ctx: &Ctx, dir: f64, s: f64, x0: f64, y0: f64, target: f64) -> Option
         return None;
     }
     Some((cyc, moved))
+}
+
+/// The fall check of a y cycle (see [`Tuning::fall_mu_band`]): the same
+/// tilt played with μ lowered by the band must keep the normal specific
+/// force on the object's path and leave it at rest inside the plate shrunk
+/// by the goal margin.
+fn safe_at_low_mu(ctx: &Ctx, th: &AxisProfile, motion: u64, y0: f64) -> bool {
+    let t = ctx.tuning;
+    let mu = ctx.mu * (1.0 - ctx.fall_band);
+    let (dt, r) = (ctx.dt, ctx.radius);
+    let mut sl = Slide { pos: y0, vel: 0.0 };
+    for k in 1..=motion {
+        let n = sl.step_y(th.eval(k as f64 * dt), ctx.g, mu, r, dt);
+        if n < t.liftoff_min_normal * ctx.g {
+            return false;
+        }
+    }
+    let mut extra = 0;
+    while sl.vel != 0.0 && extra < 2000 {
+        sl.step_y(AxisSample::default(), ctx.g, mu, r, dt);
+        extra += 1;
+    }
+    let p = ctx.plate;
+    let m = t.goal_margin;
+    sl.vel == 0.0 && sl.pos >= p.y_min + m && sl.pos <= p.y_max - m
 }
 
 /// What one [`YSearch::advance`] found.
@@ -389,6 +419,8 @@ pub(crate) struct YSearch {
     tries: u32,
     bisecting: bool,
     best: Option<Cycle>,
+    /// The largest feasible candidate found that falls short of the target.
+    short: Option<Cycle>,
 }
 
 impl YSearch {
@@ -406,6 +438,7 @@ impl YSearch {
             tries: 0,
             bisecting: false,
             best: None,
+            short: None,
         }
     }
 
@@ -415,10 +448,18 @@ impl YSearch {
         if !self.bisecting {
             // the largest feasible scale
             match build_y(ctx, dir, self.hi, x0, y0, target) {
-                Some((c, p)) => {
-                    if dir * p <= target {
-                        return YStep::Found(c);
-                    }
+                Some((c, p)) if dir * p <= target && self.tries == 0 => YStep::Found(c),
+                Some((c, p)) if dir * p <= target => {
+                    // the largest scale was refused, this one falls short:
+                    // the largest feasible lies between them
+                    self.short = Some(c);
+                    self.lo = self.hi;
+                    self.hi /= 0.8;
+                    self.bisecting = true;
+                    self.tries = 0;
+                    YStep::Searching
+                }
+                Some((c, _)) => {
                     self.best = Some(c);
                     self.bisecting = true;
                     self.tries = 0;
@@ -441,12 +482,15 @@ impl YSearch {
                     self.hi = mid;
                     self.best = Some(c);
                 }
-                Some(_) => self.lo = mid,
+                Some((c, _)) => {
+                    self.lo = mid;
+                    self.short = Some(c);
+                }
                 None => self.hi = mid,
             }
             self.tries += 1;
             if self.tries >= Self::BISECTIONS {
-                YStep::over(self.best)
+                YStep::over(self.best.or(self.short))
             } else {
                 YStep::Searching
             }
@@ -655,6 +699,7 @@ impl<'a> Ctx<'a> {
             limits: &p.limits,
             plate: &p.plate,
             tuning: &p.tuning,
+            fall_band: p.tuning.fall_mu_band,
         }
     }
 }
