@@ -534,8 +534,14 @@ pub(crate) fn choose(
             return Some((Step::TranslateX, sign(d), abs(d)));
         }
         if recentre_y {
+            // the burst turns faster with the object a little to the +y side
+            // of the bar axis for a counter-clockwise turn, to the −y side
+            // for a clockwise one (the paper's disk 4 mm off the axis: about
+            // 100 deg/s there against 64 on the other side; measured by
+            // examples/rotation_sweep.rs)
             let h = 0.5 * t.rot_spot_half_width;
-            let d = goal.y.clamp(-h, h) - rest.y;
+            let y = sign(e[2]) * h;
+            let d = y - rest.y;
             return Some((Step::TranslateY, sign(d), abs(d)));
         }
         return Some((Step::Rotate, sign(e[2]), abs(e[2])));
