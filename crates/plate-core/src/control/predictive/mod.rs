@@ -969,8 +969,12 @@ impl PredictiveController {
                         return r.cycle.sample(1, self.params.dt);
                     }
                 }
-                // the estimate moved away from the plan's start: plan again
+                // the estimate moved away from the plan's start: plan again,
+                // sizing first from where the dropped plan ended
                 self.start_job(None);
+                if let Some(job) = self.job.as_mut() {
+                    job.hint = Some(plan.sizing);
+                }
             }
             Some(Outcome::AtGoal) => {
                 self.job = None;

@@ -34,6 +34,17 @@ pub(crate) struct Plan {
     /// Planned from where the running segment was predicted to leave the
     /// object (not from the estimate at rest).
     pub from_prefix: bool,
+    /// How it was sized.
+    pub sizing: Sizing,
+}
+
+/// The choice and size of a segment: kind, direction, count, strength.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Sizing {
+    pub step: Step,
+    pub dir: f64,
+    pub count: u32,
+    pub strength: f64,
 }
 
 /// What a finished job found.
@@ -57,6 +68,7 @@ enum Phase {
     Prefix,
     Coast,
     Max,
+    Hint,
     Bisect,
     BandLow,
     BandHigh,
@@ -95,6 +107,10 @@ pub(crate) struct Job {
     fresh: bool,
     from_prefix: bool,
     learning: bool,
+    /// A dropped plan's sizing: when the same kind of segment is chosen
+    /// again, sizing starts from it (a small change of start changes it
+    /// little) instead of from full strength.
+    pub hint: Option<Sizing>,
     /// Least support over the coast to rest (at rest: the object's own,
     /// relative to the mean pressure).
     support0: f64,
@@ -109,6 +125,10 @@ pub(crate) struct Job {
 const SIZE_TOLERANCE: f64 = 0.04;
 const MAX_ITERATIONS: u32 = 6;
 const MAX_RESTARTS: u32 = 8;
+/// A rotation found unsafe is tried again at this fraction of its strength
+/// (other segments at 0.75): its time is its count of periods, so its
+/// strength is worth finding more closely.
+const ROT_RESTART: f64 = 0.82;
 
 impl Job {
     /// A job from `start`; `prefix` is the running segment (if any) and how
@@ -158,6 +178,7 @@ impl Job {
             fresh: true,
             from_prefix: prefix.is_some(),
             learning,
+            hint: None,
             support0: 1.0,
             steps: 0,
             per_count,
@@ -263,7 +284,11 @@ impl Job {
     /// Lowers the strongest allowed strength and sizes again.
     fn restart(&mut self, ctx: &SegmentCtx, s: f64) {
         self.restarts += 1;
-        self.s_max = 0.75 * s;
+        self.s_max = if self.step == Step::Rotate {
+            ROT_RESTART
+        } else {
+            0.75
+        } * s;
         self.best = None;
         if self.restarts > MAX_RESTARTS || self.s_max < 0.02 {
             self.finish(Outcome::Stuck);
@@ -329,7 +354,13 @@ impl Job {
                             }
                             Step::TranslateY => 0,
                         };
-                        self.launch(ctx, 1.0, Phase::Max);
+                        match self.hint.take() {
+                            Some(h) if h.step == step && h.dir == dir && h.strength < 1.0 => {
+                                self.count = h.count;
+                                self.launch(ctx, h.strength, Phase::Hint);
+                            }
+                            _ => self.launch(ctx, 1.0, Phase::Max),
+                        }
                     }
                 }
             }
@@ -396,6 +427,30 @@ impl Job {
                     self.bisect(ctx);
                 }
             }
+            Phase::Hint => {
+                let s = cycle.amplitude;
+                self.iterations = 0;
+                if !pred.safe(min_support) {
+                    self.lo = (0.0, 0.0);
+                    self.hi = (s, f64::INFINITY);
+                    self.bisect(ctx);
+                    return;
+                }
+                let f = self.dir * self.change(&pred);
+                self.best = Some((s, f, pred));
+                if abs(f - self.target) <= SIZE_TOLERANCE * self.target {
+                    self.launch(ctx, s, Phase::BandLow);
+                } else if f > self.target {
+                    self.lo = (0.0, 0.0);
+                    self.hi = (s, f);
+                    self.bisect(ctx);
+                } else {
+                    // short: the strength between here and full
+                    self.lo = (s, f);
+                    self.hi = (1.0, f64::INFINITY);
+                    self.bisect(ctx);
+                }
+            }
             Phase::Bisect => {
                 let s = cycle.amplitude;
                 self.iterations += 1;
@@ -442,6 +497,12 @@ impl Job {
                         start: self.start,
                         prediction: nominal,
                         from_prefix: self.from_prefix,
+                        sizing: Sizing {
+                            step: self.step,
+                            dir: self.dir,
+                            count: self.count,
+                            strength: s,
+                        },
                     }));
                 } else {
                     self.finish(Outcome::Stuck);
@@ -492,6 +553,15 @@ pub(crate) struct Choice<'a> {
     pub learning: bool,
 }
 
+/// A rotation burst's drift along x (towards +x) per radian turned, with
+/// the object on the bar axis \[m/rad\], and its change per metre of offset
+/// to the fast side per radian \[1/rad\]: the paper's disk at the default
+/// burst (`examples/rotation_sweep.rs`: over 140°, +4.6 mm on the axis,
+/// −7 mm at 1 mm, −15 mm at 2 mm, −23 mm at 3 mm, at about 105 deg/s
+/// throughout; on the other side it turns at about 64 deg/s).
+const ROT_DRIFT_PER_RAD: f64 = 1.9e-3;
+const ROT_DRIFT_PER_Y: f64 = 3.5;
+
 /// Turns at most this large \[rad\] are made where the object is: a short,
 /// weak burst swings it little and needs little support, and the rollout's
 /// checks still hold.
@@ -534,13 +604,16 @@ pub(crate) fn choose(
             return Some((Step::TranslateX, sign(d), abs(d)));
         }
         if recentre_y {
-            // the burst turns faster with the object a little to the +y side
-            // of the bar axis for a counter-clockwise turn, to the −y side
-            // for a clockwise one (the paper's disk 4 mm off the axis: about
-            // 100 deg/s there against 64 on the other side; measured by
-            // examples/rotation_sweep.rs)
+            // the burst turns fastest with the object up to a few mm to the
+            // +y side of the bar axis for a counter-clockwise turn (the −y
+            // side for a clockwise one), and there its drift along x moves
+            // from +x to −x the further it is: choose the offset whose drift
+            // carries the object towards the goal's x
             let h = 0.5 * t.rot_spot_half_width;
-            let y = sign(e[2]) * h;
+            let turn = abs(e[2]);
+            let want = goal.x - rest.x;
+            let off = ((ROT_DRIFT_PER_RAD * turn - want) / (ROT_DRIFT_PER_Y * turn)).clamp(0.0, h);
+            let y = sign(e[2]) * off;
             let d = y - rest.y;
             return Some((Step::TranslateY, sign(d), abs(d)));
         }
