@@ -106,9 +106,9 @@ fn goal_set_single_axes_and_limits_next_to_the_paper_scheme() {
         pc.progress().mu_estimate
     );
     let tp = t(&pr).expect("the predictive controller never settled");
-    // measured 4.2 s on the model (the paper's scheme 7.2 s); 6 s leaves room
-    // for the camera noise of other seeds
-    assert!(tp < 6.0, "settled at {tp} s");
+    // measured 3.2 to 3.4 s on the model over camera seeds (the paper's
+    // scheme 7.2 s); 4.5 s leaves room for a seed whose rotation drifts badly
+    assert!(tp < 4.5, "settled at {tp} s");
     assert!(!pr.has(EventKind::Fell) && !pr.has(EventKind::LiftOff));
     assert_within_limits(&pr, &cp.limits);
 
@@ -139,8 +139,9 @@ fn goal_set_single_axes_and_limits_next_to_the_paper_scheme() {
     );
     // x: the sawtooth moves about 20 mm per 0.4 s; 1.2 s is the target
     assert!(t(&xr).expect("x never settled") <= 1.2);
-    // y: tilt slides, sized inside the μ band; measured 2.7 s
-    assert!(t(&yr).expect("y never settled") <= 4.0);
+    // y: tilt slides, sized inside the μ band (wide until the first slide
+    // has placed μ); measured 1.66 s
+    assert!(t(&yr).expect("y never settled") <= 2.5);
     assert_within_limits(&xr, &cx.limits);
     assert_within_limits(&yr, &cy.limits);
 }
@@ -264,15 +265,18 @@ fn random_pairs_at_the_nominal_mu() {
     let tasks = pairs(30, 11, None);
     let p = tally("predictive", &tasks, 10.0);
     tally("paper", &tasks, 10.0);
-    // measured 97 % over 300 pairs (seed 7); falls are never acceptable
+    // measured 98 to 100 % over 100 pairs (seed 7), median 3.1 s; falls are
+    // never acceptable. 90 % of 30: one unlucky pair more than measured
     assert_eq!(p.falls, 0);
     assert_eq!(p.lift_offs, 0);
     assert!(
-        p.ok * 100 >= 80 * tasks.len(),
+        p.ok * 100 >= 90 * tasks.len(),
         "{} of {}",
         p.ok,
         tasks.len()
     );
+    let median = p.times[p.times.len() / 2];
+    assert!(median < 4.0, "median {median} s (measured 3.1 to 3.4 s)");
 }
 
 #[test]
@@ -281,11 +285,15 @@ fn random_pairs_with_the_plant_mu_in_0_4_to_0_8_never_drop_the_object() {
     let p = tally("predictive", &tasks, 15.0);
     let s = tally("paper", &tasks, 15.0);
     println!("falls: predictive {}, paper scheme {}", p.falls, s.falls);
-    // the μ band around the estimate covers the plant's μ: no fall, no lift-off
+    // the μ band around the estimate covers the plant's μ: no fall, no
+    // lift-off; and the paper's scheme, with its fall check, drops nothing
+    // either (it may refuse)
     assert_eq!(p.falls, 0);
     assert_eq!(p.lift_offs, 0);
+    assert_eq!(s.falls, 0);
+    // measured 98 to 100 % over 100 pairs (seed 8)
     assert!(
-        p.ok * 100 >= 75 * tasks.len(),
+        p.ok * 100 >= 90 * tasks.len(),
         "{} of {}",
         p.ok,
         tasks.len()

@@ -15,17 +15,29 @@
 //!   (module `segments`), each sized by one strength and a count. Planning is
 //!   budgeted in model steps per tick ([`PredictiveTuning::steps_per_tick`]),
 //!   never by a clock, so real time, `--fast` and reruns give the same bits.
+//!   While μ is unconfirmed, x-slides (whose effect depends little on μ) go
+//!   before y-slides and teach it. A rotation is prepared on the side of the
+//!   bar axis where the burst turns fastest, at the offset whose drift along
+//!   x carries the object towards the goal's x; small turns are made where
+//!   the object is.
 //! - **μ** (module `mu`): every segment is also played at μ̂ (1 ± ε) from its
-//!   start; the frames pick the μ that explains them best. The plan's
-//!   safety is checked at both ends of a band around μ̂ that narrows as
-//!   segments confirm the estimate.
+//!   start, the copies spanning half the band while it is wide; the frames
+//!   pick the μ that explains them best. A fit confirms μ only when both
+//!   outer copies were told apart from the middle one (a tilt that did not
+//!   slide bounds μ but does not place it). A confirmed fit halves the band
+//!   around μ̂, and a fit already precise halfway through a segment replans
+//!   the next one with the narrower band at once.
 //! - **Safety**: a segment is only started if, at the nominal μ̂ and at
 //!   both ends of the band, the predicted contact pressure stays above
 //!   [`PredictiveTuning::min_support`] of its mean and the centre stays
 //!   inside the plate shrunk by [`crate::control::Tuning::goal_margin`];
 //!   every set-point is inside the actuator limits and brakeable by the
-//!   fault law. When the estimate at a segment's end is far from what the
-//!   plan assumed, the plan is dropped and made again from the estimate.
+//!   fault law. While a rotation burst runs, its remainder is replayed from
+//!   the latest estimate; a replay that predicts lift-off or the centre
+//!   leaving that region fades the burst out at once (its window ramps down
+//!   from there, as at a planned end). When the estimate at a segment's end
+//!   is far from what the plan assumed, the plan is dropped and made again
+//!   from the estimate, starting from the dropped plan's size.
 //!
 //! The controller knows the nominal object (shape, mass), the plate, the
 //! limits, the camera frames and the plate's encoders. It never sees the
