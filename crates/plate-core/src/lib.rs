@@ -22,6 +22,8 @@
 //!   implicit stick-slip step (one small convex problem per step);
 //! - [`model`]: the plant: state, parameters and the step;
 //! - [`simulate`]: open-loop rollouts of a plate trajectory;
+//! - [`fit`]: the friction coefficients fitted to a log of plate motion and
+//!   observed poses;
 //! - [`control`]: motion primitives, goal-set planner, sensor model and the
 //!   1 kHz controller;
 //! - [`error`]: the crate's one error enum.
@@ -31,6 +33,7 @@ extern crate alloc;
 
 pub mod control;
 pub mod error;
+pub mod fit;
 pub mod friction;
 pub mod kinematics;
 pub mod math;
