@@ -164,7 +164,12 @@ pub fn setup(path: &Path) -> Result<Setup, AppError> {
         path: path.display().to_string(),
         source,
     })?;
-    let run = Config::parse(&text, &path.display().to_string())?.to_run()?;
+    setup_text(text, &path.display().to_string())
+}
+
+/// Checks and converts a config's text (`origin` names it in messages).
+pub fn setup_text(text: String, origin: &str) -> Result<Setup, AppError> {
+    let run = Config::parse(&text, origin)?.to_run()?;
     let mut object = ObjectParams::new(shape(&run.shape)?, run.mass, run.mu)?;
     if let Some(mu_static) = run.mu_static {
         object = object.with_mu_static(mu_static)?;

@@ -15,7 +15,8 @@ Exit codes: 0 goal reached (run) or success; 1 run ended without reaching the go
 
 Example:
   plate-ctl run --config configs/paper.toml --log runs/paper.mcap
-  plate-ctl inspect runs/paper.mcap";
+  plate-ctl inspect runs/paper.mcap
+  plate-ctl fit-friction runs/paper.mcap";
 
 /// The hyper plate's control binary: runs the goal-set task at 1 kHz on a
 /// plant (the built-in model or an external one over UDP) and writes an MCAP log.
@@ -68,6 +69,17 @@ enum Cmd {
     Inspect {
         /// The MCAP log.
         log: PathBuf,
+    },
+    /// Fit the friction coefficient μ (and μ_s where the data tell it) to a
+    /// log written by `run`: the model of the log's config replayed under
+    /// the logged plate motion against the observed poses. Exit 2 when the
+    /// file cannot be read or the data cannot tell μ.
+    FitFriction {
+        /// The MCAP log.
+        log: PathBuf,
+        /// Threads for the replays.
+        #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u64).range(1..=64))]
+        threads: u64,
     },
     /// Benchmark the real-time loop: run the config's task at 1 kHz for a
     /// while (not stopping at the goal) and report tick compute time,
@@ -165,6 +177,18 @@ fn main() -> ExitCode {
                 e.exit_code()
             }
         },
+        Cmd::FitFriction { log, threads } => {
+            match plate_ctl::fit::fit_log(&log, threads as usize) {
+                Ok(s) => {
+                    print!("{s}");
+                    exit::OK
+                }
+                Err(e) => {
+                    eprintln!("plate-ctl: error: {e}");
+                    exit::USAGE
+                }
+            }
+        }
         Cmd::BenchRt {
             seconds,
             config,

@@ -68,6 +68,9 @@ pub enum LogError {
         /// What is wrong.
         reason: String,
     },
+    /// The log lacks what a friction fit needs.
+    #[error("the log cannot be fitted: {0}")]
+    NotFittable(String),
     /// The log's records are inconsistent.
     #[error("corrupt log: {0}")]
     Corrupt(String),

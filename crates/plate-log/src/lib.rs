@@ -25,6 +25,7 @@
 
 pub mod channels;
 pub mod error;
+pub mod fit_data;
 pub mod reader;
 pub mod scene;
 pub mod writer;
@@ -34,6 +35,7 @@ pub use channels::{
     ObservationMsg, PlateSample, SetpointMsg, StatusMsg, SummaryMsg, TimingMsg, TruthMsg,
 };
 pub use error::LogError;
+pub use fit_data::fit_data;
 pub use reader::{ChannelData, Column, LogData, read_log, read_messages, read_raw};
 pub use scene::{ObjectPose, SceneSpec};
 pub use writer::{LogWriter, NS_PER_TICK, TICKS_PER_SECOND, WriterOptions};
