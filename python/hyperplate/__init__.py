@@ -12,6 +12,8 @@ manipulation"). This package is the Python face of the Rust core:
 - closed loop: :class:`Goal`, :class:`Limits`, :class:`SensorModel`,
   :class:`Tolerance`, :func:`run`, :func:`plan`, :func:`run_batch`,
   :func:`primitive` (one planned cycle of eq. 13, 14 or 15);
+- friction from data: :func:`fit_friction` (μ and μ_s fitted to a log or
+  to :class:`FitData` arrays, with a confidence interval);
 - logs: :func:`read_log` (the control binary's MCAP logs into numpy, or
   pandas with ``as_pandas=True``);
 - tidy tables: ``.to_pandas()`` / ``.to_arrow()`` on runs, rollouts and
@@ -29,6 +31,7 @@ from __future__ import annotations
 from ._errors import (
     ControlError,
     ControlParamError,
+    FitError,
     GoalNotFiniteError,
     GoalUnreachableError,
     InitialStateOffPlateError,
@@ -62,6 +65,7 @@ from .control import (
     run,
     tuning_defaults,
 )
+from .fit import FitData, FrictionFit, fit_friction
 from .log import Channel, LogData, Transforms, read_log
 from .model import (
     STANDARD_GRAVITY,
@@ -153,6 +157,10 @@ __all__ = [
     "Primitive",
     "primitive",
     "read_log",
+    "fit_friction",
+    "FitData",
+    "FrictionFit",
+    "FitError",
     "LogData",
     "Channel",
     "Transforms",

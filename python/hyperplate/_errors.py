@@ -27,6 +27,7 @@ module raises these very classes (see ``crates/plate-py/src/errors.rs``).
     │       ├── GoalNotFiniteError         (also NonFiniteError) x, y, theta
     │       ├── GoalUnreachableError       x, y, x_min, x_max, y_min, y_max
     │       └── InitialStateOffPlateError  x, y
+    │   └── FitError                 kind (+ the case's fields)
     ├── PlateTypeError (TypeError)
     ├── SolverDivergedError (RuntimeError)  iterations, residual
     └── LogError (OSError)
@@ -52,6 +53,7 @@ __all__ = [
     "SolverDivergedError",
     "LogError",
     "LogNotFoundError",
+    "FitError",
 ]
 
 
@@ -176,3 +178,19 @@ class LogError(PlateError, OSError):
 
 class LogNotFoundError(LogError, FileNotFoundError):
     """The log file does not exist."""
+
+
+class FitError(PlateValueError):
+    """:func:`hyperplate.fit_friction` cannot tell μ from the data, or the
+    data's arrays are inconsistent. The message says why and what data
+    would do.
+
+    Attributes: ``kind``, one of ``"no_sliding"`` (the replay never slides,
+    even at the smallest μ: ``mu_min``), ``"flat"`` (the likelihood changes
+    by less than the threshold over the whole range: ``mu_min``,
+    ``mu_max``, ``spread``, ``threshold``), ``"unbounded"`` (one end of the
+    interval lies beyond the range: ``mu``, ``side``, ``bound``),
+    ``"too_few_frames"`` (``frames``, ``needed``) or ``"invalid_data"``
+    (``reason``, ``index``)."""
+
+    kind: str

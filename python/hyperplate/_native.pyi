@@ -56,6 +56,32 @@ def trajectory_states(trajectory: Any, t: NDArray[np.float64], /) -> NDArray[np.
 def read_log(path: str, /) -> dict[str, Any]: ...
 def read_transforms(path: str, topic: str, /) -> dict[str, Any]: ...
 
+# friction fit (plate_core::fit): returns the fields of hyperplate.FrictionFit;
+# mu_range = (min, max), threshold = the likelihood-ratio threshold
+def fit_friction_arrays(
+    model: Any,
+    plate: NDArray[np.float64],
+    tick: NDArray[np.uint64],
+    pose: NDArray[np.float64],
+    dt: float,
+    mu_range: tuple[float, float],
+    threshold: float,
+    min_quiet_steps: int,
+    fit_static: bool,
+    threads: int,
+    /,
+) -> dict[str, Any]: ...
+def fit_friction_log(
+    model: Any,
+    path: str,
+    mu_range: tuple[float, float],
+    threshold: float,
+    min_quiet_steps: int,
+    fit_static: bool,
+    threads: int,
+    /,
+) -> dict[str, Any]: ...
+
 # closed loop (spec: hyperplate.control._RunSpec with limits, tolerance,
 # axes, sensor, goal, max_ticks, stop_after (-1 = no early stop), controller_mu)
 def control_defaults() -> dict[str, float]: ...

@@ -9,6 +9,7 @@ use std::any::Any;
 
 use plate_core::PlateError;
 use plate_core::control::ControlError;
+use plate_core::fit::FitError;
 use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
 
@@ -229,6 +230,76 @@ pub fn control_error_of(py: Python<'_>, err: &ControlError, prefix: &str) -> PyE
     built.unwrap_or_else(|e| e)
 }
 
+/// The Python exception for a fit error: a bad model or option value maps
+/// to the core's classes, everything else to `hyperplate.FitError` with
+/// `kind` and the variant's fields.
+pub fn fit_error(py: Python<'_>, e: &FitError) -> PyErr {
+    let msg = e.to_string();
+    let f = |v: f64| v.into_pyobject(py).map(|o| o.into_any());
+    let u = |v: usize| v.into_pyobject(py).map(|o| o.into_any());
+    let s = |v: &str| v.into_pyobject(py).map(|o| o.into_any());
+    let built: PyResult<PyErr> = (|| {
+        Ok(match *e {
+            FitError::Param(ref p) => plate_error(py, p),
+            FitError::InvalidData { reason, index } => raise(
+                py,
+                "FitError",
+                msg,
+                &[
+                    ("kind", s("invalid_data")?),
+                    ("reason", s(reason)?),
+                    ("index", u(index)?),
+                ],
+            ),
+            FitError::TooFewFrames { frames, needed } => raise(
+                py,
+                "FitError",
+                msg,
+                &[
+                    ("kind", s("too_few_frames")?),
+                    ("frames", u(frames)?),
+                    ("needed", u(needed)?),
+                ],
+            ),
+            FitError::NoSliding { mu_min } => raise(
+                py,
+                "FitError",
+                msg,
+                &[("kind", s("no_sliding")?), ("mu_min", f(mu_min)?)],
+            ),
+            FitError::Flat {
+                mu_min,
+                mu_max,
+                spread,
+                threshold,
+            } => raise(
+                py,
+                "FitError",
+                msg,
+                &[
+                    ("kind", s("flat")?),
+                    ("mu_min", f(mu_min)?),
+                    ("mu_max", f(mu_max)?),
+                    ("spread", f(spread)?),
+                    ("threshold", f(threshold)?),
+                ],
+            ),
+            FitError::Unbounded { mu, side, bound } => raise(
+                py,
+                "FitError",
+                msg,
+                &[
+                    ("kind", s("unbounded")?),
+                    ("mu", f(mu)?),
+                    ("side", s(side.as_str())?),
+                    ("bound", f(bound)?),
+                ],
+            ),
+        })
+    })();
+    built.unwrap_or_else(|e| e)
+}
+
 /// A core failure or a caught panic, carried out of a GIL-free section.
 #[derive(Debug, Clone)]
 pub enum CoreFailure {
@@ -236,6 +307,8 @@ pub enum CoreFailure {
     Plate(PlateError),
     /// A typed control error.
     Control(ControlError),
+    /// A friction fit's refusal (mapped by the fit module).
+    Fit(plate_core::fit::FitError),
     /// A panic (bug).
     Panic(Panicked),
 }
@@ -246,6 +319,7 @@ impl CoreFailure {
         match self {
             CoreFailure::Plate(e) => plate_error_with(py, e, prefix),
             CoreFailure::Control(e) => control_error_of(py, e, prefix),
+            CoreFailure::Fit(e) => fit_error(py, e),
             CoreFailure::Panic(p) => p.to_py(py),
         }
     }

@@ -15,6 +15,7 @@ mod control;
 mod conv;
 mod env;
 mod errors;
+mod fit;
 mod log;
 mod sim;
 mod tuning;
@@ -194,6 +195,8 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sim::trajectory_states, m)?)?;
     m.add_function(wrap_pyfunction!(log::read_log, m)?)?;
     m.add_function(wrap_pyfunction!(log::read_transforms, m)?)?;
+    m.add_function(wrap_pyfunction!(fit::fit_friction_arrays, m)?)?;
+    m.add_function(wrap_pyfunction!(fit::fit_friction_log, m)?)?;
     m.add("MODE_NAMES", plate_core::control::Mode::NAMES.to_vec())?;
     m.add("FAULT_NAMES", control::fault_names())?;
     m.add_function(wrap_pyfunction!(control::run, m)?)?;

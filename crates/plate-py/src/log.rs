@@ -12,7 +12,7 @@ use crate::errors::{guarded_log, raise};
 
 /// The Python exception for a plate-log error: `LogNotFoundError` for a
 /// missing file, `LogError` otherwise, with plate-log's message.
-fn log_error(py: Python<'_>, e: &LogError) -> PyErr {
+pub(crate) fn log_error(py: Python<'_>, e: &LogError) -> PyErr {
     let class = match e {
         LogError::Open { source, .. } if source.kind() == std::io::ErrorKind::NotFound => {
             "LogNotFoundError"
