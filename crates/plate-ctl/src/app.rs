@@ -347,6 +347,7 @@ pub fn run(args: &RunArgs, stop: Arc<AtomicBool>) -> Result<RunOutcome, AppError
                     y: s.run.goal[1],
                     theta: s.run.goal[2],
                 },
+                height: SceneSpec::height_for_com(s.run.com_height),
             };
             Some(LogWriter::create(
                 path,

@@ -310,7 +310,7 @@ pub const SCENE: ChannelSpec = ChannelSpec {
     schema_name: "foxglove.SceneUpdate",
     encoding: Encoding::FoxgloveProtobuf,
     rate: "at the start, then every 1 s",
-    doc: "Entities `plate` (a box in frame plate spanning the plate's x/y extent, 3 mm thick, top face at z = 0), `object` (outline and filled polygon in frame object) and `goal` (outline at the goal pose in frame plate). Metres.",
+    doc: "Entities `plate` (a box in frame plate spanning the plate's x/y extent, 3 mm thick, top face at z = 0), `object` (outline and filled polygon in frame object; an object with its centre of mass h above the plate is drawn as a prism of height 2h, the uniform prism with that centre of mass: top face, side walls, outlines at both faces) and `goal` (outline at the goal pose in frame plate). Metres.",
     fields: &[],
 };
 

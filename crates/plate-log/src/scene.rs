@@ -43,11 +43,24 @@ pub struct SceneSpec {
     pub outline: Vec<[f64; 2]>,
     /// The goal pose, drawn as an outline in the plate frame.
     pub goal: ObjectPose,
+    /// The object's drawn thickness \[m\], in \[0, 10\]: 0 draws the thin
+    /// object of the paper (a flat outline on the plate); above 0 a prism
+    /// of that height on the outline. For an object whose centre of mass is
+    /// `com_height` above the plate, [`SceneSpec::height_for_com`] gives the
+    /// height of the uniform prism with that centre of mass, 2 · com_height.
+    pub height: f64,
 }
 
 impl SceneSpec {
+    /// The drawn height of an object with its centre of mass `com_height`
+    /// \[m\] above the plate: a uniform prism has its centre of mass at half
+    /// its height, so 2 · com_height.
+    pub fn height_for_com(com_height: f64) -> f64 {
+        2.0 * com_height
+    }
+
     /// Checks that the scene can be drawn: finite numbers, a non-empty
-    /// plate and an outline of at least 3 points.
+    /// plate, an outline of at least 3 points and a height in \[0, 10\] m.
     pub fn validate(&self) -> Result<(), LogError> {
         let [x0, x1, y0, y1] = self.plate;
         let finite = self.plate.iter().all(|v| v.is_finite())
@@ -61,6 +74,12 @@ impl SceneSpec {
         if x1 <= x0 || y1 <= y0 {
             return Err(LogError::BadScene(format!(
                 "plate extent x {x0}..{x1}, y {y0}..{y1} m is empty; need x_min < x_max and y_min < y_max"
+            )));
+        }
+        if !(self.height.is_finite() && (0.0..=10.0).contains(&self.height)) {
+            return Err(LogError::BadScene(format!(
+                "object height {} m is not allowed; need a height in [0, 10] m (0: a thin object)",
+                self.height
             )));
         }
         if self.outline.len() < 3 {
@@ -182,7 +201,9 @@ fn entity(t: Timestamp, frame: &str, id: &str) -> SceneEntity {
 }
 
 /// The `/scene` message: the plate box, the object (filled outline plus a
-/// heading line, so a disk's rotation is visible) and the goal outline.
+/// heading line, so a disk's rotation is visible; with a height, a prism:
+/// top face, side walls and both outlines, the heading line on top) and the
+/// goal outline.
 pub fn scene_update(t_ns: u64, s: &SceneSpec) -> SceneUpdate {
     let t = stamp(t_ns);
     let [x0, x1, y0, y1] = s.plate;
@@ -199,6 +220,9 @@ pub fn scene_update(t_ns: u64, s: &SceneSpec) -> SceneUpdate {
     });
 
     let z = 0.0005;
+    // the top face of the object: just above the plate for a thin one, at
+    // its height for a prism (its outline and heading line drawn there)
+    let top = if s.height > 0.0 { s.height } else { z };
     let mut object = entity(t, FRAME_OBJECT, "object");
     // A fan from the centroid (the frame origin) fills a convex outline.
     let n = s.outline.len();
@@ -206,17 +230,31 @@ pub fn scene_update(t_ns: u64, s: &SceneSpec) -> SceneUpdate {
     for i in 0..n {
         let a = s.outline[i];
         let b = s.outline[(i + 1) % n];
-        points.push(Point3 { x: 0.0, y: 0.0, z });
+        points.push(Point3 {
+            x: 0.0,
+            y: 0.0,
+            z: top,
+        });
         points.push(Point3 {
             x: a[0],
             y: a[1],
-            z,
+            z: top,
         });
         points.push(Point3 {
             x: b[0],
             y: b[1],
-            z,
+            z: top,
         });
+        if s.height > 0.0 {
+            // the side wall of this edge: two triangles from the plate up
+            let p = |q: [f64; 2], z: f64| Point3 {
+                x: q[0],
+                y: q[1],
+                z,
+            };
+            points.extend([p(a, 0.0), p(b, 0.0), p(b, top)]);
+            points.extend([p(a, 0.0), p(b, top), p(a, top)]);
+        }
     }
     object.triangles.push(TriangleListPrimitive {
         pose: Some(pose(0.0, 0.0, 0.0, quat_z(0.0))),
@@ -227,10 +265,15 @@ pub fn scene_update(t_ns: u64, s: &SceneSpec) -> SceneUpdate {
     });
     object.lines.push(outline_loop(
         &s.outline,
-        2.0 * z,
+        top + z,
         color(0.3, 0.15, 0.0, 1.0),
         2.0,
     ));
+    if s.height > 0.0 {
+        object
+            .lines
+            .push(outline_loop(&s.outline, z, color(0.3, 0.15, 0.0, 1.0), 2.0));
+    }
     let reach = s
         .outline
         .iter()
@@ -245,12 +288,12 @@ pub fn scene_update(t_ns: u64, s: &SceneSpec) -> SceneUpdate {
             Point3 {
                 x: 0.0,
                 y: 0.0,
-                z: 3.0 * z,
+                z: top + 2.0 * z,
             },
             Point3 {
                 x: reach,
                 y: 0.0,
-                z: 3.0 * z,
+                z: top + 2.0 * z,
             },
         ],
         color: Some(color(0.1, 0.1, 0.1, 1.0)),

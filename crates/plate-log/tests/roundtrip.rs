@@ -24,6 +24,7 @@ fn scene() -> SceneSpec {
             y: 0.02,
             theta: 120f64.to_radians(),
         },
+        height: 0.0,
     }
 }
 
