@@ -205,12 +205,23 @@ impl FrictionFit {
     }
 }
 
+/// Decimals that show an interval of width `w` with two significant
+/// digits (at least 4, at most 8).
+fn decimals(w: f64) -> usize {
+    if !(w > 0.0 && w.is_finite()) {
+        return 4;
+    }
+    let d = 1.0 - libm::floor(libm::log10(w));
+    (d.clamp(4.0, 8.0)) as usize
+}
+
 impl fmt::Display for FrictionFit {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let pct = 100.0 * self.confidence;
+        let d = decimals(self.mu_interval.high - self.mu_interval.low);
         writeln!(
             f,
-            "mu = {:.4}  ({pct:.0} % interval {:.4} .. {:.4}, likelihood ratio)",
+            "mu = {:.d$}  ({pct:.0} % interval {:.d$} .. {:.d$}, likelihood ratio)",
             self.mu, self.mu_interval.low, self.mu_interval.high
         )?;
         match self.mu_static {
@@ -218,11 +229,14 @@ impl fmt::Display for FrictionFit {
                 mu_static,
                 interval,
                 improvement,
-            } => writeln!(
-                f,
-                "mu_static = {mu_static:.4}  ({pct:.0} % interval {:.4} .. {:.4}; -2 log L falls by {improvement:.1} against mu_static = mu)",
-                interval.low, interval.high
-            )?,
+            } => {
+                let d = decimals(interval.high - interval.low);
+                writeln!(
+                    f,
+                    "mu_static = {mu_static:.d$}  ({pct:.0} % interval {:.d$} .. {:.d$}; -2 log L falls by {improvement:.1} against mu_static = mu)",
+                    interval.low, interval.high
+                )?
+            }
             StaticFriction::NotSeparable {
                 improvement,
                 upper_bound,
@@ -343,72 +357,109 @@ impl Fitter<'_> {
         Ok((m, vs))
     }
 
-    /// One Gauss-Newton step on every window's anchor (x, y, θ) in the
-    /// replay with (μ, μ_s): the anchors' effect on the frames by finite
-    /// differences (one replay per coordinate moves all windows at once, as
-    /// they are independent), each window solved on its own, weighted by the
-    /// noise levels of the base replay.
+    /// One Gauss-Newton step on every window's anchor in the replay with
+    /// (μ, μ_s) ([`anchor_step`]).
     fn reanchor(&mut self, mu: f64, mu_static: Option<f64>) -> Result<(), FitError> {
-        const DP: f64 = 1e-5;
-        const DT: f64 = 1e-4;
         let p = with_friction(self.params, mu, mu_static)?;
-        let shifts = [[0.0; 3], [DP, 0.0, 0.0], [0.0, DP, 0.0], [0.0, 0.0, DT]];
-        let (params, data, windows) = (&p, self.data, &self.windows);
-        let runs = batch::map(4, self.threads, |i| {
-            residuals(params, data, windows, shifts[i])
-        });
+        anchor_step(&p, self.data, &mut self.windows, self.threads)?;
         self.replays += 4;
-        let mut r = Vec::with_capacity(4);
-        for run in runs {
-            r.push(run?.0);
-        }
-        let (sp, st) = {
-            let mut s = Sums {
-                frames: r[0].len(),
-                ..Sums::default()
-            };
-            for v in &r[0] {
-                s.position += v[0] * v[0] + v[1] * v[1];
-                s.angle += v[2] * v[2];
-            }
-            s.variances()
-        };
-        let weight = [1.0 / sp, 1.0 / sp, 1.0 / st];
-        let step = [DP, DP, DT];
-        for w in self.windows.iter_mut() {
-            // normal equations (JᵀWJ) Δ = −JᵀW r, J = ∂r/∂anchor
-            let mut a = [[0.0; 3]; 3];
-            let mut b = [0.0; 3];
-            for i in w.frames.clone() {
-                let base = r[0][i];
-                let mut j = [[0.0; 3]; 3]; // j[c][p]: component c, anchor coordinate p
-                for (pcol, d) in step.iter().enumerate() {
-                    for c in 0..3 {
-                        let dv = if c == 2 {
-                            crate::math::wrap_angle(r[pcol + 1][i][c] - base[c])
-                        } else {
-                            r[pcol + 1][i][c] - base[c]
-                        };
-                        j[c][pcol] = dv / d;
-                    }
-                }
-                for c in 0..3 {
-                    for p in 0..3 {
-                        b[p] -= j[c][p] * weight[c] * base[c];
-                        for q in 0..3 {
-                            a[p][q] += j[c][p] * weight[c] * j[c][q];
-                        }
-                    }
-                }
-            }
-            if let Some(d) = solve3(a, b) {
-                for (anchor, dv) in w.anchor.iter_mut().zip(d) {
-                    *anchor += dv;
-                }
-            }
-        }
         Ok(())
     }
+
+    /// The profile of −2 log L over the anchors: at each log μ, the anchors
+    /// are refitted (two Gauss-Newton steps from the current ones) before
+    /// the likelihood is taken, so an interval from it accounts for the
+    /// anchors' own uncertainty.
+    fn profiled<'s>(
+        &'s mut self,
+        mu_static: impl Fn(f64) -> Option<f64> + 's,
+    ) -> impl FnMut(&[f64]) -> Result<Vec<f64>, FitError> + 's {
+        move |xs: &[f64]| {
+            let mut out = Vec::with_capacity(xs.len());
+            for &x in xs {
+                let mu = libm::exp(x);
+                let p = with_friction(self.params, mu, mu_static(mu).map(|s| s.max(mu)))?;
+                let mut w = self.windows.clone();
+                for _ in 0..2 {
+                    anchor_step(&p, self.data, &mut w, self.threads)?;
+                }
+                let (sums, _) = replay(&p, self.data, &w, false)?;
+                self.replays += 9;
+                out.push(sums.neg2_log_likelihood());
+            }
+            Ok(out)
+        }
+    }
+}
+
+/// One Gauss-Newton step on every window's anchor (x, y, θ) in the replay
+/// with `params`: the anchors' effect on the frames by finite differences
+/// (one replay per coordinate moves all windows at once, as they are
+/// independent; four replays in all), each window solved on its own,
+/// weighted by the noise levels of the base replay.
+fn anchor_step(
+    params: &ModelParams,
+    data: &FitData,
+    windows: &mut [data::Window],
+    threads: usize,
+) -> Result<(), FitError> {
+    const DP: f64 = 1e-5;
+    const DT: f64 = 1e-4;
+    let shifts = [[0.0; 3], [DP, 0.0, 0.0], [0.0, DP, 0.0], [0.0, 0.0, DT]];
+    let runs = {
+        let w: &[data::Window] = windows;
+        batch::map(4, threads, |i| residuals(params, data, w, shifts[i]))
+    };
+    let mut r = Vec::with_capacity(4);
+    for run in runs {
+        r.push(run?.0);
+    }
+    let (sp, st) = {
+        let mut s = Sums {
+            frames: r[0].len(),
+            ..Sums::default()
+        };
+        for v in &r[0] {
+            s.position += v[0] * v[0] + v[1] * v[1];
+            s.angle += v[2] * v[2];
+        }
+        s.variances()
+    };
+    let weight = [1.0 / sp, 1.0 / sp, 1.0 / st];
+    let step = [DP, DP, DT];
+    for w in windows.iter_mut() {
+        // normal equations (JᵀWJ) Δ = −JᵀW r, J = ∂r/∂anchor
+        let mut a = [[0.0; 3]; 3];
+        let mut b = [0.0; 3];
+        for i in w.frames.clone() {
+            let base = r[0][i];
+            let mut j = [[0.0; 3]; 3]; // j[c][p]: component c, anchor coordinate p
+            for (pcol, d) in step.iter().enumerate() {
+                for c in 0..3 {
+                    let dv = if c == 2 {
+                        crate::math::wrap_angle(r[pcol + 1][i][c] - base[c])
+                    } else {
+                        r[pcol + 1][i][c] - base[c]
+                    };
+                    j[c][pcol] = dv / d;
+                }
+            }
+            for c in 0..3 {
+                for p in 0..3 {
+                    b[p] -= j[c][p] * weight[c] * base[c];
+                    for q in 0..3 {
+                        a[p][q] += j[c][p] * weight[c] * j[c][q];
+                    }
+                }
+            }
+        }
+        if let Some(d) = solve3(a, b) {
+            for (anchor, dv) in w.anchor.iter_mut().zip(d) {
+                *anchor += dv;
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Solves the 3×3 system `a x = b` (Cramer's rule); None when singular.
@@ -494,7 +545,11 @@ pub fn fit_friction(
         }
     }
     let ci = {
-        let mut f = fitter.objective(|_| None);
+        let mut f = fitter.profiled(|_| None);
+        let m = Minimum {
+            value: f(&[m.x])?[0],
+            ..m
+        };
         interval(&mut f, &m, c, lo, hi)?
     };
     let mut mu = libm::exp(m.x);
@@ -526,8 +581,23 @@ pub fn fit_friction(
             let vs = profile(&grid_s)?;
             let batch = BATCH;
             let outer = minimize(&mut profile, &grid_s, &vs, batch, 1e-4, c)?;
-            let (xs, value) = (outer.x, outer.value);
-            let xm = best_mu.get(&xs.to_bits()).copied().unwrap_or(m.x);
+            let (mut xs, mut value) = (outer.x, outer.value);
+            let mut xm = best_mu.get(&xs.to_bits()).copied().unwrap_or(m.x);
+            // the anchors were fitted with μ_s = μ: refit them at (μ, μ_s),
+            // then μ and μ_s near their values, until they settle
+            for _ in 0..REANCHOR_PASSES {
+                let mu_s = libm::exp(xs);
+                fitter.reanchor(libm::exp(xm), Some(mu_s))?;
+                let (a, b) = ((xm - LOCAL).max(lo), (xm + LOCAL).min(xs));
+                let m2 = fitter.minimum(a, b, 5, c, move |_| Some(mu_s))?.0;
+                let (a, b) = ((xs - LOCAL).max(m2.x), (xs + LOCAL).min(hi));
+                let s2 = static_search_in(&mut fitter, libm::exp(m2.x), a, b, 5, c)?;
+                let moved = (m2.x - xm).abs().max((s2.x - xs).abs());
+                (xm, xs, value) = (m2.x, s2.x, s2.value);
+                if moved < SETTLED {
+                    break;
+                }
+            }
             let mu_s = libm::exp(xs);
             mu = libm::exp(xm);
             let m2 = Minimum {
@@ -536,7 +606,11 @@ pub fn fit_friction(
                 half_width_guess: LOCAL * 0.1,
             };
             let ci2 = {
-                let mut f = fitter.objective(move |_| Some(mu_s));
+                let mut f = fitter.profiled(move |_| Some(mu_s));
+                let m2 = Minimum {
+                    value: f(&[xm])?[0],
+                    ..m2
+                };
                 interval(&mut f, &m2, c, lo, xs)?
             };
             mu_ci = bounded(mu, ci2, options)?;
