@@ -580,7 +580,7 @@ pub fn fit_friction(
             let grid_s = grid(m.x, hi, STATIC_GRID);
             let vs = profile(&grid_s)?;
             let batch = BATCH;
-            let outer = minimize(&mut profile, &grid_s, &vs, batch, 1e-4, c)?;
+            let outer = minimize(&mut profile, &grid_s, &vs, batch, 5e-4, c)?;
             let (mut xs, mut value) = (outer.x, outer.value);
             let mut xm = best_mu.get(&xs.to_bits()).copied().unwrap_or(m.x);
             // the anchors were fitted with μ_s = μ: refit them at (μ, μ_s),
