@@ -8,6 +8,10 @@ use plate_core::fit::{FitOptions, fit_friction};
 
 use crate::app::{AppError, setup_text};
 
+/// Residual noise above this multiple of the config's sensor noise is
+/// reported as a misfit.
+const MISFIT: f64 = 1.5;
+
 /// Why the fit failed (every case is exit code 2).
 #[derive(Debug, thiserror::Error)]
 pub enum FitCommandError {
@@ -54,5 +58,19 @@ pub fn fit_log(path: &Path, threads: usize) -> Result<String, FitCommandError> {
     }
     out.push_str(&fit.to_string());
     out.push('\n');
+    // The config knows the sensor's noise: residuals well above it mean the
+    // model does not explain the frames (then the interval, which assumes
+    // it does, is too narrow). White noise gives the estimate within a few %.
+    let (sp, sa) = (setup.sensor.sigma_position, setup.sensor.sigma_angle);
+    if (sp > 0.0 && fit.sigma_position > MISFIT * sp) || (sa > 0.0 && fit.sigma_angle > MISFIT * sa)
+    {
+        out.push_str(&format!(
+            "warning: the residuals ({:.3} mm, {:.3} deg) are well above the config's sensor noise ({:.3} mm, {:.3} deg): the model does not explain the data (another plant, actuators that do not follow the set-point, a different object?), so the interval is too narrow and mu is only the best compromise\n",
+            fit.sigma_position * 1e3,
+            fit.sigma_angle.to_degrees(),
+            sp * 1e3,
+            sa.to_degrees()
+        ));
+    }
     Ok(out)
 }

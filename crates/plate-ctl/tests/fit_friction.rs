@@ -107,3 +107,61 @@ fn fit_friction_refuses_bad_files_and_logs_without_slides() {
         "{err}"
     );
 }
+
+/// A log of another physics engine (plate-sim's rapier plant, in-process
+/// over loopback, μ = 0.6): the fit still gives its best compromise, but
+/// the residuals are far above the sensor noise and the report says the
+/// model does not explain the data (the interval assumes it does).
+#[test]
+fn fit_friction_warns_when_the_model_does_not_explain_the_log() {
+    use plate_core::{ObjectParams, PlateState, Shape};
+    use plate_sim::validation::{Representation, scene_params};
+    use plate_sim::{Plant, Scene};
+    use std::sync::Arc;
+    use std::sync::atomic::{AtomicBool, Ordering};
+
+    let object = ObjectParams::new(Shape::disk(0.034).unwrap(), 0.048, 0.6).unwrap();
+    let mut rep = Representation {
+        balls: 50,
+        ..Representation::default()
+    };
+    rep.solver.max_dt = 250e-6;
+    let scene = Scene::new(
+        scene_params(&object, &rep).unwrap(),
+        [0.03, -0.02, 0.0],
+        PlateState::default(),
+    )
+    .unwrap();
+    let mut plant = Plant::new(scene);
+    let sock = std::net::UdpSocket::bind("127.0.0.1:0").unwrap();
+    let port = sock.local_addr().unwrap().port();
+    let stop = Arc::new(AtomicBool::new(false));
+    let st = stop.clone();
+    let server =
+        std::thread::spawn(move || plate_sim::plant::serve(&sock, &mut plant, &st, None).unwrap());
+    let dir = tempfile::tempdir().unwrap();
+    let log = dir.path().join("rapier.mcap");
+    let o = run(&[
+        "run",
+        "--config",
+        common::paper_config().to_str().unwrap(),
+        "--log",
+        log.to_str().unwrap(),
+        "--fast",
+        "--quiet",
+        "--duration-s",
+        "3",
+        "--plant",
+        &format!("udp://127.0.0.1:{port}"),
+    ]);
+    stop.store(true, Ordering::Relaxed);
+    server.join().unwrap();
+    assert!(o.status.code().is_some_and(|c| c <= 1), "{:?}", texts(&o));
+    let o = run(&["fit-friction", log.to_str().unwrap()]);
+    let (out, err) = texts(&o);
+    println!("{out}{err}");
+    assert_eq!(o.status.code(), Some(0), "{err}");
+    // rapier's contact (balls, its own friction and compliance) is not the
+    // model's: the residuals exceed 1.5x the 0.2 mm / 0.3 deg sensor noise
+    assert!(out.contains("warning: the residuals"), "{out}");
+}

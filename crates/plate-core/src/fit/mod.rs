@@ -531,10 +531,9 @@ pub fn fit_friction(
             threshold: c,
         });
     }
-    // The anchors are single noisy frames (or means of a few): move each by
-    // its window's offset at the current μ and refit μ near its estimate,
-    // until the anchors and μ agree (each pass shrinks the anchors' error
-    // to the noise of the window's mean).
+    // The anchors are single noisy frames (or means of a few), and a replay
+    // from a wrong pose is more than shifted: a Gauss-Newton step on the
+    // anchors, then μ refitted near its estimate, until μ settles.
     for _ in 0..REANCHOR_PASSES {
         fitter.reanchor(libm::exp(m.x), None)?;
         let (a, b) = ((m.x - LOCAL).max(lo), (m.x + LOCAL).min(hi));
@@ -579,8 +578,7 @@ pub fn fit_friction(
             };
             let grid_s = grid(m.x, hi, STATIC_GRID);
             let vs = profile(&grid_s)?;
-            let batch = BATCH;
-            let outer = minimize(&mut profile, &grid_s, &vs, batch, 5e-4, c)?;
+            let outer = minimize(&mut profile, &grid_s, &vs, BATCH, 5e-4, c)?;
             let (mut xs, mut value) = (outer.x, outer.value);
             let mut xm = best_mu.get(&xs.to_bits()).copied().unwrap_or(m.x);
             // the anchors were fitted with μ_s = μ: refit them at (μ, μ_s),
@@ -600,16 +598,12 @@ pub fn fit_friction(
             }
             let mu_s = libm::exp(xs);
             mu = libm::exp(xm);
-            let m2 = Minimum {
-                x: xm,
-                value: fitter.objective(move |_| Some(mu_s))(&[xm])?[0],
-                half_width_guess: LOCAL * 0.1,
-            };
             let ci2 = {
                 let mut f = fitter.profiled(move |_| Some(mu_s));
                 let m2 = Minimum {
+                    x: xm,
                     value: f(&[xm])?[0],
-                    ..m2
+                    half_width_guess: 0.1 * LOCAL,
                 };
                 interval(&mut f, &m2, c, lo, xs)?
             };
