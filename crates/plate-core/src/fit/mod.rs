@@ -17,8 +17,8 @@
 //!   their maximum-likelihood values, which leaves the profile
 //!   `−2 log L(μ) = 2n log(S_p / 2n) + n log(S_θ / n)` (S: residual sums of
 //!   squares over n frames).
-//! - **Estimate.** μ minimises it over [`FitOptions::mu_min`,
-//!   `mu_max`]: a log-spaced grid, then batches of replays narrowing the
+//! - **Estimate.** μ minimises it over \[mu_min, mu_max\] ([`FitOptions`]):
+//!   a log-spaced grid, then batches of replays narrowing the
 //!   best local minima (the replays of a batch run in parallel, one model
 //!   each, so the result does not depend on the thread count).
 //! - **Confidence.** The likelihood-ratio interval: the μ at which −2 log L
