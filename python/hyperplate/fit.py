@@ -13,7 +13,7 @@ GIL released.
 ::
 
     fit = hyperplate.fit_friction("runs/paper.mcap", hyperplate.Model.paper_disk())
-    fit.mu, fit.mu_interval      # 0.6001, (0.6000, 0.6002)
+    fit.mu, fit.mu_interval      # the estimate and its 95 % interval
     print(fit)                   # the same report as plate-ctl fit-friction
 """
 
