@@ -339,3 +339,17 @@ fn bad_tuning_is_refused_with_its_name() {
         Err(ControlError::GoalUnreachable { .. })
     ));
 }
+
+#[test]
+fn a_nominal_object_with_static_friction_is_planned_with_one_mu() {
+    // the controller estimates one μ; a nominal μ_s below the controller's
+    // μ must not make its planning model invalid
+    let mut mp = ModelParams::paper_disk();
+    mp.object.mu = 0.4;
+    mp.object.mu_static = Some(0.5);
+    let mut cp = ControllerParams::for_model(&mp);
+    cp.mu = 0.6;
+    cp.tuning.fault_decel_fraction = 0.9;
+    let c = PredictiveController::new(&mp, cp, PredictiveTuning::default());
+    assert!(c.is_ok(), "{:?}", c.err());
+}

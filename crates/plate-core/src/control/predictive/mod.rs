@@ -446,6 +446,8 @@ impl PredictiveController {
         tuning.plate_x = [params.plate.x_min, params.plate.x_max];
         let mut mp = model.clone();
         mp.object.mu = params.mu;
+        // one μ for sticking and sliding: the one it estimates
+        mp.object.mu_static = None;
         mp.plate = params.plate;
         mp.gravity = params.gravity;
         let planner = Model::new(mp)?;
