@@ -107,6 +107,8 @@ pub(crate) struct Job {
     fresh: bool,
     from_prefix: bool,
     learning: bool,
+    /// The error that starts a segment of the chosen kind (\[m\] or \[rad\]).
+    entry: f64,
     /// A dropped plan's sizing: when the same kind of segment is chosen
     /// again, sizing starts from it (a small change of start changes it
     /// little) instead of from full strength.
@@ -120,9 +122,10 @@ pub(crate) struct Job {
     pub per_count: [f64; 2],
 }
 
-/// How close the sizing must come: this fraction of the target, or the
-/// absolute floor (\[m\] for slides; the rotation's is in rad).
+/// How close the sizing must come: this fraction of the target...
 const SIZE_TOLERANCE: f64 = 0.04;
+/// ... and at most this fraction of the error that starts a segment.
+const SIZE_LANDING: f64 = 0.8;
 const MAX_ITERATIONS: u32 = 6;
 const MAX_RESTARTS: u32 = 8;
 /// A rotation found unsafe is tried again at this fraction of its strength
@@ -178,6 +181,7 @@ impl Job {
             fresh: true,
             from_prefix: prefix.is_some(),
             learning,
+            entry: f64::INFINITY,
             hint: None,
             support0: 1.0,
             steps: 0,
@@ -338,6 +342,11 @@ impl Job {
                 match choice {
                     None => self.finish(Outcome::AtGoal),
                     Some((step, dir, target)) => {
+                        let f = if self.was_done { aim[1] } else { aim[0] };
+                        self.entry = f * match step {
+                            Step::Rotate => tol.angle,
+                            _ => tol.position,
+                        };
                         self.step = step;
                         self.dir = dir;
                         self.target = target;
@@ -418,7 +427,7 @@ impl Job {
                     return;
                 }
                 self.best = Some((s, f, pred));
-                if f <= self.target * (1.0 + SIZE_TOLERANCE) {
+                if f <= self.target + self.size_tolerance() {
                     self.launch(ctx, s, Phase::BandLow);
                 } else {
                     self.lo = (0.0, 0.0);
@@ -438,7 +447,7 @@ impl Job {
                 }
                 let f = self.dir * self.change(&pred);
                 self.best = Some((s, f, pred));
-                if abs(f - self.target) <= SIZE_TOLERANCE * self.target {
+                if abs(f - self.target) <= self.size_tolerance() {
                     self.launch(ctx, s, Phase::BandLow);
                 } else if f > self.target {
                     self.lo = (0.0, 0.0);
@@ -473,7 +482,7 @@ impl Job {
                 }
                 let close = self
                     .best
-                    .map(|(_, f, _)| abs(f - self.target) <= SIZE_TOLERANCE * self.target)
+                    .map(|(_, f, _)| abs(f - self.target) <= self.size_tolerance())
                     .unwrap_or(false);
                 if close || self.iterations >= MAX_ITERATIONS {
                     match self.best {
@@ -510,6 +519,13 @@ impl Job {
             }
             Phase::Done(_) => {}
         }
+    }
+
+    /// How close the sizing must come to the target: [`SIZE_TOLERANCE`] of
+    /// it, but never more than [`SIZE_LANDING`] of the entry threshold, so
+    /// that a long segment does not leave an error that needs another.
+    fn size_tolerance(&self) -> f64 {
+        (SIZE_TOLERANCE * self.target).min(SIZE_LANDING * self.entry)
     }
 
     fn bisect(&mut self, ctx: &SegmentCtx) {
@@ -561,6 +577,8 @@ pub(crate) struct Choice<'a> {
 /// throughout; on the other side it turns at about 64 deg/s).
 const ROT_DRIFT_PER_RAD: f64 = 1.9e-3;
 const ROT_DRIFT_PER_Y: f64 = 3.5;
+/// How far to the slow side of the spot's offset a rotation may start \[m\].
+const ROT_SLOW_SIDE_MAX: f64 = 0.002;
 
 /// Turns at most this large \[rad\] are made where the object is: a short,
 /// weak burst swings it little and needs little support, and the rollout's
@@ -596,7 +614,24 @@ pub(crate) fn choose(
         let xc = 0.5 * (t.plate_x[0] + t.plate_x[1]);
         let recentre_x =
             axes.x && abs(e[2]) > SMALL_TURN && abs(rest.x - xc) > t.rot_spot_half_length;
-        let recentre_y = axes.y && abs(e[2]) > SMALL_TURN && abs(rest.y) > t.rot_spot_half_width;
+        // the burst turns fastest with the object up to a few mm to the +y
+        // side of the bar axis for a counter-clockwise turn (the −y side for
+        // a clockwise one), and there its drift along x moves from +x to −x
+        // the further it is: the spot is centred on the offset whose drift
+        // carries the object towards the goal's x
+        let turn = abs(e[2]);
+        let want = goal.x - rest.x;
+        let off = ((ROT_DRIFT_PER_RAD * turn - want) / (ROT_DRIFT_PER_Y * turn))
+            .clamp(0.0, 0.5 * t.rot_spot_half_width);
+        let y_spot = sign(e[2]) * off;
+        // towards the slow side only a little: there the burst is weaker and
+        // drifts far
+        let rel = sign(e[2]) * (rest.y - y_spot);
+        let recentre_y = axes.y
+            && turn > SMALL_TURN
+            && (rel > t.rot_spot_half_width
+                || rel < -ROT_SLOW_SIDE_MAX
+                || abs(rest.y) > t.rot_spot_half_width);
         // the x move first: it depends little on μ and teaches it
         if recentre_x {
             let h = 0.5 * t.rot_spot_half_length;
@@ -604,17 +639,7 @@ pub(crate) fn choose(
             return Some((Step::TranslateX, sign(d), abs(d)));
         }
         if recentre_y {
-            // the burst turns fastest with the object up to a few mm to the
-            // +y side of the bar axis for a counter-clockwise turn (the −y
-            // side for a clockwise one), and there its drift along x moves
-            // from +x to −x the further it is: choose the offset whose drift
-            // carries the object towards the goal's x
-            let h = 0.5 * t.rot_spot_half_width;
-            let turn = abs(e[2]);
-            let want = goal.x - rest.x;
-            let off = ((ROT_DRIFT_PER_RAD * turn - want) / (ROT_DRIFT_PER_Y * turn)).clamp(0.0, h);
-            let y = sign(e[2]) * off;
-            let d = y - rest.y;
+            let d = y_spot - rest.y;
             return Some((Step::TranslateY, sign(d), abs(d)));
         }
         return Some((Step::Rotate, sign(e[2]), abs(e[2])));
