@@ -69,9 +69,63 @@ pub struct ChannelSpec {
     pub doc: &'static str,
     /// The fields (empty for the Foxglove protobuf channels).
     pub fields: &'static [FieldSpec],
+    /// Written on a fixed tick grid (every tick, or `/tf`'s grid) rather
+    /// than when something happens: the live stream may thin these out
+    /// ([`ChannelSpec::periodic`] channels only), the log never does.
+    pub periodic: bool,
+}
+
+/// A channel's schema as both sinks register it: name, schema encoding
+/// (`jsonschema` or `protobuf`) and the schema document (a JSON Schema, or a
+/// serialised protobuf `FileDescriptorSet`).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ChannelSchema {
+    /// The schema name (e.g. `hyperplate.PlateSetpoint`, `foxglove.FrameTransforms`).
+    pub name: String,
+    /// The schema encoding: `jsonschema` or `protobuf`.
+    pub encoding: String,
+    /// The schema document.
+    pub data: Vec<u8>,
 }
 
 impl ChannelSpec {
+    /// The message encoding of the channel: `json` or `protobuf`.
+    pub fn message_encoding(&self) -> &'static str {
+        match self.encoding {
+            Encoding::Json => "json",
+            Encoding::FoxgloveProtobuf => "protobuf",
+        }
+    }
+
+    /// The schema both the MCAP log and the live stream register for this
+    /// channel: the generated JSON Schema of a JSON channel, or the
+    /// `foxglove` crate's descriptor of a well-known protobuf message.
+    pub fn schema(&self) -> Result<ChannelSchema, crate::LogError> {
+        use foxglove::Encode;
+        use foxglove::messages::{FrameTransforms, Log, SceneUpdate};
+        match self.encoding {
+            Encoding::Json => Ok(ChannelSchema {
+                name: self.schema_name.into(),
+                encoding: "jsonschema".into(),
+                data: self.json_schema().into_bytes(),
+            }),
+            Encoding::FoxgloveProtobuf => {
+                let s = match self.schema_name {
+                    "foxglove.FrameTransforms" => FrameTransforms::get_schema(),
+                    "foxglove.SceneUpdate" => SceneUpdate::get_schema(),
+                    "foxglove.Log" => Log::get_schema(),
+                    _ => None,
+                }
+                .ok_or(crate::LogError::MissingSchema(self.schema_name))?;
+                Ok(ChannelSchema {
+                    name: s.name,
+                    encoding: s.encoding,
+                    data: s.data.into_owned(),
+                })
+            }
+        }
+    }
+
     /// The JSON Schema document (draft 2020-12) of a JSON channel.
     pub fn json_schema(&self) -> String {
         let mut props = serde_json::Map::new();
@@ -222,6 +276,7 @@ pub const SETPOINT: ChannelSpec = ChannelSpec {
     rate: "every tick (1 kHz)",
     doc: "Plate set-point commanded this tick, after the loop's limiter; always within the actuator limits.",
     fields: &SETPOINT_FIELDS,
+    periodic: true,
 };
 
 /// `/plate/measured`: the plate state reported by the plant.
@@ -232,6 +287,7 @@ pub const MEASURED: ChannelSpec = ChannelSpec {
     rate: "every tick (1 kHz)",
     doc: "Measured plate state (encoders) the controller used this tick.",
     fields: &MEASURED_FIELDS,
+    periodic: true,
 };
 
 /// `/object/observation`: what vision reported.
@@ -242,6 +298,7 @@ pub const OBSERVATION: ChannelSpec = ChannelSpec {
     rate: "every tick (1 kHz)",
     doc: "The object pose as the controller saw it (sensor model: rate, latency, noise, dropouts).",
     fields: &OBSERVATION_FIELDS,
+    periodic: true,
 };
 
 /// `/object/true`: the true object state, when the plant knows it.
@@ -252,6 +309,7 @@ pub const TRUTH: ChannelSpec = ChannelSpec {
     rate: "every tick (1 kHz), only when the plant knows the true pose",
     doc: "True object state from the plant (simulation only; never seen by the controller).",
     fields: &TRUTH_FIELDS,
+    periodic: true,
 };
 
 /// `/controller/status`: mode, fault and goal error.
@@ -262,6 +320,7 @@ pub const STATUS: ChannelSpec = ChannelSpec {
     rate: "every tick (1 kHz)",
     doc: "Controller mode, fault state, remaining goal error and μ estimate.",
     fields: &STATUS_FIELDS,
+    periodic: true,
 };
 
 /// `/events`: discrete events (start, overrun, faults, end).
@@ -272,6 +331,7 @@ pub const EVENTS: ChannelSpec = ChannelSpec {
     rate: "when something happens",
     doc: "Run events: start, deadline overruns, plant timeouts, faults, SIGINT, goal reached, end.",
     fields: &EVENT_FIELDS,
+    periodic: false,
 };
 
 /// `/timing`: real-time loop timing of each tick.
@@ -282,6 +342,7 @@ pub const TIMING: ChannelSpec = ChannelSpec {
     rate: "every tick (1 kHz)",
     doc: "Wake-up lateness, compute time, misses and skipped deadlines of each tick (wall clock; the only channel that differs between a real-time and a --fast run).",
     fields: &TIMING_FIELDS,
+    periodic: true,
 };
 
 /// `/summary`: one message at the end of the run.
@@ -292,6 +353,7 @@ pub const SUMMARY: ChannelSpec = ChannelSpec {
     rate: "once, at the end of the run (absent in a killed run)",
     doc: "The run's outcome and loop statistics, as printed by `plate-ctl run`.",
     fields: &SUMMARY_FIELDS,
+    periodic: false,
 };
 
 /// `/tf`: Foxglove frame transforms of the plate and the object.
@@ -302,6 +364,7 @@ pub const TF: ChannelSpec = ChannelSpec {
     rate: "every 10 ticks (100 Hz)",
     doc: "world → plate (translation X along x, rotation Θ about x), plate → object (true pose if known, else observed; translation (x, y, 0), rotation θ about z), plate → object_observed. Metres, unit quaternions.",
     fields: &[],
+    periodic: true,
 };
 
 /// `/scene`: Foxglove scene with the plate and object shapes.
@@ -312,6 +375,7 @@ pub const SCENE: ChannelSpec = ChannelSpec {
     rate: "at the start, then every 1 s",
     doc: "Entities `plate` (a box in frame plate spanning the plate's x/y extent, 3 mm thick, top face at z = 0), `object` (outline and filled polygon in frame object) and `goal` (outline at the goal pose in frame plate). Metres.",
     fields: &[],
+    periodic: false,
 };
 
 /// `/log`: the events again, as Foxglove log lines.
@@ -322,6 +386,7 @@ pub const LOG: ChannelSpec = ChannelSpec {
     rate: "when something happens (with `/events`)",
     doc: "The `/events` messages as `foxglove.Log` (level INFO/WARNING/ERROR, name `plate-ctl`, message `kind: text`), for Foxglove's Log panel.",
     fields: &[],
+    periodic: false,
 };
 
 /// Every channel, in the order they are registered in the log.

@@ -68,6 +68,16 @@ pub enum LogError {
         /// What is wrong.
         reason: String,
     },
+    /// The live stream's address cannot be listened on.
+    #[error(
+        "cannot serve the live stream on {addr}: {source}; give a local address and a free port with --live HOST:PORT (e.g. 127.0.0.1:8765, or port 0 for any free one)"
+    )]
+    LiveBind {
+        /// The address asked for.
+        addr: std::net::SocketAddr,
+        /// Why it failed.
+        source: std::io::Error,
+    },
     /// The log's records are inconsistent.
     #[error("corrupt log: {0}")]
     Corrupt(String),

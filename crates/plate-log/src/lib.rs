@@ -25,18 +25,24 @@
 
 pub mod channels;
 pub mod error;
+#[cfg(feature = "live")]
+pub mod live;
 pub mod reader;
+pub mod recorder;
 pub mod scene;
+pub mod sink;
 pub mod writer;
 
 pub use channels::{
-    CHANNELS, ChannelSpec, Encoding, EventMsg, FieldSpec, FieldType, LogMessage, MeasuredMsg,
+    CHANNELS, ChannelSchema, ChannelSpec, Encoding, EventMsg, FieldSpec, FieldType, LogMessage, MeasuredMsg,
     ObservationMsg, PlateSample, SetpointMsg, StatusMsg, SummaryMsg, TimingMsg, TruthMsg,
 };
 pub use error::LogError;
 pub use reader::{ChannelData, Column, LogData, read_log, read_messages, read_raw};
+pub use recorder::Recorder;
 pub use scene::{ObjectPose, SceneSpec};
-pub use writer::{LogWriter, NS_PER_TICK, TICKS_PER_SECOND, WriterOptions};
+pub use sink::Sink;
+pub use writer::{LogWriter, McapSink, NS_PER_TICK, TICKS_PER_SECOND, WriterOptions};
 
 /// Name of the MCAP metadata record describing the run.
 pub const RUN_METADATA: &str = "hyperplate.run";

@@ -1,17 +1,18 @@
-//! The MCAP writer: chunked, zstd-compressed, one chunk per second of ticks.
+//! The MCAP sink: chunked, zstd-compressed, one chunk per second of ticks;
+//! and [`LogWriter`], a [`Recorder`] writing into it alone.
 
 use std::collections::BTreeMap;
 use std::fs::File;
 use std::io::BufWriter;
 use std::path::Path;
 
-use foxglove::Encode;
-use foxglove::messages::{FrameTransforms, Log, SceneUpdate, log};
 use mcap::records::MessageHeader;
 
-use crate::channels::{self, ChannelSpec, Encoding, LogMessage};
+use crate::channels::{self, ChannelSpec, LogMessage};
 use crate::error::LogError;
-use crate::scene::{self, ObjectPose, SceneSpec};
+use crate::recorder::{Recorder, tick_ns};
+use crate::scene::{ObjectPose, SceneSpec};
+use crate::sink::Sink;
 
 /// Ticks per second of the control loop (the log's time base: tick × 1 ms).
 pub const TICKS_PER_SECOND: u64 = 1000;
@@ -45,7 +46,7 @@ impl Default for WriterOptions {
 }
 
 impl WriterOptions {
-    fn validate(&self) -> Result<(), LogError> {
+    pub(crate) fn validate(&self) -> Result<(), LogError> {
         let check = |name: &'static str, v: u64, max: u64| {
             if v == 0 || v > max {
                 Err(LogError::BadOption {
@@ -63,45 +64,39 @@ impl WriterOptions {
     }
 }
 
-/// Writes a run's log. Not real-time safe (allocates, compresses, does I/O):
-/// use it from a logging thread, never from the control tick.
-pub struct LogWriter {
+/// The MCAP log as a [`Sink`]: every channel of [`channels::CHANNELS`] is
+/// registered up front, each message is written at its tick's log time
+/// (tick × 1 ms). Not real-time safe (allocates, compresses, does I/O): use
+/// it from a logging thread, never from the control tick.
+pub struct McapSink {
     w: mcap::Writer<BufWriter<File>>,
-    opts: WriterOptions,
+    chunk_ticks: u64,
     ids: BTreeMap<&'static str, u16>,
     seq: BTreeMap<u16, u32>,
     chunk_start_tick: Option<u64>,
-    scene: SceneSpec,
-    last_scene_tick: Option<u64>,
-    buf: Vec<u8>,
     messages: u64,
 }
 
-impl std::fmt::Debug for LogWriter {
+impl std::fmt::Debug for McapSink {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("LogWriter")
-            .field("opts", &self.opts)
+        f.debug_struct("McapSink")
+            .field("chunk_ticks", &self.chunk_ticks)
             .field("messages", &self.messages)
             .finish_non_exhaustive()
     }
 }
 
-fn tick_ns(tick: u64) -> u64 {
-    tick.saturating_mul(NS_PER_TICK)
-}
-
-impl LogWriter {
-    /// Creates the file and registers every channel of [`channels::CHANNELS`].
-    /// `metadata` is written as the MCAP metadata record `hyperplate.run`
-    /// (e.g. the config text, the plant, the mode).
+impl McapSink {
+    /// Creates the file and registers every channel of [`channels::CHANNELS`]
+    /// with the schema [`ChannelSpec::schema`] gives. `metadata` is written
+    /// as the MCAP metadata record `hyperplate.run` (e.g. the config text,
+    /// the plant, the mode). Only `opts.chunk_ticks` matters here.
     pub fn create(
         path: &Path,
         opts: WriterOptions,
-        scene: SceneSpec,
         metadata: &BTreeMap<String, String>,
     ) -> Result<Self, LogError> {
         opts.validate()?;
-        scene.validate()?;
         let file = File::create(path).map_err(|source| LogError::Create {
             path: path.display().to_string(),
             source,
@@ -118,27 +113,14 @@ impl LogWriter {
             .create(BufWriter::new(file))?;
         let mut ids = BTreeMap::new();
         for spec in channels::CHANNELS {
-            let schema_id = match spec.encoding {
-                Encoding::Json => w.add_schema(
-                    spec.schema_name,
-                    "jsonschema",
-                    spec.json_schema().as_bytes(),
-                )?,
-                Encoding::FoxgloveProtobuf => {
-                    let s = match spec.schema_name {
-                        "foxglove.FrameTransforms" => FrameTransforms::get_schema(),
-                        "foxglove.SceneUpdate" => SceneUpdate::get_schema(),
-                        _ => Log::get_schema(),
-                    }
-                    .ok_or(LogError::MissingSchema(spec.schema_name))?;
-                    w.add_schema(&s.name, &s.encoding, &s.data)?
-                }
-            };
-            let enc = match spec.encoding {
-                Encoding::Json => "json".to_string(),
-                Encoding::FoxgloveProtobuf => FrameTransforms::get_message_encoding(),
-            };
-            let id = w.add_channel(schema_id, spec.topic, &enc, &BTreeMap::new())?;
+            let s = spec.schema()?;
+            let schema_id = w.add_schema(&s.name, &s.encoding, &s.data)?;
+            let id = w.add_channel(
+                schema_id,
+                spec.topic,
+                spec.message_encoding(),
+                &BTreeMap::new(),
+            )?;
             ids.insert(spec.topic, id);
         }
         w.write_metadata(&mcap::records::Metadata {
@@ -147,20 +129,12 @@ impl LogWriter {
         })?;
         Ok(Self {
             w,
-            opts,
+            chunk_ticks: opts.chunk_ticks,
             ids,
             seq: BTreeMap::new(),
             chunk_start_tick: None,
-            scene,
-            last_scene_tick: None,
-            buf: Vec::with_capacity(1024),
             messages: 0,
         })
-    }
-
-    /// The writer's options.
-    pub fn options(&self) -> &WriterOptions {
-        &self.opts
     }
 
     /// Messages written so far.
@@ -168,107 +142,17 @@ impl LogWriter {
         self.messages
     }
 
-    fn raw(&mut self, spec: &ChannelSpec, tick: u64) -> Result<(), LogError> {
-        let id = *self
-            .ids
-            .get(spec.topic)
-            .ok_or(LogError::UnknownChannel(spec.topic))?;
-        let seq = self.seq.entry(id).or_insert(0);
-        *seq = seq.wrapping_add(1);
-        let t = tick_ns(tick);
-        self.w.write_to_known_channel(
-            &MessageHeader {
-                channel_id: id,
-                sequence: *seq,
-                log_time: t,
-                publish_time: t,
-            },
-            &self.buf,
-        )?;
-        self.messages += 1;
-        self.after_write(tick)
-    }
-
     /// Closes the chunk once it spans `chunk_ticks` (the SIGKILL bound).
     fn after_write(&mut self, tick: u64) -> Result<(), LogError> {
         match self.chunk_start_tick {
             None => self.chunk_start_tick = Some(tick),
-            Some(start) if tick >= start.saturating_add(self.opts.chunk_ticks) => {
+            Some(start) if tick >= start.saturating_add(self.chunk_ticks) => {
                 self.w.flush()?;
                 self.chunk_start_tick = None;
             }
             Some(_) => {}
         }
         Ok(())
-    }
-
-    /// Writes one message of a JSON channel at its tick.
-    pub fn write<M: LogMessage>(&mut self, msg: &M) -> Result<(), LogError> {
-        self.buf.clear();
-        serde_json::to_writer(&mut self.buf, msg).map_err(LogError::Encode)?;
-        self.raw(M::CHANNEL, msg.tick())
-    }
-
-    /// Writes an event to `/events` and, as a `foxglove.Log` line, to `/log`.
-    /// `level` is `info`, `warn` or `error` (anything else logs as unknown).
-    pub fn write_event(&mut self, ev: &crate::EventMsg) -> Result<(), LogError> {
-        self.write(ev)?;
-        let level = match ev.level.as_str() {
-            "info" => log::Level::Info,
-            "warn" => log::Level::Warning,
-            "error" => log::Level::Error,
-            _ => log::Level::Unknown,
-        };
-        let msg = Log {
-            timestamp: Some(crate::scene::stamp(tick_ns(ev.tick))),
-            level: level as i32,
-            message: format!("{}: {}", ev.kind, ev.message),
-            name: "plate-ctl".into(),
-            file: String::new(),
-            line: 0,
-        };
-        self.buf.clear();
-        msg.encode(&mut self.buf)
-            .map_err(|e| LogError::Protobuf(e.to_string()))?;
-        self.raw(&channels::LOG, ev.tick)
-    }
-
-    /// Writes the transforms (`/tf`) if `tick` is on the transform grid, and
-    /// the scene (`/scene`) at the first call and every `scene_every_ticks`.
-    /// `plate` is (X \[m\], Θ \[rad\]); `object` the pose to draw the object at
-    /// (true if known, else observed); `observed` the last vision sample.
-    pub fn write_frame(
-        &mut self,
-        tick: u64,
-        plate: (f64, f64),
-        object: Option<ObjectPose>,
-        observed: Option<ObjectPose>,
-    ) -> Result<(), LogError> {
-        let scene_due = match self.last_scene_tick {
-            None => true,
-            Some(t) => tick >= t.saturating_add(self.opts.scene_every_ticks),
-        };
-        if scene_due {
-            self.write_scene(tick)?;
-        }
-        if tick.is_multiple_of(self.opts.tf_every_ticks) || scene_due {
-            let msg = scene::transforms(tick_ns(tick), plate, object, observed);
-            self.buf.clear();
-            msg.encode(&mut self.buf)
-                .map_err(|e| LogError::Protobuf(e.to_string()))?;
-            self.raw(&channels::TF, tick)?;
-        }
-        Ok(())
-    }
-
-    /// Writes the scene now.
-    pub fn write_scene(&mut self, tick: u64) -> Result<(), LogError> {
-        let msg = scene::scene_update(tick_ns(tick), &self.scene);
-        self.buf.clear();
-        msg.encode(&mut self.buf)
-            .map_err(|e| LogError::Protobuf(e.to_string()))?;
-        self.last_scene_tick = Some(tick);
-        self.raw(&channels::SCENE, tick)
     }
 
     /// Closes the current chunk and flushes it to the OS now.
@@ -285,5 +169,104 @@ impl LogWriter {
         let file = bw.into_inner().map_err(|e| LogError::Io(e.into_error()))?;
         file.sync_all().map_err(LogError::Io)?;
         Ok(())
+    }
+}
+
+impl Sink for McapSink {
+    fn put(&mut self, spec: &'static ChannelSpec, tick: u64, data: &[u8]) -> Result<(), LogError> {
+        let id = *self
+            .ids
+            .get(spec.topic)
+            .ok_or(LogError::UnknownChannel(spec.topic))?;
+        let seq = self.seq.entry(id).or_insert(0);
+        *seq = seq.wrapping_add(1);
+        let t = tick_ns(tick);
+        self.w.write_to_known_channel(
+            &MessageHeader {
+                channel_id: id,
+                sequence: *seq,
+                log_time: t,
+                publish_time: t,
+            },
+            data,
+        )?;
+        self.messages += 1;
+        self.after_write(tick)
+    }
+}
+
+/// Writes a run's log: a [`Recorder`] feeding an [`McapSink`] alone (the
+/// control binary puts a live stream beside it). Not real-time safe: use it
+/// from a logging thread, never from the control tick.
+#[derive(Debug)]
+pub struct LogWriter {
+    rec: Recorder,
+    sink: McapSink,
+}
+
+impl LogWriter {
+    /// Creates the file and registers every channel of [`channels::CHANNELS`].
+    /// `metadata` is written as the MCAP metadata record `hyperplate.run`
+    /// (e.g. the config text, the plant, the mode).
+    pub fn create(
+        path: &Path,
+        opts: WriterOptions,
+        scene: SceneSpec,
+        metadata: &BTreeMap<String, String>,
+    ) -> Result<Self, LogError> {
+        let rec = Recorder::new(opts, scene)?;
+        let sink = McapSink::create(path, opts, metadata)?;
+        Ok(Self { rec, sink })
+    }
+
+    /// The writer's options.
+    pub fn options(&self) -> &WriterOptions {
+        self.rec.options()
+    }
+
+    /// Messages written so far.
+    pub fn messages(&self) -> u64 {
+        self.sink.messages()
+    }
+
+    /// Writes one message of a JSON channel at its tick.
+    pub fn write<M: LogMessage>(&mut self, msg: &M) -> Result<(), LogError> {
+        self.rec.write(msg, &mut self.sink)
+    }
+
+    /// Writes an event to `/events` and, as a `foxglove.Log` line, to `/log`.
+    /// `level` is `info`, `warn` or `error` (anything else logs as unknown).
+    pub fn write_event(&mut self, ev: &crate::EventMsg) -> Result<(), LogError> {
+        self.rec.write_event(ev, &mut self.sink)
+    }
+
+    /// Writes the transforms (`/tf`) if `tick` is on the transform grid, and
+    /// the scene (`/scene`) at the first call and every `scene_every_ticks`.
+    /// `plate` is (X \[m\], Θ \[rad\]); `object` the pose to draw the object at
+    /// (true if known, else observed); `observed` the last vision sample.
+    pub fn write_frame(
+        &mut self,
+        tick: u64,
+        plate: (f64, f64),
+        object: Option<ObjectPose>,
+        observed: Option<ObjectPose>,
+    ) -> Result<(), LogError> {
+        self.rec
+            .write_frame(tick, plate, object, observed, &mut self.sink)
+    }
+
+    /// Writes the scene now.
+    pub fn write_scene(&mut self, tick: u64) -> Result<(), LogError> {
+        self.rec.write_scene(tick, &mut self.sink)
+    }
+
+    /// Closes the current chunk and flushes it to the OS now.
+    pub fn flush(&mut self) -> Result<(), LogError> {
+        self.sink.flush()
+    }
+
+    /// Writes the summary section and the footer, and syncs the file.
+    pub fn finish(self) -> Result<(), LogError> {
+        self.sink.finish()
     }
 }
