@@ -11,10 +11,12 @@ use plate_core::control::{
     PredictiveController, PredictiveTuning, Sensor, SensorParams, Tolerance,
 };
 use plate_core::{ModelParams, ObjectParams, PatchResolution, Shape};
-use plate_log::{LogWriter, ObjectPose, SceneSpec, SummaryMsg, WriterOptions};
+use plate_log::live::ClientStats;
+use plate_log::{McapSink, ObjectPose, Recorder, SceneSpec, SummaryMsg, WriterOptions};
 
 use crate::config::{Config, ConfigError, ControllerKind, RunConfig, ShapeSpec};
 use crate::control::ControlLaw;
+use crate::live::LiveSpec;
 use crate::plant::{BuiltinPlant, Plant, PlantError, UdpPlant};
 use crate::rt;
 use crate::runner::{EndReason, LoopOptions, LoopResult, Stall, run_loop};
@@ -73,6 +75,8 @@ impl AppError {
             | AppError::Control(_) => exit::USAGE,
             AppError::Plant(PlantError::BadSpec(_) | PlantError::Insecure { .. }) => exit::USAGE,
             AppError::Plant(_) => exit::PLANT,
+            // a live address that cannot be listened on is a command-line error
+            AppError::Log(plate_log::LogError::LiveBind { .. }) => exit::USAGE,
             AppError::Log(_) => exit::LOG,
             AppError::Internal(_) => exit::FAULT,
         }
@@ -104,6 +108,8 @@ pub struct RunArgs {
     pub no_stop_at_goal: bool,
     /// Injected stall (tests).
     pub stall: Option<(f64, f64)>,
+    /// The live stream (`--live`), if any.
+    pub live: Option<LiveSpec>,
 }
 
 /// What a finished run reports.
@@ -119,6 +125,8 @@ pub struct RunOutcome {
     pub plant: String,
     /// The spin before each deadline \[µs\].
     pub spin_us: u64,
+    /// The live stream's address and what each client got, with `--live`.
+    pub live: Option<(std::net::SocketAddr, Vec<ClientStats>)>,
 }
 
 impl RunOutcome {
@@ -308,6 +316,20 @@ pub fn run(args: &RunArgs, stop: Arc<AtomicBool>) -> Result<RunOutcome, AppError
         tol_angle: s.run.tol_angle,
     };
 
+    let outline = shape(&s.run.shape)?.outline();
+    let scene = SceneSpec {
+        plate: {
+            let p = s.run.plate;
+            [p.x_min, p.x_max, p.y_min, p.y_max]
+        },
+        outline,
+        goal: ObjectPose {
+            x: s.run.goal[0],
+            y: s.run.goal[1],
+            theta: s.run.goal[2],
+        },
+    };
+    let recorder = Recorder::new(WriterOptions::default(), scene)?;
     let log = match &args.log {
         None => None,
         Some(path) => {
@@ -325,35 +347,22 @@ pub fn run(args: &RunArgs, stop: Arc<AtomicBool>) -> Result<RunOutcome, AppError
             meta.insert("plant".into(), plant.describe());
             meta.insert("fast".into(), args.fast.to_string());
             meta.insert("version".into(), env!("CARGO_PKG_VERSION").into());
-            let started = std::time::SystemTime::now()
-                .duration_since(std::time::UNIX_EPOCH)
-                .map(|d| d.as_secs())
-                .unwrap_or(0);
-            meta.insert("started_utc_unix_s".into(), started.to_string());
-            let outline = shape(&s.run.shape)?.outline();
-            let scene = SceneSpec {
-                plate: {
-                    let p = s.run.plate;
-                    [p.x_min, p.x_max, p.y_min, p.y_max]
-                },
-                outline,
-                goal: ObjectPose {
-                    x: s.run.goal[0],
-                    y: s.run.goal[1],
-                    theta: s.run.goal[2],
-                },
-            };
-            Some(LogWriter::create(
-                path,
-                WriterOptions::default(),
-                scene,
-                &meta,
-            )?)
+            meta.insert("started_utc_unix_s".into(), started_utc_unix_s().to_string());
+            Some(McapSink::create(path, WriterOptions::default(), &meta)?)
         }
     };
+    // Before the loop thread turns real-time, so the server keeps the normal policy.
+    let live = match &args.live {
+        None => None,
+        Some(spec) => Some(crate::live::start(
+            spec,
+            &format!("plate-ctl-{}-{}", std::process::id(), started_utc_unix_s()),
+        )?),
+    };
+    let live_addr = live.as_ref().map(|l| l.local_addr());
 
     let (tx, rx) = std::sync::mpsc::sync_channel(s.run.log_queue);
-    let writer = crate::logthread::spawn(rx, log, args.progress)
+    let writer = crate::logthread::spawn(rx, s.run.goal, recorder, log, live, args.progress)
         .map_err(|e| AppError::Internal(format!("cannot start the log writer thread: {e}")))?;
 
     let rt_line = if args.fast {
@@ -406,7 +415,17 @@ pub fn run(args: &RunArgs, stop: Arc<AtomicBool>) -> Result<RunOutcome, AppError
         rt: rt_line,
         plant: plant.describe(),
         spin_us: args.spin_us,
+        live: live_addr.map(|a| (a, report.live)),
     })
+}
+
+/// The run's start time \[s since the Unix epoch\] (the log's metadata,
+/// the live stream's session id).
+fn started_utc_unix_s() -> u64 {
+    std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map(|d| d.as_secs())
+        .unwrap_or(0)
 }
 
 fn us(ns: u64) -> String {
@@ -545,7 +564,7 @@ pub fn bench_report(out: &RunOutcome) -> String {
          tick compute:   p50 {}  p99 {}  max {}  (mean {})\n\
          wake-up jitter: p50 {}  p99 {}  p99.9 {}  max {}  (mean {})\n\
          misses (> 0.5 ms late): {} = {:.3} % of ticks; overruns: {}; skipped deadlines: {}\n\
-         log queue drops: {}\n\
+         log queue drops: {}{}\n\
          for reference, the clock_nanosleep return before the spin (no spin): p50 {}  p99 {}  p99.9 {}  max {}",
         s.wall_time_s,
         out.rt,
@@ -564,6 +583,10 @@ pub fn bench_report(out: &RunOutcome) -> String {
         s.overruns,
         s.skipped_slots,
         s.dropped,
+        match &out.live {
+            Some((addr, clients)) => format!("\n{}", crate::live::format_clients(*addr, clients)),
+            None => String::new(),
+        },
         us(o.quantile(0.5)),
         us(o.quantile(0.99)),
         us(o.quantile(0.999)),

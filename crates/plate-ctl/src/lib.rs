@@ -11,6 +11,7 @@
 pub mod app;
 pub mod config;
 pub mod control;
+pub mod live;
 pub mod logthread;
 pub mod plant;
 pub mod rt;

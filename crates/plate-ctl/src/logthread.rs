@@ -1,13 +1,16 @@
-//! The writer thread: drains the loop's queue into the MCAP log and prints
-//! the progress line and the notable events. Everything slow lives here.
+//! The writer thread: drains the loop's queue, encodes each record once
+//! ([`Recorder`]) and hands it to the MCAP log and the live stream, and
+//! prints the progress line and the notable events. Everything slow lives
+//! here, never in the tick.
 
 use std::io::Write;
 use std::sync::mpsc::Receiver;
 use std::thread::JoinHandle;
 
+use plate_log::live::{ClientStats, LiveServer};
 use plate_log::{
-    EventMsg, LogError, LogWriter, MeasuredMsg, ObjectPose, ObservationMsg, PlateSample,
-    SetpointMsg, StatusMsg, SummaryMsg, TimingMsg, TruthMsg,
+    ChannelSpec, EventMsg, LogError, McapSink, MeasuredMsg, ObjectPose, ObservationMsg,
+    PlateSample, Recorder, SetpointMsg, Sink, StatusMsg, SummaryMsg, TimingMsg, TruthMsg,
 };
 
 use crate::plant::contact_code;
@@ -24,11 +27,42 @@ pub struct WriterReport {
     pub error: Option<LogError>,
     /// The summary received at the end.
     pub summary: Option<SummaryMsg>,
+    /// What each live client got (empty without `--live`).
+    pub live: Vec<ClientStats>,
+}
+
+/// The log and the live stream, as one sink. A failing log stops being
+/// written (the error is kept for the report) while the stream goes on.
+struct Sinks {
+    log: Option<McapSink>,
+    log_error: Option<LogError>,
+    live: Option<LiveServer>,
+}
+
+impl Sink for Sinks {
+    fn put(&mut self, spec: &'static ChannelSpec, tick: u64, data: &[u8]) -> Result<(), LogError> {
+        if self.log_error.is_none()
+            && let Some(w) = self.log.as_mut()
+            && let Err(e) = w.put(spec, tick, data)
+        {
+            eprintln!("plate-ctl: ERROR writing the log: {e}; the run continues without logging");
+            self.log_error = Some(e);
+        }
+        if let Some(l) = self.live.as_mut()
+            && let Err(e) = l.put(spec, tick, data)
+        {
+            eprintln!("plate-ctl: ERROR streaming live: {e}; the run continues without the stream");
+            self.live = None;
+        }
+        Ok(())
+    }
 }
 
 struct State {
-    log: Option<LogWriter>,
+    rec: Recorder,
+    sinks: Sinks,
     report: WriterReport,
+    goal: [f64; 3],
     last_obs: ObservationMsg,
     progress: bool,
     last_print_ns: u64,
@@ -36,14 +70,14 @@ struct State {
 }
 
 impl State {
-    fn try_log(&mut self, f: impl FnOnce(&mut LogWriter) -> Result<(), LogError>) {
-        if self.report.error.is_some() {
+    /// Encodes and writes with `f`, unless there is nowhere left to write.
+    fn try_log(&mut self, f: impl FnOnce(&mut Recorder, &mut Sinks) -> Result<(), LogError>) {
+        let log_on = self.sinks.log.is_some() && self.sinks.log_error.is_none();
+        if self.report.error.is_some() || !(log_on || self.sinks.live.is_some()) {
             return;
         }
-        if let Some(w) = self.log.as_mut()
-            && let Err(e) = f(w)
-        {
-            eprintln!("plate-ctl: ERROR writing the log: {e}; the run continues without logging");
+        if let Err(e) = f(&mut self.rec, &mut self.sinks) {
+            eprintln!("plate-ctl: ERROR encoding the log: {e}; the run continues without logging");
             self.report.error = Some(e);
         }
     }
@@ -64,18 +98,18 @@ impl State {
             self.last_obs.valid = 0;
         }
         let obs = self.last_obs;
-        self.try_log(|w| {
+        self.try_log(|w, k| {
             w.write(&SetpointMsg {
                 tick,
                 plate: PlateSample::from(r.setpoint),
                 clamped: r.clamped as u64,
-            })?;
+            }, k)?;
             w.write(&MeasuredMsg {
                 tick,
                 plate: PlateSample::from(r.measured),
                 stale: r.stale as u64,
-            })?;
-            w.write(&obs)?;
+            }, k)?;
+            w.write(&obs, k)?;
             if let Some(t) = r.truth {
                 w.write(&TruthMsg {
                     tick,
@@ -87,7 +121,7 @@ impl State {
                     omega_rad_s: t.state.omega,
                     contact: contact_code(t.contact),
                     normal_force_n: t.normal_force,
-                })?;
+                }, k)?;
             }
             w.write(&StatusMsg {
                 tick,
@@ -95,12 +129,15 @@ impl State {
                 mode_name: r.status.mode_name.to_string(),
                 fault: r.status.fault,
                 fault_name: r.status.fault_name.to_string(),
+                goal_x_m: self.goal[0],
+                goal_y_m: self.goal[1],
+                goal_theta_rad: self.goal[2],
                 err_x_m: r.err[0],
                 err_y_m: r.err[1],
                 err_theta_rad: r.err[2],
                 reached: r.reached as u64,
                 mu_estimate: r.status.mu_estimate,
-            })?;
+            }, k)?;
             w.write(&TimingMsg {
                 tick,
                 slot: r.slot,
@@ -111,7 +148,7 @@ impl State {
                 dropped_total: r.dropped_total,
                 plant_missed_total: r.plant_missed_total,
                 plant_rejected_total: r.plant_rejected_total,
-            })?;
+            }, k)?;
             let object = r.truth.map(|t| ObjectPose {
                 x: t.state.x,
                 y: t.state.y,
@@ -127,6 +164,7 @@ impl State {
                 (r.measured.x, r.measured.theta),
                 object.or(observed),
                 observed,
+                k,
             )
         });
         if self.progress && tick.is_multiple_of(100) {
@@ -154,18 +192,28 @@ impl State {
     }
 }
 
-/// Starts the writer thread (named `plate-log-writer`).
+/// Starts the writer thread (named `plate-log-writer`). `goal` is the run's
+/// goal (x, y \[m\], θ \[rad\] in Σm), logged with each status.
 pub fn spawn(
     rx: Receiver<LogRecord>,
-    log: Option<LogWriter>,
+    goal: [f64; 3],
+    rec: Recorder,
+    log: Option<McapSink>,
+    live: Option<LiveServer>,
     progress: bool,
 ) -> std::io::Result<JoinHandle<WriterReport>> {
     std::thread::Builder::new()
         .name("plate-log-writer".into())
         .spawn(move || {
             let mut st = State {
-                log,
+                rec,
+                sinks: Sinks {
+                    log,
+                    log_error: None,
+                    live,
+                },
                 report: WriterReport::default(),
+                goal,
                 last_obs: ObservationMsg::default(),
                 progress,
                 last_print_ns: 0,
@@ -191,24 +239,30 @@ pub fn spawn(
                                 tick as f64 / 1000.0
                             );
                         }
-                        st.try_log(|w| {
-                            w.write_event(&EventMsg {
-                                tick,
-                                level: level.into(),
-                                kind: kind.into(),
-                                message,
-                            })
+                        st.try_log(|w, k| {
+                            w.write_event(
+                                &EventMsg {
+                                    tick,
+                                    level: level.into(),
+                                    kind: kind.into(),
+                                    message,
+                                },
+                                k,
+                            )
                         });
                     }
                     LogRecord::End(s) => {
-                        st.try_log(|w| {
-                            w.write_event(&EventMsg {
-                                tick: s.tick,
-                                level: "info".into(),
-                                kind: "end".into(),
-                                message: format!("run ended: {}", s.end_reason),
-                            })?;
-                            w.write(&s)
+                        st.try_log(|w, k| {
+                            w.write_event(
+                                &EventMsg {
+                                    tick: s.tick,
+                                    level: "info".into(),
+                                    kind: "end".into(),
+                                    message: format!("run ended: {}", s.end_reason),
+                                },
+                                k,
+                            )?;
+                            w.write(&s, k)
                         });
                         st.report.summary = Some(s);
                         break;
@@ -216,7 +270,13 @@ pub fn spawn(
                 }
             }
             let _ = std::io::stderr().flush();
-            if let Some(w) = st.log.take() {
+            if let Some(live) = st.sinks.live.take() {
+                st.report.live = live.finish();
+            }
+            if st.report.error.is_none() {
+                st.report.error = st.sinks.log_error.take();
+            }
+            if let Some(w) = st.sinks.log.take() {
                 st.report.messages = w.messages();
                 if st.report.error.is_none()
                     && let Err(e) = w.finish()

@@ -7,6 +7,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use clap::{Parser, Subcommand};
 use plate_ctl::app::{self, RunArgs, exit};
+use plate_ctl::live::LiveArgs;
 
 const AFTER_HELP: &str = "\
 Exit codes: 0 goal reached (run) or success; 1 run ended without reaching the goal;
@@ -63,6 +64,8 @@ enum Cmd {
         /// Testing: ... for this long [ms].
         #[arg(long, requires = "inject_stall_at_s", hide = true)]
         inject_stall_ms: Option<f64>,
+        #[command(flatten)]
+        live: LiveArgs,
     },
     /// Print a summary of a log written by `run` (complete or cut short).
     Inspect {
@@ -91,6 +94,8 @@ enum Cmd {
         /// Sleep until this long before each deadline, then spin [µs] (0..=900).
         #[arg(long, default_value_t = 100, value_parser = clap::value_parser!(u64).range(0..=900))]
         spin_us: u64,
+        #[command(flatten)]
+        live: LiveArgs,
     },
 }
 
@@ -120,7 +125,15 @@ fn main() -> ExitCode {
             spin_us,
             inject_stall_at_s,
             inject_stall_ms,
+            live,
         } => {
+            let live = match live.spec() {
+                Ok(l) => l,
+                Err(e) => {
+                    eprintln!("plate-ctl: error: {e}");
+                    return ExitCode::from(e.exit_code() as u8);
+                }
+            };
             let args = RunArgs {
                 config,
                 log: log.clone(),
@@ -133,6 +146,7 @@ fn main() -> ExitCode {
                 spin_us,
                 no_stop_at_goal: false,
                 stall: inject_stall_at_s.zip(inject_stall_ms),
+                live,
             };
             match app::run(&args, install_sigint()) {
                 Ok(out) => {
@@ -140,6 +154,9 @@ fn main() -> ExitCode {
                     match &log {
                         Some(p) => println!("log: {} ({} messages)", p.display(), out.messages),
                         None => println!("log: none (no --log given)"),
+                    }
+                    if let Some((addr, clients)) = &out.live {
+                        println!("{}", plate_ctl::live::format_clients(*addr, clients));
                     }
                     if out.result.end == plate_ctl::runner::EndReason::PlantTimeout {
                         eprintln!(
@@ -172,7 +189,15 @@ fn main() -> ExitCode {
             rt_priority,
             cpu,
             spin_us,
+            live,
         } => {
+            let live = match live.spec() {
+                Ok(l) => l,
+                Err(e) => {
+                    eprintln!("plate-ctl: error: {e}");
+                    return ExitCode::from(e.exit_code() as u8);
+                }
+            };
             let args = RunArgs {
                 config,
                 log: Some(log),
@@ -186,6 +211,7 @@ fn main() -> ExitCode {
                 spin_us,
                 no_stop_at_goal: true,
                 stall: None,
+                live,
             };
             eprintln!(
                 "plate-ctl: bench-rt: {seconds} s of the 1 kHz loop (built-in plant, controller, log writer)..."

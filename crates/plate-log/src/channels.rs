@@ -318,7 +318,7 @@ pub const STATUS: ChannelSpec = ChannelSpec {
     schema_name: "hyperplate.ControllerStatus",
     encoding: Encoding::Json,
     rate: "every tick (1 kHz)",
-    doc: "Controller mode, fault state, remaining goal error and μ estimate.",
+    doc: "Controller mode, fault state, goal, remaining goal error and μ estimate.",
     fields: &STATUS_FIELDS,
     periodic: true,
 };
@@ -503,6 +503,9 @@ json_message! {
         mode_name: Text, "-", "controller mode, e.g. rotate / translate_x / translate_y / hold / fault";
         fault: U64, "-", "0 = no fault, otherwise the fault code (see fault_name)";
         fault_name: Text, "-", "why the controller is in its fault state (empty when none)";
+        goal_x_m: F64, "m", "goal x in Σm (the config's goal; plotted against the object's x)";
+        goal_y_m: F64, "m", "goal y in Σm";
+        goal_theta_rad: F64, "rad", "goal θ";
         err_x_m: F64, "m", "goal x − observed x";
         err_y_m: F64, "m", "goal y − observed y";
         err_theta_rad: F64, "rad", "goal θ − observed θ, wrapped to (−π, π]";
