@@ -330,6 +330,17 @@ pub fn run(args: &RunArgs, stop: Arc<AtomicBool>) -> Result<RunOutcome, AppError
         },
     };
     let recorder = Recorder::new(WriterOptions::default(), scene)?;
+    // Started before the log is created (a bad address leaves no file behind)
+    // and before the loop thread turns real-time (the server's thread keeps
+    // the normal scheduling policy).
+    let live = match &args.live {
+        None => None,
+        Some(spec) => Some(crate::live::start(
+            spec,
+            &format!("plate-ctl-{}-{}", std::process::id(), started_utc_unix_s()),
+        )?),
+    };
+    let live_addr = live.as_ref().map(|l| l.local_addr());
     let log = match &args.log {
         None => None,
         Some(path) => {
@@ -347,19 +358,13 @@ pub fn run(args: &RunArgs, stop: Arc<AtomicBool>) -> Result<RunOutcome, AppError
             meta.insert("plant".into(), plant.describe());
             meta.insert("fast".into(), args.fast.to_string());
             meta.insert("version".into(), env!("CARGO_PKG_VERSION").into());
-            meta.insert("started_utc_unix_s".into(), started_utc_unix_s().to_string());
+            meta.insert(
+                "started_utc_unix_s".into(),
+                started_utc_unix_s().to_string(),
+            );
             Some(McapSink::create(path, WriterOptions::default(), &meta)?)
         }
     };
-    // Before the loop thread turns real-time, so the server keeps the normal policy.
-    let live = match &args.live {
-        None => None,
-        Some(spec) => Some(crate::live::start(
-            spec,
-            &format!("plate-ctl-{}-{}", std::process::id(), started_utc_unix_s()),
-        )?),
-    };
-    let live_addr = live.as_ref().map(|l| l.local_addr());
 
     let (tx, rx) = std::sync::mpsc::sync_channel(s.run.log_queue);
     let writer = crate::logthread::spawn(rx, s.run.goal, recorder, log, live, args.progress)

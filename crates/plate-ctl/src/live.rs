@@ -20,14 +20,19 @@ pub struct LiveArgs {
     pub live: Option<String>,
     /// Live stream: the per-tick channels and /tf at most this often [Hz], rounded
     /// to whole ticks (1..=1000; the log keeps every tick).
-    #[arg(long, default_value_t = 100.0, requires = "live")]
+    #[arg(
+        long,
+        default_value_t = 100.0,
+        requires = "live",
+        allow_negative_numbers = true
+    )]
     pub live_rate_hz: f64,
     /// Live stream: messages queued per client before its oldest are dropped (and counted).
     #[arg(long, default_value_t = LiveOptions::default().client_queue, requires = "live")]
     pub live_queue: usize,
     /// Live stream: before the loop starts, wait up to this long [s] for a client to
     /// subscribe (0..=3600), so a viewer sees the run from its first tick.
-    #[arg(long, requires = "live")]
+    #[arg(long, requires = "live", allow_negative_numbers = true)]
     pub live_wait_s: Option<f64>,
 }
 
@@ -117,10 +122,8 @@ pub fn parse_addr(text: &str) -> Result<SocketAddr, AppError> {
 pub fn start(spec: &LiveSpec, session: &str) -> Result<LiveServer, AppError> {
     let server = LiveServer::start(spec.addr, spec.opts, "plate-ctl", session)?;
     let addr = server.local_addr();
-    if !addr.ip().is_loopback() {
-        eprintln!(
-            "plate-ctl: WARNING: the live stream on {addr} is not on loopback: it is unauthenticated and unencrypted, so anyone who can reach this address can watch the run"
-        );
+    if let Some(w) = exposure_warning(addr) {
+        eprintln!("plate-ctl: WARNING: {w}");
     }
     eprintln!(
         "plate-ctl: live: Foxglove WebSocket server on ws://{addr} (per-tick channels and /tf at {:.0} Hz; in Foxglove: Open connection > Foxglove WebSocket > ws://{addr})",
@@ -138,6 +141,16 @@ pub fn start(spec: &LiveSpec, session: &str) -> Result<LiveServer, AppError> {
     Ok(server)
 }
 
+/// The warning for an address off loopback: the stream has no
+/// authentication and no encryption.
+pub fn exposure_warning(addr: SocketAddr) -> Option<String> {
+    (!addr.ip().is_loopback()).then(|| {
+        format!(
+            "the live stream on {addr} is not on loopback: it is unauthenticated and unencrypted, so anyone who can reach this address can watch the run"
+        )
+    })
+}
+
 /// The summary line of the live stream: each client's sent and dropped
 /// messages, in the order they connected.
 pub fn format_clients(addr: SocketAddr, clients: &[ClientStats]) -> String {
@@ -153,4 +166,40 @@ pub fn format_clients(addr: SocketAddr, clients: &[ClientStats]) -> String {
         ));
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Loopback (v4 and v6) is quiet; any other address, including the
+    /// wildcard, warns.
+    #[test]
+    fn warns_off_loopback_only() {
+        for a in ["127.0.0.1:8765", "127.0.0.2:1", "[::1]:8765"] {
+            assert_eq!(exposure_warning(a.parse().unwrap()), None, "{a}");
+        }
+        for a in ["0.0.0.0:8765", "192.168.1.5:8765", "[::]:8765"] {
+            let w = exposure_warning(a.parse().unwrap()).unwrap();
+            assert!(w.contains("unauthenticated"), "{a}: {w}");
+        }
+    }
+
+    #[test]
+    fn parses_host_port() {
+        assert_eq!(
+            parse_addr("127.0.0.1:0").unwrap(),
+            "127.0.0.1:0".parse().unwrap()
+        );
+        assert!(parse_addr("localhost:9").unwrap().ip().is_loopback());
+        for (bad, why) in [
+            ("nonsense", "no port"),
+            (":80", "no host"),
+            ("127.0.0.1:99999", "not a number"),
+            ("127.0.0.1:http", "not a number"),
+        ] {
+            let e = parse_addr(bad).unwrap_err().to_string();
+            assert!(e.contains(why) && e.contains("HOST:PORT"), "{bad}: {e}");
+        }
+    }
 }

@@ -98,57 +98,73 @@ impl State {
             self.last_obs.valid = 0;
         }
         let obs = self.last_obs;
+        let goal = self.goal;
         self.try_log(|w, k| {
-            w.write(&SetpointMsg {
-                tick,
-                plate: PlateSample::from(r.setpoint),
-                clamped: r.clamped as u64,
-            }, k)?;
-            w.write(&MeasuredMsg {
-                tick,
-                plate: PlateSample::from(r.measured),
-                stale: r.stale as u64,
-            }, k)?;
+            w.write(
+                &SetpointMsg {
+                    tick,
+                    plate: PlateSample::from(r.setpoint),
+                    clamped: r.clamped as u64,
+                },
+                k,
+            )?;
+            w.write(
+                &MeasuredMsg {
+                    tick,
+                    plate: PlateSample::from(r.measured),
+                    stale: r.stale as u64,
+                },
+                k,
+            )?;
             w.write(&obs, k)?;
             if let Some(t) = r.truth {
-                w.write(&TruthMsg {
-                    tick,
-                    x_m: t.state.x,
-                    y_m: t.state.y,
-                    theta_rad: t.state.theta,
-                    vx_m_s: t.state.vx,
-                    vy_m_s: t.state.vy,
-                    omega_rad_s: t.state.omega,
-                    contact: contact_code(t.contact),
-                    normal_force_n: t.normal_force,
-                }, k)?;
+                w.write(
+                    &TruthMsg {
+                        tick,
+                        x_m: t.state.x,
+                        y_m: t.state.y,
+                        theta_rad: t.state.theta,
+                        vx_m_s: t.state.vx,
+                        vy_m_s: t.state.vy,
+                        omega_rad_s: t.state.omega,
+                        contact: contact_code(t.contact),
+                        normal_force_n: t.normal_force,
+                    },
+                    k,
+                )?;
             }
-            w.write(&StatusMsg {
-                tick,
-                mode: r.status.mode,
-                mode_name: r.status.mode_name.to_string(),
-                fault: r.status.fault,
-                fault_name: r.status.fault_name.to_string(),
-                goal_x_m: self.goal[0],
-                goal_y_m: self.goal[1],
-                goal_theta_rad: self.goal[2],
-                err_x_m: r.err[0],
-                err_y_m: r.err[1],
-                err_theta_rad: r.err[2],
-                reached: r.reached as u64,
-                mu_estimate: r.status.mu_estimate,
-            }, k)?;
-            w.write(&TimingMsg {
-                tick,
-                slot: r.slot,
-                wake_late_ns: r.wake_late_ns,
-                compute_ns: r.compute_ns,
-                missed: (r.wake_late_ns > crate::runner::MISS_NS) as u64,
-                skipped_slots: r.skipped,
-                dropped_total: r.dropped_total,
-                plant_missed_total: r.plant_missed_total,
-                plant_rejected_total: r.plant_rejected_total,
-            }, k)?;
+            w.write(
+                &StatusMsg {
+                    tick,
+                    mode: r.status.mode,
+                    mode_name: r.status.mode_name.to_string(),
+                    fault: r.status.fault,
+                    fault_name: r.status.fault_name.to_string(),
+                    goal_x_m: goal[0],
+                    goal_y_m: goal[1],
+                    goal_theta_rad: goal[2],
+                    err_x_m: r.err[0],
+                    err_y_m: r.err[1],
+                    err_theta_rad: r.err[2],
+                    reached: r.reached as u64,
+                    mu_estimate: r.status.mu_estimate,
+                },
+                k,
+            )?;
+            w.write(
+                &TimingMsg {
+                    tick,
+                    slot: r.slot,
+                    wake_late_ns: r.wake_late_ns,
+                    compute_ns: r.compute_ns,
+                    missed: (r.wake_late_ns > crate::runner::MISS_NS) as u64,
+                    skipped_slots: r.skipped,
+                    dropped_total: r.dropped_total,
+                    plant_missed_total: r.plant_missed_total,
+                    plant_rejected_total: r.plant_rejected_total,
+                },
+                k,
+            )?;
             let object = r.truth.map(|t| ObjectPose {
                 x: t.state.x,
                 y: t.state.y,

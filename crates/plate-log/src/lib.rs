@@ -34,8 +34,9 @@ pub mod sink;
 pub mod writer;
 
 pub use channels::{
-    CHANNELS, ChannelSchema, ChannelSpec, Encoding, EventMsg, FieldSpec, FieldType, LogMessage, MeasuredMsg,
-    ObservationMsg, PlateSample, SetpointMsg, StatusMsg, SummaryMsg, TimingMsg, TruthMsg,
+    CHANNELS, ChannelSchema, ChannelSpec, Encoding, EventMsg, FieldSpec, FieldType, LogMessage,
+    MeasuredMsg, ObservationMsg, PlateSample, SetpointMsg, StatusMsg, SummaryMsg, TimingMsg,
+    TruthMsg,
 };
 pub use error::LogError;
 pub use reader::{ChannelData, Column, LogData, read_log, read_messages, read_raw};

@@ -121,6 +121,8 @@ enum Out {
 }
 
 struct Client {
+    /// Connection order (0 = first).
+    order: u64,
     addr: SocketAddr,
     /// Subscription id per channel index (`None`: not subscribed).
     subs: Mutex<Vec<Option<u32>>>,
@@ -133,12 +135,12 @@ struct Client {
 }
 
 impl Client {
-    fn stats(&self) -> ClientStats {
-        ClientStats {
+    fn stats(&self) -> (u64, ClientStats) {
+        (self.order, ClientStats {
             addr: self.addr,
             sent: self.sent.load(Ordering::Relaxed),
             dropped: self.dropped.load(Ordering::Relaxed),
-        }
+        })
     }
 
     fn push(&self, out: Out) {
@@ -162,7 +164,9 @@ struct Shared {
     advertise: String,
     server_info: String,
     clients: Mutex<Vec<Arc<Client>>>,
-    gone: Mutex<Vec<ClientStats>>,
+    /// The counts of the clients that have left, with their connection order.
+    gone: Mutex<Vec<(u64, ClientStats)>>,
+    connected: AtomicU64,
     subscribed: (Mutex<bool>, Condvar),
     stop: Notify,
     stopping: AtomicBool,
@@ -238,6 +242,7 @@ impl LiveServer {
             server_info,
             clients: Mutex::new(Vec::new()),
             gone: Mutex::new(Vec::new()),
+            connected: AtomicU64::new(0),
             subscribed: (Mutex::new(false), Condvar::new()),
             stop: Notify::new(),
             stopping: AtomicBool::new(false),
@@ -278,14 +283,14 @@ impl LiveServer {
 
     /// The counts of the clients connected now and of those that have left.
     pub fn clients(&self) -> Vec<ClientStats> {
-        let mut v: Vec<ClientStats> = self
+        let mut v = self
             .shared
             .gone
             .lock()
             .unwrap_or_else(|e| e.into_inner())
             .clone();
         v.extend(self.shared.clients().iter().map(|c| c.stats()));
-        v
+        in_connection_order(v)
     }
 
     /// Lets every client take what is queued for it (up to 2 s; a stalled
@@ -301,12 +306,19 @@ impl LiveServer {
         if let Some(t) = self.thread.take() {
             let _ = t.join();
         }
-        self.shared
+        let gone = self
+            .shared
             .gone
             .lock()
             .unwrap_or_else(|e| e.into_inner())
-            .clone()
+            .clone();
+        in_connection_order(gone)
     }
+}
+
+fn in_connection_order(mut v: Vec<(u64, ClientStats)>) -> Vec<ClientStats> {
+    v.sort_by_key(|(order, _)| *order);
+    v.into_iter().map(|(_, s)| s).collect()
 }
 
 impl Drop for LiveServer {
@@ -423,6 +435,7 @@ async fn connection(stream: tokio::net::TcpStream, addr: SocketAddr, shared: Arc
         return;
     }
     let client = Arc::new(Client {
+        order: shared.connected.fetch_add(1, Ordering::SeqCst),
         addr,
         subs: Mutex::new(vec![None; CHANNELS.len()]),
         queue: Mutex::new(VecDeque::new()),

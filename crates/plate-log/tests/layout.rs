@@ -5,13 +5,16 @@
 //!
 //! `cargo test --release -p plate-log --test layout`
 
-use plate_log::scene::{FRAME_OBJECT, FRAME_OBJECT_OBSERVED, FRAME_PLATE, FRAME_WORLD};
 use plate_log::channels::channel;
+use plate_log::scene::{FRAME_OBJECT, FRAME_OBJECT_OBSERVED, FRAME_PLATE, FRAME_WORLD};
 use plate_log::{CHANNELS, Encoding};
 use serde_json::Value;
 
 fn layout() -> Value {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../configs/foxglove-layout.json");
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../configs/foxglove-layout.json"
+    );
     serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
 }
 
@@ -50,7 +53,12 @@ fn check_path(path: &str) {
 fn every_topic_field_and_frame_exists() {
     let l = layout();
     let panels = l["configById"].as_object().unwrap();
-    let frames = [FRAME_WORLD, FRAME_PLATE, FRAME_OBJECT, FRAME_OBJECT_OBSERVED];
+    let frames = [
+        FRAME_WORLD,
+        FRAME_PLATE,
+        FRAME_OBJECT,
+        FRAME_OBJECT_OBSERVED,
+    ];
     let mut checked = 0;
     for (id, panel) in panels {
         for p in message_paths(panel) {
@@ -116,7 +124,10 @@ fn has_the_promised_panels() {
     assert_eq!(three_d.len(), 1);
     let topics = three_d[0]["topics"].as_object().unwrap();
     assert!(topics.contains_key("/scene") && topics.contains_key("/tf"));
-    let plotted: Vec<String> = of_kind("Plot").into_iter().flat_map(message_paths).collect();
+    let plotted: Vec<String> = of_kind("Plot")
+        .into_iter()
+        .flat_map(message_paths)
+        .collect();
     for want in [
         "/plate/measured.x_m",
         "/plate/measured.theta_rad",

@@ -45,6 +45,7 @@ pub fn s(p: &Path) -> &str {
 }
 
 pub mod chaos;
+pub mod live_client;
 pub mod model_plant;
 
 /// The paper config's actuator limits: X stroke, speed, accel, Θ stroke,
