@@ -161,7 +161,7 @@ pub fn format_clients(addr: SocketAddr, clients: &[ClientStats]) -> String {
     );
     for c in clients {
         s.push_str(&format!(
-            "\n  client {}: {} sent, {} dropped (its queue was full)",
+            "\n  client {}: {} sent, {} dropped",
             c.addr, c.sent, c.dropped
         ));
     }
