@@ -237,13 +237,14 @@ fn fast_run_streams_the_logs_own_messages_and_leaves_the_log_unchanged() {
             } => match topic.as_str() {
                 "/plate/setpoint" => {
                     assert!(sp_log[log_time] == *payload, "setpoint at {log_time} ns");
+                    assert_eq!(last_time, Some(*log_time), "time before tick");
                     let m: SetpointMsg = serde_json::from_slice(payload).unwrap();
                     assert_eq!(m.tick * 1_000_000, *log_time);
                     sp_ticks.push(m.tick);
                 }
                 "/tf" => {
                     assert!(tf_log[log_time] == *payload, "/tf at {log_time} ns");
-                    // The server's time is sent just before each /tf.
+                    // The server's time of a tick comes before its messages.
                     assert_eq!(last_time, Some(*log_time));
                     let tf = FrameTransforms::decode(&payload[..]).unwrap();
                     let plate = tf

@@ -22,8 +22,9 @@
 //!   `/tf` in the log); events, `/log`, `/scene` and `/summary` all go out.
 //!   The log keeps the full rate.
 //! - Message log times are the log's (tick × 1 ms), and the server has the
-//!   `time` capability: it sends the run's time with every `/tf` it streams,
-//!   so Foxglove's clock is the run's simulated time, as when it opens the log.
+//!   `time` capability: it sends every client the run's time at each tick it
+//!   streams periodic channels of (before that tick's messages), so
+//!   Foxglove's clock is the run's simulated time, as when it opens the log.
 //! - Each accepted connection gets a 256 KiB kernel send buffer: a stalled
 //!   client fills it and then its queue, and what it misses is counted rather
 //!   than buffered for minutes.
@@ -45,7 +46,7 @@ use tokio_tungstenite::tungstenite::Message;
 use tokio_tungstenite::tungstenite::handshake::server::{ErrorResponse, Request, Response};
 use tokio_tungstenite::tungstenite::http::{HeaderValue, StatusCode};
 
-use crate::channels::{CHANNELS, ChannelSpec, TF};
+use crate::channels::{CHANNELS, ChannelSpec};
 use crate::error::LogError;
 use crate::recorder::tick_ns;
 use crate::sink::Sink;
@@ -136,11 +137,14 @@ struct Client {
 
 impl Client {
     fn stats(&self) -> (u64, ClientStats) {
-        (self.order, ClientStats {
-            addr: self.addr,
-            sent: self.sent.load(Ordering::Relaxed),
-            dropped: self.dropped.load(Ordering::Relaxed),
-        })
+        (
+            self.order,
+            ClientStats {
+                addr: self.addr,
+                sent: self.sent.load(Ordering::Relaxed),
+                dropped: self.dropped.load(Ordering::Relaxed),
+            },
+        )
     }
 
     fn push(&self, out: Out) {
@@ -184,7 +188,10 @@ pub struct LiveServer {
     shared: Arc<Shared>,
     addr: SocketAddr,
     thread: Option<JoinHandle<()>>,
+    /// The tick each channel was last streamed at.
     last_streamed: Vec<Option<u64>>,
+    /// The tick of the last time message.
+    last_time: Option<u64>,
 }
 
 impl std::fmt::Debug for LiveServer {
@@ -262,6 +269,7 @@ impl LiveServer {
             addr: local,
             thread: Some(thread),
             last_streamed: vec![None; CHANNELS.len()],
+            last_time: None,
         })
     }
 
@@ -335,19 +343,27 @@ impl Sink for LiveServer {
         let Some(index) = CHANNELS.iter().position(|c| c.topic == spec.topic) else {
             return Err(LogError::UnknownChannel(spec.topic));
         };
+        let mut new_time = false;
         if spec.periodic {
             let every = self.shared.opts.every_ticks;
             match self.last_streamed[index] {
                 Some(last) if tick < last.saturating_add(every) => return Ok(()),
                 _ => self.last_streamed[index] = Some(tick),
             }
+            new_time = self.last_time.is_none_or(|t| tick > t);
+            if new_time {
+                self.last_time = Some(tick);
+            }
         }
         let clients = self.shared.clients();
-        let mut bytes: Option<Arc<[u8]>> = None;
-        for c in clients.iter().filter(|c| c.subscribed(index)) {
-            if spec.topic == TF.topic {
+        if new_time {
+            // Every client gets the clock, whatever it subscribed to.
+            for c in clients.iter() {
                 c.push(Out::Time(tick_ns(tick)));
             }
+        }
+        let mut bytes: Option<Arc<[u8]>> = None;
+        for c in clients.iter().filter(|c| c.subscribed(index)) {
             let data = bytes.get_or_insert_with(|| Arc::from(data)).clone();
             c.push(Out::Data {
                 channel: index,
@@ -536,4 +552,83 @@ async fn connection(stream: tokio::net::TcpStream, addr: SocketAddr, shared: Arc
         .lock()
         .unwrap_or_else(|e| e.into_inner())
         .push(client.stats());
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn client(capacity: usize) -> Client {
+        Client {
+            order: 0,
+            addr: "127.0.0.1:1".parse().unwrap(),
+            subs: Mutex::new(vec![None; CHANNELS.len()]),
+            queue: Mutex::new(VecDeque::new()),
+            capacity,
+            wake: Notify::new(),
+            closing: AtomicBool::new(false),
+            sent: AtomicU64::new(0),
+            dropped: AtomicU64::new(0),
+        }
+    }
+
+    /// A full queue loses its oldest message, one per new one, and counts
+    /// each: a viewer that catches up sees the newest data.
+    #[test]
+    fn a_full_queue_drops_the_oldest_and_counts() {
+        let c = client(3);
+        for t in 0..5 {
+            c.push(Out::Time(t));
+        }
+        let kept: Vec<u64> = c
+            .queue
+            .lock()
+            .unwrap()
+            .iter()
+            .map(|o| match o {
+                Out::Time(t) => *t,
+                Out::Data { .. } => unreachable!(),
+            })
+            .collect();
+        assert_eq!(kept, vec![2, 3, 4]);
+        assert_eq!(c.stats().1.dropped, 2);
+    }
+
+    #[test]
+    fn options_are_checked() {
+        let ok = LiveOptions::default();
+        assert!(ok.validate().is_ok());
+        for bad in [
+            LiveOptions {
+                every_ticks: 0,
+                ..ok
+            },
+            LiveOptions {
+                every_ticks: 1001,
+                ..ok
+            },
+            LiveOptions {
+                client_queue: 15,
+                ..ok
+            },
+        ] {
+            let e = bad.validate().unwrap_err().to_string();
+            assert!(e.contains("allowed"), "{e}");
+        }
+    }
+
+    /// Channel ids are the table's order from 1, the ids the advertisement uses.
+    #[test]
+    fn channel_ids_follow_the_table() {
+        for (i, c) in CHANNELS.iter().enumerate() {
+            assert_eq!(channel_id(c), Some(i as u64 + 1));
+        }
+        let adv: serde_json::Value = serde_json::from_str(&advertisement().unwrap()).unwrap();
+        let chans = adv["channels"].as_array().unwrap();
+        assert_eq!(chans.len(), CHANNELS.len());
+        for (ch, spec) in chans.iter().zip(CHANNELS) {
+            assert_eq!(ch["id"], channel_id(spec).unwrap());
+            assert_eq!(ch["topic"], spec.topic);
+        }
+    }
 }
