@@ -18,7 +18,7 @@ pub struct LiveArgs {
     /// is unauthenticated and unencrypted.
     #[arg(long, value_name = "HOST:PORT", num_args = 0..=1, default_missing_value = DEFAULT_ADDR)]
     pub live: Option<String>,
-    /// Live stream: the per-tick channels and /tf at most this often [Hz], rounded
+    /// Live stream: the per-tick channels and /tf at most this often, in Hz, rounded
     /// to whole ticks (1..=1000; the log keeps every tick).
     #[arg(
         long,
@@ -30,7 +30,7 @@ pub struct LiveArgs {
     /// Live stream: messages queued per client before its oldest are dropped (and counted).
     #[arg(long, default_value_t = LiveOptions::default().client_queue, requires = "live")]
     pub live_queue: usize,
-    /// Live stream: before the loop starts, wait up to this long [s] for a client to
+    /// Live stream: before the loop starts, wait up to this many seconds for a client to
     /// subscribe (0..=3600), so a viewer sees the run from its first tick.
     #[arg(long, requires = "live", allow_negative_numbers = true)]
     pub live_wait_s: Option<f64>,
