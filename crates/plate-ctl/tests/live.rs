@@ -461,3 +461,61 @@ fn bad_live_addresses_exit_2_with_a_clear_message() {
         assert!(!log.exists(), "{args:?}: a log file was left behind");
     }
 }
+
+/// `--live` without `--log`: only the stream runs. A client subscribed to
+/// the status and the summary gets the status at 100 Hz for the whole 1 s
+/// run (ticks 0, 10, ..., 990) and the summary, and no file is written.
+#[test]
+fn live_without_log_streams_only() {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = paper_config();
+    let mut child = Command::new(BIN)
+        .args([
+            "run",
+            "--config",
+            s(&cfg),
+            "--fast",
+            "--quiet",
+            "--duration-s",
+            "1",
+            "--live",
+            "127.0.0.1:0",
+            "--live-wait-s",
+            "60",
+        ])
+        .current_dir(dir.path())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let (addr, stderr) = live_addr(child.stderr.take().unwrap());
+    let mut c = LiveClient::connect(addr, None);
+    c.subscribe(&["/controller/status", "/summary"]);
+    let (mut ticks, mut summaries) = (Vec::new(), Vec::new());
+    while let Some(f) = c.next() {
+        if let Frame::Data { topic, payload, .. } = f {
+            let v: serde_json::Value = serde_json::from_slice(&payload).unwrap();
+            match topic.as_str() {
+                "/controller/status" => {
+                    // the goal of configs/paper.toml, (70, 20) mm
+                    assert_eq!(v["goal_x_m"], 0.070);
+                    assert_eq!(v["goal_y_m"], 0.020);
+                    ticks.push(v["tick"].as_u64().unwrap());
+                }
+                _ => summaries.push(v),
+            }
+        }
+    }
+    let (code, stdout) = wait(child, Duration::from_secs(60));
+    let stderr = stderr.join().unwrap();
+    assert_eq!(code, 1, "{stdout}\n{stderr}");
+    assert!(stdout.contains("log: none"), "{stdout}");
+    assert_eq!(ticks, (0..1000).step_by(10).collect::<Vec<u64>>());
+    assert_eq!(summaries.len(), 1);
+    assert_eq!(summaries[0]["tick"], 999);
+    assert_eq!(
+        std::fs::read_dir(dir.path()).unwrap().count(),
+        0,
+        "a file was written"
+    );
+}
