@@ -105,9 +105,10 @@ impl LiveOptions {
 pub struct ClientStats {
     /// The client's address.
     pub addr: SocketAddr,
-    /// Messages sent to it (message data and time).
+    /// Messages handed to its connection (message data and time).
     pub sent: u64,
-    /// Messages dropped for it because its queue was full.
+    /// Messages dropped for it: its queue was full, or it was cut off at
+    /// the end of the run with messages still queued.
     pub dropped: u64,
 }
 
@@ -402,8 +403,13 @@ async fn serve(listener: std::net::TcpListener, shared: Arc<Shared>) {
     .await;
     tasks.abort_all();
     while tasks.join_next().await.is_some() {}
-    // A client still connected here was cut off mid-drain: keep its counts.
+    // A client still connected here was cut off mid-drain: what is still
+    // queued for it never went out, so it counts as dropped.
     let left: Vec<Arc<Client>> = shared.clients().drain(..).collect();
+    for c in &left {
+        let n = c.queue.lock().unwrap_or_else(|e| e.into_inner()).len();
+        c.dropped.fetch_add(n as u64, Ordering::Relaxed);
+    }
     let mut gone = shared.gone.lock().unwrap_or_else(|e| e.into_inner());
     gone.extend(left.iter().map(|c| c.stats()));
 }
@@ -502,20 +508,26 @@ async fn connection(stream: tokio::net::TcpStream, addr: SocketAddr, shared: Arc
         }
     };
 
+    // One message at a time off the queue, so what has not gone out yet is
+    // always in the queue, where a full queue drops (and counts) it.
     let writer = async {
         loop {
-            let batch: Vec<Out> = {
-                let mut q = client.queue.lock().unwrap_or_else(|e| e.into_inner());
-                q.drain(..).collect()
-            };
-            if batch.is_empty() {
+            let next = client
+                .queue
+                .lock()
+                .unwrap_or_else(|e| e.into_inner())
+                .pop_front();
+            let Some(out) = next else {
+                if tx.flush().await.is_err() {
+                    return;
+                }
                 if client.closing.load(Ordering::SeqCst) {
                     break;
                 }
                 client.wake.notified().await;
                 continue;
-            }
-            for out in batch {
+            };
+            {
                 let msg = match out {
                     Out::Time(t) => Message::binary(Time::new(t).to_bytes()),
                     Out::Data {
@@ -532,9 +544,6 @@ async fn connection(stream: tokio::net::TcpStream, addr: SocketAddr, shared: Arc
                     return;
                 }
                 client.sent.fetch_add(1, Ordering::Relaxed);
-            }
-            if tx.flush().await.is_err() {
-                return;
             }
         }
         let _ = tx.send(Message::Close(None)).await;
