@@ -12,6 +12,7 @@ pub mod app;
 pub mod config;
 pub mod control;
 pub mod fit;
+pub mod live;
 pub mod logthread;
 pub mod plant;
 pub mod rt;

@@ -57,7 +57,7 @@ use super::planner::Step;
 use super::primitives::Cycle;
 use super::util::{abs, wrap_angle};
 use super::{ControllerParams, FaultReason, Goal, Mode, Observation, Progress, SetPoint};
-use crate::{Model, ModelParams, PlateGeometry, PlateState};
+use crate::{Model, ModelParams, ObjectState, PlateGeometry, PlateState};
 use mu::MuFit;
 use observer::Observer;
 use rollout::{Checks, Rollout};
@@ -384,6 +384,9 @@ const BAND_SIGMAS: f64 = 5.0;
 /// The μ fit's copies span this fraction of the band.
 const FIT_SPAN: f64 = 0.5;
 
+/// Stalled segments in a row after which an error inside the tolerance is accepted.
+const STALLS_TO_RELAX: u32 = 2;
+
 /// Model steps per tick of the running burst's replay (out of the tick's budget).
 const WATCH_STEPS: u32 = 8;
 
@@ -395,6 +398,10 @@ const EARLY_FIT_EVERY: u64 = 50;
 struct Running {
     cycle: Cycle,
     start_tick: u64,
+    /// The estimate when it started.
+    start: ObjectState,
+    /// The change of the driven coordinate the plan predicted.
+    expected: f64,
 }
 
 /// The model-predictive goal-set controller (see the module docs). Same
@@ -420,6 +427,7 @@ pub struct PredictiveController {
     band: f64,
     confirmed: bool,
     fitted_early: bool,
+    stalls: u32,
     init: ([f64; 4], u32),
     segments: u32,
     stuck: u32,
@@ -494,6 +502,7 @@ impl PredictiveController {
             band: tuning.mu_band_initial,
             confirmed: false,
             fitted_early: false,
+            stalls: 0,
             init: ([0.0; 4], 0),
             segments: 0,
             stuck: 0,
@@ -580,6 +589,7 @@ impl PredictiveController {
         self.job = None;
         self.done = false;
         self.stuck = 0;
+        self.stalls = 0;
         if self.fault.is_none() && self.running.is_none() {
             self.mode = Mode::Hold;
         }
@@ -691,12 +701,12 @@ impl PredictiveController {
     }
 
     fn advance_job(&mut self, budget: u32) {
+        let aim = self.aim();
         let Some(job) = self.job.as_mut() else {
             return;
         };
         let ctx = SegmentCtx::of(&self.params, &self.tuning);
         let before = job.steps;
-        let aim = [self.tuning.aim_fraction, self.tuning.reenter_fraction];
         job.advance(
             &mut self.planner,
             budget,
@@ -811,6 +821,36 @@ impl PredictiveController {
         self.start_job(Some((c, k - 1)));
     }
 
+    /// A segment that moved its coordinate by less than a quarter of what
+    /// was predicted is a stall (near the friction threshold a small slide
+    /// may not start at all); a moving one clears the count.
+    fn count_stall(&mut self, r: &Running) {
+        let s = &self.observer.state;
+        let moved = match r.cycle.step {
+            Step::Rotate => wrap_angle(s.theta - r.start.theta),
+            Step::TranslateX => s.x - r.start.x,
+            Step::TranslateY => s.y - r.start.y,
+        };
+        if abs(r.expected) > 0.0 && abs(moved) < 0.25 * abs(r.expected) {
+            self.stalls = self.stalls.saturating_add(1);
+        } else {
+            self.stalls = 0;
+        }
+    }
+
+    /// \[entry, re-entry\] fractions of the tolerance. After
+    /// [`STALLS_TO_RELAX`] stalls in a row the entry is the tolerance itself:
+    /// an error inside it is accepted rather than chased with segments that
+    /// do not move the object.
+    fn aim(&self) -> [f64; 2] {
+        let t = &self.tuning;
+        if self.stalls >= STALLS_TO_RELAX {
+            [1.0, 1.0]
+        } else {
+            [t.aim_fraction, t.reenter_fraction]
+        }
+    }
+
     fn apply_fit(&mut self, fit: mu::MuFitResult) {
         {
             let lo = 0.4 * self.params.mu;
@@ -857,9 +897,12 @@ impl PredictiveController {
                 _ => return false,
             }
         }
+        let expected = plan_change(&plan);
         self.running = Some(Running {
             cycle: plan.cycle,
             start_tick: tick,
+            start: *s,
+            expected,
         });
         self.segments += 1;
         self.mode = match plan.cycle.step {
@@ -957,6 +1000,7 @@ impl PredictiveController {
             }
             self.running = None;
             self.watch = None;
+            self.count_stall(&r);
             self.fit_mu();
             self.mode = Mode::Hold;
         }
@@ -1007,5 +1051,15 @@ impl PredictiveController {
             }
         }
         rest
+    }
+}
+
+/// The change of the driven coordinate a plan predicts (at rest).
+fn plan_change(p: &Plan) -> f64 {
+    let (a, b) = (&p.prediction.at_rest, &p.start);
+    match p.cycle.step {
+        Step::Rotate => wrap_angle(a.theta - b.theta),
+        Step::TranslateX => a.x - b.x,
+        Step::TranslateY => a.y - b.y,
     }
 }

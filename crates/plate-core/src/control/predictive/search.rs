@@ -356,7 +356,12 @@ impl Job {
                                 let n = libm::ceil(target / per - 1.0).max(0.0);
                                 (n as u32).min(t.rot_max_flat_periods)
                             }
-                            Step::TranslateX if target < t.x_fine_below || self.stuck % 2 == 1 => 0,
+                            Step::TranslateX
+                                if target < t.x_fine_below
+                                    || (self.stuck % 2 == 1 && self.learning) =>
+                            {
+                                0
+                            }
                             Step::TranslateX => {
                                 let per = self.per_count[1].max(1e-4);
                                 (libm::ceil(target / per) as u32).clamp(1, MAX_X_STROKES)
@@ -532,7 +537,9 @@ impl Job {
         let (s0, f0) = self.lo;
         let (s1, f1) = self.hi;
         let w = s1 - s0;
-        let s = if f1.is_finite() && f1 > f0 {
+        // where the lower end does nothing yet (below the friction
+        // threshold) the response is not a line through it: halve instead
+        let s = if f1.is_finite() && f1 > f0 && f0 > 0.0 {
             s0 + (self.target - f0) * w / (f1 - f0)
         } else {
             s0 + 0.5 * w
