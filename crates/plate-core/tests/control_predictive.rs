@@ -230,6 +230,13 @@ fn tally(kind: &str, tasks: &[Task], horizon_s: f64) -> Tally {
         assert_within_limits(&r, &cp.limits);
         t.falls += r.has(EventKind::Fell) as usize;
         t.lift_offs += r.has(EventKind::LiftOff) as usize;
+        if r.has(EventKind::Fell) || r.has(EventKind::LiftOff) {
+            let at = r
+                .events
+                .iter()
+                .find(|e| matches!(e.kind, EventKind::Fell | EventKind::LiftOff));
+            println!("{kind}: pair {i} {s:?} -> {g:?} plant mu {mu:.3}: {at:?}");
+        }
         t.mu_err.push((c.progress().mu_estimate / mu - 1.0).abs());
         if let Some(k) = r.settled_tick
             && (k as f64) * 1e-3 <= horizon_s

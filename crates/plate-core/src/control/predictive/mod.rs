@@ -388,7 +388,7 @@ const FIT_SPAN: f64 = 0.5;
 const STALLS_TO_RELAX: u32 = 2;
 
 /// Model steps per tick of the running burst's replay (out of the tick's budget).
-const WATCH_STEPS: u32 = 8;
+const WATCH_STEPS: u32 = 12;
 
 /// Ticks between the mid-segment looks at the μ fit.
 const EARLY_FIT_EVERY: u64 = 50;
@@ -995,6 +995,14 @@ impl PredictiveController {
                 }
                 let used = self.watch_running(r, k);
                 self.advance_job(self.tuning.steps_per_tick.saturating_sub(used));
+                // the next plan's replay of this burst from the estimate at
+                // its start already says it is unsafe
+                if r.cycle.step == Step::Rotate
+                    && self.running.is_some_and(|q| q.cycle == r.cycle)
+                    && self.job.is_some_and(|j| j.prefix_unsafe)
+                {
+                    self.fade(r, k);
+                }
                 let c = self.running.map(|r| r.cycle).unwrap_or(r.cycle);
                 return c.sample(k, self.params.dt);
             }

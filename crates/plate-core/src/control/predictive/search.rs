@@ -109,6 +109,9 @@ pub(crate) struct Job {
     learning: bool,
     /// The error that starts a segment of the chosen kind (\[m\] or \[rad\]).
     entry: f64,
+    /// The running segment, replayed from the estimate, is predicted to
+    /// lift the object or take its centre out of the safe region.
+    pub prefix_unsafe: bool,
     /// A dropped plan's sizing: when the same kind of segment is chosen
     /// again, sizing starts from it (a small change of start changes it
     /// little) instead of from full strength.
@@ -182,6 +185,7 @@ impl Job {
             from_prefix: prefix.is_some(),
             learning,
             entry: f64::INFINITY,
+            prefix_unsafe: false,
             hint: None,
             support0: 1.0,
             steps: 0,
@@ -315,6 +319,7 @@ impl Job {
         let min_support = t.min_support;
         match self.phase {
             Phase::Prefix => {
+                self.prefix_unsafe = pred.min_support < 0.0 || !pred.inside;
                 self.start = pred.at_motion_end;
                 self.phase = Phase::Coast;
                 self.rollout = Some(Rollout::new(
