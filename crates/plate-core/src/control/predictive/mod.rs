@@ -762,7 +762,8 @@ impl PredictiveController {
 
     /// While a rotation burst runs, its remainder is played again and again
     /// from the latest estimate (a share of the tick's budget). When a replay
-    /// predicts lift-off or a centre outside the safe region, the burst is
+    /// predicts less than half the required support or a centre outside the
+    /// safe region, the burst is
     /// faded out now (its window ramps down from here, as at a planned end)
     /// and the next segment is planned from there. Returns the steps spent.
     fn watch_running(&mut self, r: Running, k: u64) -> u32 {
@@ -790,7 +791,7 @@ impl PredictiveController {
         let used = before - budget;
         if let Some(pred) = done {
             self.watch = None;
-            if pred.min_support < 0.0 || !pred.inside {
+            if pred.min_support < search::FADE_SUPPORT * self.tuning.min_support || !pred.inside {
                 self.fade(r, k);
             }
         }

@@ -110,7 +110,9 @@ pub(crate) struct Job {
     /// The error that starts a segment of the chosen kind (\[m\] or \[rad\]).
     entry: f64,
     /// The running segment, replayed from the estimate, is predicted to
-    /// lift the object or take its centre out of the safe region.
+    /// leave less than [`FADE_SUPPORT`] of the required support (the replay
+    /// starts from an estimate: below that, the plant may lift) or take the
+    /// centre out of the safe region.
     pub prefix_unsafe: bool,
     /// A dropped plan's sizing: when the same kind of segment is chosen
     /// again, sizing starts from it (a small change of start changes it
@@ -135,6 +137,9 @@ const MAX_RESTARTS: u32 = 8;
 /// (other segments at 0.75): its time is its count of periods, so its
 /// strength is worth finding more closely.
 const ROT_RESTART: f64 = 0.82;
+/// A running burst whose replay keeps less than this fraction of the
+/// required least support is faded out.
+pub(crate) const FADE_SUPPORT: f64 = 0.5;
 
 impl Job {
     /// A job from `start`; `prefix` is the running segment (if any) and how
@@ -319,7 +324,7 @@ impl Job {
         let min_support = t.min_support;
         match self.phase {
             Phase::Prefix => {
-                self.prefix_unsafe = pred.min_support < 0.0 || !pred.inside;
+                self.prefix_unsafe = pred.min_support < FADE_SUPPORT * min_support || !pred.inside;
                 self.start = pred.at_motion_end;
                 self.phase = Phase::Coast;
                 self.rollout = Some(Rollout::new(
