@@ -504,6 +504,15 @@ impl FrictionSolver {
         let mut iterations = 0;
         for _ in 0..self.params.max_iterations {
             iterations += 1;
+            // Newton that has not converged in a few steps is usually
+            // circling a kink: the object turns about one cell's point
+            // (uⱼ = 0), where the objective is not differentiable. Test that
+            // point exactly now and then.
+            if iterations % KINK_TEST_EVERY == 0
+                && let Some(zk) = kink_minimiser(cells, mass, z_free, h, z)
+            {
+                return (zk, true, iterations);
+            }
             let Some(step) = solve_spd3(hess, [-grad[0], -grad[1], -grad[2]]) else {
                 return (z, false, iterations);
             };
@@ -557,6 +566,64 @@ impl FrictionSolver {
         }
         (z, false, iterations)
     }
+}
+
+/// How often (in Newton iterations) the primal Newton tests whether the
+/// minimiser is a kink ([`kink_minimiser`]); a smooth minimiser takes 2–4.
+const KINK_TEST_EVERY: u32 = 4;
+
+/// The minimiser of the objective if it is a turn about the point of the
+/// cell j nearest to the rotation centre of `z` (the cell with the smallest
+/// |uⱼ(z)|), else None.
+///
+/// Turning about cell j means z = t dⱼ with dⱼ = (ρⱼy, −ρⱼx, 1), where
+/// |uᵢ(t dⱼ)| = |t| |ρᵢ − ρⱼ|, so along that line the objective is
+/// ½ a t² − b t + h |t| G + const (a = dⱼᵀMdⱼ, b = dⱼᵀM z_free,
+/// G = Σ cᵢ|ρᵢ − ρⱼ|), minimised in closed form. The point is the minimiser
+/// of the whole problem iff the rest of the optimality condition holds with
+/// cell j's subgradient: the residual r = M(z − z_free) − h wᵢ≠ⱼ(z) (its
+/// component along dⱼ is zero by the line's optimality) has a translational
+/// part within cell j's limit, |(r_x, r_y)| ≤ h cⱼ.
+fn kink_minimiser(
+    cells: &FrictionCells<'_>,
+    mass: [f64; 3],
+    z_free: [f64; 3],
+    h: f64,
+    z: [f64; 3],
+) -> Option<[f64; 3]> {
+    let n = cells.limit.len().min(cells.x.len()).min(cells.y.len());
+    let (mut j, mut best) = (None, f64::INFINITY);
+    for i in 0..n {
+        let ux = z[0] - z[2] * cells.y[i];
+        let uy = z[1] + z[2] * cells.x[i];
+        let u2 = ux * ux + uy * uy;
+        if cells.limit[i] > 0.0 && u2 < best {
+            (j, best) = (Some(i), u2);
+        }
+    }
+    let j = j?;
+    let (xj, yj, cj) = (cells.x[j], cells.y[j], cells.limit[j]);
+    let d = [yj, -xj, 1.0];
+    let a = mass[0] * d[0] * d[0] + mass[1] * d[1] * d[1] + mass[2];
+    let b = mass[0] * d[0] * z_free[0] + mass[1] * d[1] * z_free[1] + mass[2] * z_free[2];
+    let mut g = 0.0;
+    for i in 0..n {
+        g += cells.limit[i] * math::hypot(cells.x[i] - xj, cells.y[i] - yj);
+    }
+    let excess = math::abs(b) - h * g;
+    if !math::is_positive(excess) {
+        // t = 0: no turn at all (the stick test decides that case).
+        return None;
+    }
+    let t = if b > 0.0 { excess / a } else { -excess / a };
+    // uⱼ(zk) is exactly zero: fl(t·yⱼ) − fl(t·yⱼ) and −fl(t·xⱼ) + fl(t·xⱼ).
+    let zk = [t * yj, -(t * xj), t];
+    let w = sliding_wrench(cells, zk);
+    let r = [
+        mass[0] * (zk[0] - z_free[0]) - h * w[0],
+        mass[1] * (zk[1] - z_free[1]) - h * w[1],
+    ];
+    (math::hypot(r[0], r[1]) <= h * cj).then_some(zk)
 }
 
 /// Σcᵢ and the first moments Σcᵢρᵢ of the limits (the pressure centroid the
@@ -725,6 +792,54 @@ mod tests {
             let res = mass[k] * (r.z[k] - zf[k]) - h * w[k];
             assert!(res.abs() < 1e-12, "component {k}: {res}");
         }
+    }
+
+    #[test]
+    fn a_turn_about_a_heavily_loaded_cell_is_found_exactly() {
+        // A pivot cell carrying more than all the others together: for a
+        // free velocity that turns about it, the others' friction can never
+        // move it (its limit exceeds their whole force), so the minimiser
+        // turns exactly about the pivot, a kink of the objective where plain
+        // Newton circles without meeting its tolerance.
+        let (mut x, mut y, mut l) = ring(12, 0.05); // Σc = 1.2 N
+        let (px, py) = (0.3, 0.1);
+        x.push(px);
+        y.push(py);
+        l.push(2.0);
+        let cells = FrictionCells {
+            x: &x,
+            y: &y,
+            limit: &l,
+        };
+        let mut s = FrictionSolver::new(SolverParams::default());
+        let h = 1e-3;
+        let mass = [0.048, 0.048, 0.02];
+        let t0 = 2.0;
+        let zf = [t0 * py, -t0 * px, t0];
+        let r = s.solve(&cells, mass, zf, h);
+        assert!(!r.stuck && r.converged, "{r:?}");
+        assert!(r.iterations <= 12, "{r:?}");
+        // On the pivot's line (exactly: its slip velocity is zero), and
+        // optimal there: the line's 1-D condition in closed form.
+        let z = r.z;
+        assert_eq!(z[0] - z[2] * py, 0.0, "{z:?}");
+        assert_eq!(z[1] + z[2] * px, 0.0, "{z:?}");
+        let g: f64 = (0..x.len())
+            .map(|i| l[i] * math::hypot(x[i] - px, y[i] - py))
+            .sum();
+        let a = mass[0] * py * py + mass[1] * px * px + mass[2];
+        let b = mass[0] * py * zf[0] - mass[1] * px * zf[1] + mass[2] * zf[2];
+        let t = (b - h * g) / a;
+        // 1e-12 relative: rounding of the sums.
+        assert!((z[2] - t).abs() < 1e-12 * t.abs(), "{} vs {t}", z[2]);
+        // And the rest of the optimality condition: the pivot's friction
+        // (at most h·c) balances the translational residual.
+        let w = sliding_wrench(&cells, z);
+        let res = [
+            mass[0] * (z[0] - zf[0]) - h * w[0],
+            mass[1] * (z[1] - zf[1]) - h * w[1],
+        ];
+        assert!(math::hypot(res[0], res[1]) <= h * 2.0);
     }
 
     #[test]

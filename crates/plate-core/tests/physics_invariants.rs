@@ -226,6 +226,39 @@ fn bad_parameters_and_inputs_are_errors() {
     );
 }
 
+#[test]
+fn a_fast_turn_about_a_cell_converges() {
+    // A disk tipping on a steep, fast-rolling plate and spinning at 54 rad/s
+    // about a point 15 mm from its centre: on the third step the exact
+    // minimiser turns about one cell's point, a kink of the friction
+    // objective where plain Newton circled for its whole iteration cap
+    // without meeting its tolerance (found by the proptest below). The kink
+    // test of the solver settles it in a few iterations.
+    let mut m = Model::new(ModelParams::paper_disk()).unwrap();
+    let mut s = ObjectState {
+        x: 0.014588135971609958,
+        y: 0.04986220851859897,
+        theta: -9.108406712202763,
+        vx: -0.4190240556581858,
+        vy: -0.8189773669219294,
+        omega: -54.075525847714786,
+    };
+    let plate = PlateState {
+        x: 0.0,
+        x_dot: 0.0,
+        x_ddot: -157.43226761718344,
+        theta: 0.6634280604341156,
+        theta_dot: 19.334255693854274,
+        theta_ddot: 1550.586171415197,
+    };
+    for k in 0..5 {
+        let r = m.step(&mut s, &plate, 1e-3).unwrap();
+        // A smooth minimiser takes 4-5 iterations here; 12 leaves room for
+        // the kink test's period (every 4th Newton iteration).
+        assert!(r.converged && r.iterations <= 12, "step {k}: {r:?}");
+    }
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(256))]
     #[test]
