@@ -5,8 +5,8 @@
 //! count, default all cores; `-- --only step|open|closed` for one figure,
 //! e.g. under `perf record`).
 //!
-//! Prints three figures, each the best of a few repeats (the least disturbed
-//! by other load on the machine):
+//! Prints three figures, each the best of several repeats (the least
+//! disturbed by other load on the machine):
 //! - **step**: one 1 ms step of the paper's disk at the default patch during
 //!   the rotation experiment (X = 8 sin 10πt mm, Θ = −12 sin 10πt deg, from
 //!   rest at (50, 0) mm, restarting every 2 s of motion), on one thread, with
@@ -101,15 +101,12 @@ fn main() {
     let plates: Vec<PlateState> = (1..=2000).map(|k| traj.state_at(k as f64 * h)).collect();
     let start = ObjectState::at_rest(0.05, 0.0, 0.0);
     let mut model = Model::new(ModelParams::paper_disk()).expect("paper disk");
-    let laps = if !wanted("step") {
-        0
-    } else if quick {
-        5
-    } else {
-        50
-    };
+    // Many short repeats: the best of them is the least disturbed by other
+    // load on the machine.
+    let laps = if wanted("step") { 5 } else { 0 };
+    let step_repeats = if quick { 1 } else { 40 };
     let (mut slips, mut iterations, mut unconverged) = (0u64, 0u64, 0u64);
-    let step_s = best_of(repeats, || {
+    let step_s = best_of(step_repeats, || {
         (slips, iterations, unconverged) = (0, 0, 0);
         for _ in 0..laps {
             let mut state = start;
@@ -161,9 +158,11 @@ fn main() {
     // The closed-loop batch (run_batch).
     let mp = ModelParams::paper_disk();
     let mut proto = Controller::new(ControllerParams::for_model(&mp)).expect("controller");
-    proto
-        .set_goal(Goal::from_mm_deg(70.0, 0.0, 0.0))
-        .expect("goal");
+    if wanted("closed") {
+        proto
+            .set_goal(Goal::from_mm_deg(70.0, 0.0, 0.0))
+            .expect("goal");
+    }
     let mut rng = Rng::new(2025);
     let runs: Vec<(ObjectState, f64)> = (0..n)
         .map(|_| {

@@ -180,6 +180,9 @@ pub struct Model {
     mass: MassProperties,
     patch: ContactPatch,
     length: f64,
+    /// A bound on every cell's distance from the centre of mass, with room
+    /// for the rounding of the rotated offsets \[m\].
+    reach: f64,
     solver: FrictionSolver,
     fallen: bool,
     rx: Vec<f64>,
@@ -231,7 +234,11 @@ impl Model {
         params.validate()?;
         let patch = ContactPatch::new(&params.object.shape, params.resolution)?;
         let n = patch.len();
+        let reach = (0..n)
+            .map(|i| math::hypot(patch.x[i], patch.y[i]))
+            .fold(0.0, f64::max);
         Ok(Self {
+            reach: reach * (1.0 + 1e-9),
             mass: params.object.mass_properties(),
             length: params.object.shape.bounding_radius(),
             solver: FrictionSolver::new(params.solver),
@@ -327,19 +334,29 @@ impl Model {
             .iter_mut()
             .zip(&mut self.ry[..n])
             .zip(&mut self.sx[..n])
-            .zip(&mut self.sy[..n])
-            .zip(&mut self.on_plate[..n]);
-        let mut all_on = true;
-        for ((&bx, &by), ((((rx, ry), sx), sy), on)) in cells.zip(out) {
+            .zip(&mut self.sy[..n]);
+        for ((&bx, &by), (((rx, ry), sx), sy)) in cells.zip(out) {
             let x = c * bx - s * by;
             let y = s * bx + c * by;
             *rx = x;
             *ry = y;
             *sx = x * inv_l;
             *sy = y * inv_l;
-            *on = geometry.contains(state.x + x, state.y + y);
-            all_on &= *on;
         }
+        // Every cell is within `reach` of the centre of mass, so with that
+        // disk on the plate every cell is (the usual case, no per-cell test).
+        let r = self.reach;
+        let all_on = (geometry.contains(state.x - r, state.y - r)
+            && geometry.contains(state.x + r, state.y + r))
+            || {
+                let mut all = true;
+                let cells = self.rx[..n].iter().zip(&self.ry[..n]);
+                for ((&x, &y), on) in cells.zip(&mut self.on_plate[..n]) {
+                    *on = geometry.contains(state.x + x, state.y + y);
+                    all &= *on;
+                }
+                all
+            };
         // The non-contact specific force is affine in the offset ρ (with the
         // point's velocity V_t + ω ẑ×ρ): sample it at ρ = 0, L x̂, L ŷ.
         let com_height = self.params.object.com_height;
@@ -359,8 +376,7 @@ impl Model {
             beta_x: -(bx.z - b0.z) / l,
             beta_y: -(by.z - b0.z) / l,
         };
-        let th = state.theta;
-        let (i_x, i_y, i_xy) = (self.mass.i_x(th), self.mass.i_y(th), self.mass.i_xy(th));
+        let [i_x, i_y, i_xy] = self.mass.heading_moments_sin_cos(s, c);
         // With thickness the contact's in-plane force F, applied at the plane,
         // h below the centre of mass, tilts the pressure. First F of sticking,
         // −m b_t(0); after a slip, the friction force of the step.

@@ -62,16 +62,19 @@ pub fn friction_limits(
     let Some(on_plate) = on_plate else {
         // Fully supported: p = (m/A) a_n, one vectorisable pass.
         let (p0, px, py) = (k * field.alpha, k * field.beta_x, k * field.beta_y);
+        // (A minimum is exact, so its grouping does not change it.)
         let mut min_p = [f64::INFINITY; 4];
         let rows = rx[..n]
-            .iter()
-            .zip(&ry[..n])
-            .zip(&cell_area[..n])
-            .zip(&mut limit[..n]);
-        for (i, (((&x, &y), &a), l)) in rows.enumerate() {
-            let p = p0 + px * x + py * y;
-            min_p[i % 4] = min_p[i % 4].min(p);
-            *l = mu * p.max(0.0) * a;
+            .chunks(4)
+            .zip(ry[..n].chunks(4))
+            .zip(cell_area[..n].chunks(4))
+            .zip(limit[..n].chunks_mut(4));
+        for (((x, y), a), l) in rows {
+            for k in 0..x.len().min(y.len()).min(a.len()).min(l.len()) {
+                let p = p0 + px * x[k] + py * y[k];
+                min_p[k] = min_p[k].min(p);
+                l[k] = mu * p.max(0.0) * a[k];
+            }
         }
         let min_p = min_p[0].min(min_p[1]).min(min_p[2]).min(min_p[3]);
         if !math::is_positive(normal_force) {

@@ -352,21 +352,35 @@ impl MassProperties {
     /// through the centre of mass parallel to x_m, at heading `theta` \[rad\]
     /// (paper, after eq. (6)) \[kg m²\].
     pub fn i_x(&self, theta: f64) -> f64 {
-        let (s, c) = math::sin_cos(theta);
-        s * s * self.body_xx + 2.0 * s * c * self.body_xy + c * c * self.body_yy
+        self.heading_moments(theta)[0]
     }
 
     /// ∫(x_r − x_B)² dm at heading `theta`: second moment about the axis
     /// through the centre of mass parallel to y_m \[kg m²\].
     pub fn i_y(&self, theta: f64) -> f64 {
-        let (s, c) = math::sin_cos(theta);
-        c * c * self.body_xx - 2.0 * s * c * self.body_xy + s * s * self.body_yy
+        self.heading_moments(theta)[1]
     }
 
     /// The product ∫(x_r − x_B)(y_r − y_B) dm at heading `theta` \[kg m²\].
     pub fn i_xy(&self, theta: f64) -> f64 {
+        self.heading_moments(theta)[2]
+    }
+
+    /// \[I_x, I_y, I_xy\] at heading `theta` \[kg m²\] (one sine and cosine
+    /// for the three).
+    pub fn heading_moments(&self, theta: f64) -> [f64; 3] {
         let (s, c) = math::sin_cos(theta);
-        c * s * self.body_xx + (c * c - s * s) * self.body_xy - s * c * self.body_yy
+        self.heading_moments_sin_cos(s, c)
+    }
+
+    /// \[I_x, I_y, I_xy\] at the heading whose sine and cosine are `s`, `c`
+    /// \[kg m²\].
+    pub fn heading_moments_sin_cos(&self, s: f64, c: f64) -> [f64; 3] {
+        [
+            s * s * self.body_xx + 2.0 * s * c * self.body_xy + c * c * self.body_yy,
+            c * c * self.body_xx - 2.0 * s * c * self.body_xy + s * s * self.body_yy,
+            c * s * self.body_xx + (c * c - s * s) * self.body_xy - s * c * self.body_yy,
+        ]
     }
 }
 
