@@ -150,42 +150,48 @@ fn dissipation(cells: &FrictionCells<'_>, z: [f64; 3]) -> f64 {
 }
 
 /// Solves a symmetric positive definite 3×3 system `a x = b` (upper triangle
-/// `a = [a00, a01, a02, a11, a12, a22]`) by Cholesky. None if not SPD.
+/// `a = [a00, a01, a02, a11, a12, a22]`) by the square-root-free Cholesky
+/// factorisation a = L D Lᵀ (no square roots, three divisions: a short
+/// dependency chain, as it sits between two passes over the cells). None if
+/// not SPD.
 fn solve_spd3(a: [f64; 6], b: [f64; 3]) -> Option<[f64; 3]> {
-    let l00 = a[0];
-    if !math::is_positive(l00) {
+    let d0 = a[0];
+    if !math::is_positive(d0) {
         return None;
     }
-    let l00 = math::sqrt(l00);
-    let l10 = a[1] / l00;
-    let l20 = a[2] / l00;
-    let d1 = a[3] - l10 * l10;
+    let l10 = a[1] / d0;
+    let l20 = a[2] / d0;
+    let d1 = a[3] - l10 * a[1];
     if !math::is_positive(d1) {
         return None;
     }
-    let l11 = math::sqrt(d1);
-    let l21 = (a[4] - l20 * l10) / l11;
-    let d2 = a[5] - l20 * l20 - l21 * l21;
+    let e21 = a[4] - l20 * a[1];
+    let l21 = e21 / d1;
+    let d2 = a[5] - l20 * a[2] - l21 * e21;
     if !math::is_positive(d2) {
         return None;
     }
-    let l22 = math::sqrt(d2);
-    let y0 = b[0] / l00;
-    let y1 = (b[1] - l10 * y0) / l11;
-    let y2 = (b[2] - l20 * y0 - l21 * y1) / l22;
-    let x2 = y2 / l22;
-    let x1 = (y1 - l21 * x2) / l11;
-    let x0 = (y0 - l10 * x1 - l20 * x2) / l00;
+    // L y = b, D w = y, Lᵀ x = w.
+    let y0 = b[0];
+    let y1 = b[1] - l10 * y0;
+    let y2 = b[2] - l20 * y0 - l21 * y1;
+    let x2 = y2 / d2;
+    let x1 = y1 / d1 - l21 * x2;
+    let x0 = y0 / d0 - l10 * x1 - l20 * x2;
     Some([x0, x1, x2])
 }
 
 /// The implicit friction step with its warm-start memory (the last slip
-/// velocity and the last centre of rotation of the stick test). The memory
-/// only chooses starting points; the answer is the problem's unique minimiser.
+/// velocity and friction impulses, and the last centre of rotation of the
+/// stick test). The memory only chooses starting points; the answer is the
+/// problem's unique minimiser.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FrictionSolver {
     params: SolverParams,
     last_slip: [f64; 3],
+    /// The friction's velocity change z_free − z of the last two slip steps,
+    /// the last first (the older only while the object slid both times).
+    impulses: [Option<[f64; 3]>; 2],
     last_centre: [[f64; 2]; 2],
 }
 
@@ -195,6 +201,7 @@ impl FrictionSolver {
         Self {
             params,
             last_slip: [0.0; 3],
+            impulses: [None; 2],
             last_centre: [[0.0; 2]; 2],
         }
     }
@@ -202,7 +209,22 @@ impl FrictionSolver {
     /// Forgets the warm-start memory.
     pub fn reset(&mut self) {
         self.last_slip = [0.0; 3];
+        self.impulses = [None; 2];
         self.last_centre = [[0.0; 2]; 2];
+    }
+
+    /// Remembers a slip step's outcome `z` (from `z_free`).
+    fn remember_slip(&mut self, z_free: [f64; 3], z: [f64; 3]) {
+        let impulse = [z_free[0] - z[0], z_free[1] - z[1], z_free[2] - z[2]];
+        let slid_before = self.last_slip != [0.0; 3];
+        self.impulses = [Some(impulse), self.impulses[0].filter(|_| slid_before)];
+        self.last_slip = z;
+    }
+
+    /// Forgets the slip memory (the object stuck).
+    fn remember_stick(&mut self) {
+        self.last_slip = [0.0; 3];
+        self.impulses = [None; 2];
     }
 
     /// One step: the minimiser of `½|z − z_free|²_M + h Σ cᵢ|uᵢ(z)|` with
@@ -216,7 +238,7 @@ impl FrictionSolver {
     ) -> FrictionStep {
         let (total, mx, my) = limit_sums(cells);
         if !math::is_positive(total) {
-            self.last_slip = z_free;
+            self.remember_slip(z_free, z_free);
             return FrictionStep {
                 z: z_free,
                 stuck: false,
@@ -230,17 +252,38 @@ impl FrictionSolver {
             mass[2] * z_free[2],
         ];
         let mut iterations = 0;
-        // While sliding, the last slip velocity is the natural start: if it
-        // already beats f(0) = ½ z_freeᵀ M z_free, V = 0 is not the
-        // minimiser, so the object slips, and Newton goes on from there with
-        // the pass it has just made.
+        // While sliding, the start is the last slip velocity moved by the
+        // change of the free velocity and of the friction's velocity change
+        // (extrapolated linearly from the last two steps): friction varies
+        // smoothly while the object slides, so Newton usually needs one step
+        // fewer from here than from the last velocity itself (two passes
+        // over the cells instead of three in most slip steps of the rotation
+        // experiment). If the start already beats
+        // f(0) = ½ z_freeᵀ M z_free, V = 0 is not the minimiser, so the
+        // object slips, and Newton goes on from there with the pass it has
+        // just made.
         let f_zero = 0.5 * dot(w, z_free);
         let mut start = None;
-        if self.last_slip != [0.0; 3] {
-            let parts = objective(cells, mass, z_free, h, self.last_slip);
+        if self.last_slip != [0.0; 3]
+            && let Some(last) = self.impulses[0]
+        {
+            let impulse = match self.impulses[1] {
+                Some(before) => [
+                    2.0 * last[0] - before[0],
+                    2.0 * last[1] - before[1],
+                    2.0 * last[2] - before[2],
+                ],
+                None => last,
+            };
+            let guess = [
+                z_free[0] - impulse[0],
+                z_free[1] - impulse[1],
+                z_free[2] - impulse[2],
+            ];
+            let parts = objective(cells, mass, z_free, h, guess);
             iterations += 1;
             if parts.0 < f_zero {
-                start = Some((self.last_slip, parts));
+                start = Some((guess, parts));
             }
         }
         let (z0, parts) = match start {
@@ -254,7 +297,7 @@ impl FrictionSolver {
                 &mut iterations,
             ) {
                 None => {
-                    self.last_slip = [0.0; 3];
+                    self.remember_stick();
                     return FrictionStep {
                         z: [0.0; 3],
                         stuck: true,
@@ -270,7 +313,7 @@ impl FrictionSolver {
             },
         };
         let (z, converged, it) = self.newton(cells, mass, z_free, h, z0, parts);
-        self.last_slip = z;
+        self.remember_slip(z_free, z);
         FrictionStep {
             z,
             stuck: false,
@@ -309,7 +352,7 @@ impl FrictionSolver {
                 .slip_direction(static_cells, w, h, total, centroid, &mut iterations)
                 .is_none()
             {
-                self.last_slip = [0.0; 3];
+                self.remember_stick();
                 return FrictionStep {
                     z: [0.0; 3],
                     stuck: true,
