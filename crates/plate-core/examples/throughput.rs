@@ -157,12 +157,11 @@ fn main() {
 
     // The closed-loop batch (run_batch).
     let mp = ModelParams::paper_disk();
-    let mut proto = Controller::new(ControllerParams::for_model(&mp)).expect("controller");
-    if wanted("closed") {
-        proto
-            .set_goal(Goal::from_mm_deg(70.0, 0.0, 0.0))
-            .expect("goal");
-    }
+    let proto = wanted("closed").then(|| {
+        let mut c = Controller::new(ControllerParams::for_model(&mp)).expect("controller");
+        c.set_goal(Goal::from_mm_deg(70.0, 0.0, 0.0)).expect("goal");
+        c
+    });
     let mut rng = Rng::new(2025);
     let runs: Vec<(ObjectState, f64)> = (0..n)
         .map(|_| {
@@ -182,7 +181,7 @@ fn main() {
             let mut p = mp.clone();
             p.object.mu = runs[i].1;
             let mut m = Model::new(p).expect("model");
-            let mut ctrl = proto.clone();
+            let mut ctrl = proto.clone().expect("built for the closed-loop figure");
             let mut sensor = Sensor::new(SensorParams {
                 seed: i as u64,
                 ..SensorParams::default()

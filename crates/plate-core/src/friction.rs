@@ -416,7 +416,10 @@ impl FrictionSolver {
                     let dy = q[1] - y[l];
                     let r = math::sqrt(dx * dx + dy * dy);
                     g[l] += c[l] * r;
-                    near[l] = near[l].min(if c[l] > 0.0 { r } else { f64::INFINITY });
+                    // (A select, not f64::min: the same for these
+                    // non-NaN values, and it vectorises.)
+                    let loaded = if c[l] > 0.0 { r } else { f64::INFINITY };
+                    near[l] = if loaded < near[l] { loaded } else { near[l] };
                     let inv = if r > 1e-15 { 1.0 / r } else { 0.0 };
                     let k = c[l] * inv;
                     g0[l] += k * dx;

@@ -329,19 +329,28 @@ impl Model {
         let (s, c) = math::sin_cos(state.theta);
         let n = self.patch.len();
         let inv_l = 1.0 / l;
-        let cells = self.patch.x[..n].iter().zip(&self.patch.y[..n]);
-        let out = self.rx[..n]
-            .iter_mut()
-            .zip(&mut self.ry[..n])
-            .zip(&mut self.sx[..n])
-            .zip(&mut self.sy[..n]);
-        for ((&bx, &by), (((rx, ry), sx), sy)) in cells.zip(out) {
-            let x = c * bx - s * by;
-            let y = s * bx + c * by;
-            *rx = x;
-            *ry = y;
-            *sx = x * inv_l;
-            *sy = y * inv_l;
+        // Rotated offsets (m) and the solver's scaled ones, in groups of
+        // four so that the pass vectorises.
+        let rotate = |bx: f64, by: f64| (c * bx - s * by, s * bx + c * by);
+        let (bxg, bxt) = self.patch.x[..n].as_chunks::<4>();
+        let (byg, byt) = self.patch.y[..n].as_chunks::<4>();
+        let (rxg, rxt) = self.rx[..n].as_chunks_mut::<4>();
+        let (ryg, ryt) = self.ry[..n].as_chunks_mut::<4>();
+        let (sxg, sxt) = self.sx[..n].as_chunks_mut::<4>();
+        let (syg, syt) = self.sy[..n].as_chunks_mut::<4>();
+        let groups = bxg.iter().zip(byg).zip(rxg).zip(ryg).zip(sxg).zip(syg);
+        for (((((bx, by), rx), ry), sx), sy) in groups {
+            for k in 0..4 {
+                let (x, y) = rotate(bx[k], by[k]);
+                (rx[k], ry[k]) = (x, y);
+                (sx[k], sy[k]) = (x * inv_l, y * inv_l);
+            }
+        }
+        let tail = bxt.iter().zip(byt).zip(rxt).zip(ryt).zip(sxt).zip(syt);
+        for (((((&bx, &by), rx), ry), sx), sy) in tail {
+            let (x, y) = rotate(bx, by);
+            (*rx, *ry) = (x, y);
+            (*sx, *sy) = (x * inv_l, y * inv_l);
         }
         // Every cell is within `reach` of the centre of mass, so with that
         // disk on the plate every cell is (the usual case, no per-cell test).

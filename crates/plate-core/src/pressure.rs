@@ -62,19 +62,25 @@ pub fn friction_limits(
     let Some(on_plate) = on_plate else {
         // Fully supported: p = (m/A) a_n, one vectorisable pass.
         let (p0, px, py) = (k * field.alpha, k * field.beta_x, k * field.beta_y);
-        // (A minimum is exact, so its grouping does not change it.)
+        // In groups of four (the tail one by one), so that the pass
+        // vectorises; a minimum is exact, so its grouping does not change it.
         let mut min_p = [f64::INFINITY; 4];
-        let rows = rx[..n]
-            .chunks(4)
-            .zip(ry[..n].chunks(4))
-            .zip(cell_area[..n].chunks(4))
-            .zip(limit[..n].chunks_mut(4));
-        for (((x, y), a), l) in rows {
-            for k in 0..x.len().min(y.len()).min(a.len()).min(l.len()) {
+        let (xg, xt) = rx[..n].as_chunks::<4>();
+        let (yg, yt) = ry[..n].as_chunks::<4>();
+        let (ag, at) = cell_area[..n].as_chunks::<4>();
+        let (lg, lt) = limit[..n].as_chunks_mut::<4>();
+        let positive_part = |p: f64| if p > 0.0 { p } else { 0.0 };
+        for (((x, y), a), l) in xg.iter().zip(yg).zip(ag).zip(lg) {
+            for k in 0..4 {
                 let p = p0 + px * x[k] + py * y[k];
-                min_p[k] = min_p[k].min(p);
-                l[k] = mu * p.max(0.0) * a[k];
+                min_p[k] = if p < min_p[k] { p } else { min_p[k] };
+                l[k] = mu * positive_part(p) * a[k];
             }
+        }
+        for (k, (((x, y), a), l)) in xt.iter().zip(yt).zip(at).zip(lt).enumerate() {
+            let p = p0 + px * x + py * y;
+            min_p[k] = if p < min_p[k] { p } else { min_p[k] };
+            *l = mu * positive_part(p) * a;
         }
         let min_p = min_p[0].min(min_p[1]).min(min_p[2]).min(min_p[3]);
         if !math::is_positive(normal_force) {
