@@ -390,6 +390,18 @@ impl FrictionSolver {
         if moment == 0.0 {
             return None;
         }
+        // A cheap sufficient condition first. With G = Σcᵢ|ρᵢ − ρ̄| and
+        // r = |q − ρ̄|, Σcᵢ|ρᵢ − q| ≥ max(G − Σc r, Σc r) (triangle
+        // inequality, Jensen), so Φ(q) ≥ h max(G − Σc r, Σc r) − |w_t| r −
+        // |M_c|, whose least value over r (at r = G / 2Σc) is
+        // G (hΣc − |w_t|) / 2Σc − |M_c|. Where that is not negative, no
+        // centre can fail: the object sticks (held with a moment well inside
+        // its friction moment: most stick steps). The margin covers the
+        // rounding of G.
+        let slack = h * total - wt;
+        if holds_moment(cells, moment, slack, total, centroid) {
+            return None;
+        }
         let s = if moment > 0.0 { 1.0 } else { -1.0 };
         let slot = if s > 0.0 { 0 } else { 1 };
         let mut q = self.last_centre[slot];
@@ -454,7 +466,6 @@ impl FrictionSolver {
         // like A|q − ρ̄| − |M_c| with A = hΣc − |w_t| (Jensen), so the
         // minimiser lies within R = (Φ(q) + |M_c|)/A of ρ̄, and convexity
         // gives min Φ ≥ Φ(q) − |∇Φ(q)| (R + |q − ρ̄|).
-        let slack = h * total - wt;
         let certified = |q: [f64; 2], val: f64, grad: [f64; 2]| -> bool {
             let reach = (val + moment.abs()) / slack + math::hypot(q[0] - cx, q[1] - cy);
             math::is_positive(slack) && val - math::hypot(grad[0], grad[1]) * reach >= 0.0
@@ -672,6 +683,31 @@ fn kink_minimiser(
     (math::hypot(r[0], r[1]) <= h * cj).then_some(zk)
 }
 
+/// The cheap sufficient stick condition of the stick test: whether the
+/// moment `moment` about the pressure centroid (with `slack` = hΣc − |w_t|,
+/// `total` = Σc) satisfies |M_c| ≤ G·slack / 2Σc, G = Σcᵢ|ρᵢ − ρ̄|
+/// ([`FrictionSolver::slip_direction`] derives it).
+fn holds_moment(
+    cells: &FrictionCells<'_>,
+    moment: f64,
+    slack: f64,
+    total: f64,
+    centroid: [f64; 2],
+) -> bool {
+    if !math::is_positive(slack) {
+        return false;
+    }
+    let mut g = [0.0; LANES];
+    for_each_group(cells, |x, y, c| {
+        for l in 0..LANES {
+            let (dx, dy) = (x[l] - centroid[0], y[l] - centroid[1]);
+            g[l] += c[l] * math::sqrt(dx * dx + dy * dy);
+        }
+    });
+    let spread = lane_sum(g);
+    math::abs(moment) <= (1.0 - 1e-9) * 0.5 * spread * slack / total
+}
+
 /// Σcᵢ and the first moments Σcᵢρᵢ of the limits (the pressure centroid the
 /// stick test needs), in one pass.
 fn limit_sums(cells: &FrictionCells<'_>) -> (f64, f64, f64) {
@@ -886,6 +922,59 @@ mod tests {
             mass[1] * (z[1] - zf[1]) - h * w[1],
         ];
         assert!(math::hypot(res[0], res[1]) <= h * 2.0);
+    }
+
+    #[test]
+    fn the_cheap_stick_condition_never_holds_a_wrench_that_slips() {
+        // Wherever the cheap condition says stick, Φ(q) ≥ 0 on a fine grid
+        // of rotation centres (both senses): no centre the exact test would
+        // find can fail. Off-centre, uneven loads; wrenches from zero to
+        // past the limit surface.
+        let (mut x, mut y, mut l) = ring(9, 0.0);
+        for (i, c) in l.iter_mut().enumerate() {
+            *c = 0.02 + 0.01 * (i % 5) as f64;
+        }
+        x.push(0.5);
+        y.push(-0.2);
+        l.push(0.3);
+        let cells = FrictionCells {
+            x: &x,
+            y: &y,
+            limit: &l,
+        };
+        let h = 1e-3;
+        let (total, mx, my) = limit_sums(&cells);
+        let centroid = [mx / total, my / total];
+        let g: f64 = (0..x.len())
+            .map(|k| l[k] * math::hypot(x[k] - centroid[0], y[k] - centroid[1]))
+            .sum();
+        let mut held = 0;
+        for i in 0..40 {
+            for j in 0..40 {
+                let a = 2.0 * core::f64::consts::PI * i as f64 / 40.0;
+                let ft = h * total * 1.1 * j as f64 / 40.0;
+                let (wx, wy) = (ft * math::cos(a), ft * math::sin(a));
+                let moment = h * g * math::sin(3.0 * a + 0.1 * j as f64);
+                let wn = moment - wx * centroid[1] + wy * centroid[0];
+                let slack = h * total - math::hypot(wx, wy);
+                if !holds_moment(&cells, moment, slack, total, centroid) {
+                    continue;
+                }
+                held += 1;
+                for u in -60..=60 {
+                    for v in -60..=60 {
+                        let q = [u as f64 * 0.05, v as f64 * 0.05];
+                        let spread: f64 = (0..x.len())
+                            .map(|k| l[k] * math::hypot(x[k] - q[0], y[k] - q[1]))
+                            .sum();
+                        let m = wn + wx * q[1] - wy * q[0];
+                        // 1e-15: rounding of the sums.
+                        assert!(h * spread - m.abs() >= -1e-15, "{i} {j} at {q:?}");
+                    }
+                }
+            }
+        }
+        assert!(held > 100, "the condition should hold for many: {held}");
     }
 
     #[test]
