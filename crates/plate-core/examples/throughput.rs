@@ -6,7 +6,9 @@
 //! e.g. under `perf record`).
 //!
 //! Prints three figures, each the best of several repeats (the least
-//! disturbed by other load on the machine):
+//! disturbed by other load on the machine); the batch figures also from the
+//! process's CPU time over the thread count, which is what they reach on
+//! otherwise idle cores:
 //! - **step**: one 1 ms step of the paper's disk at the default patch during
 //!   the rotation experiment (X = 8 sin 10πt mm, Θ = −12 sin 10πt deg, from
 //!   rest at (50, 0) mm, restarting every 2 s of motion), on one thread, with
@@ -46,6 +48,47 @@ fn best_of(repeats: usize, mut f: impl FnMut()) -> f64 {
             t0.elapsed().as_secs_f64()
         })
         .fold(f64::INFINITY, f64::min)
+}
+
+/// CPU time of this process so far (user + system, all threads) \[s\], from
+/// `/proc/self/stat` (Linux; None elsewhere). Its ticks are USER_HZ = 100
+/// per second on Linux.
+fn process_cpu_s() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // Fields after the command name (which is in parentheses and may hold
+    // spaces): state is field 3, utime 14 and stime 15.
+    let rest = &stat[stat.rfind(')')? + 2..];
+    let fields: Vec<&str> = rest.split_whitespace().collect();
+    let ticks = |i: usize| fields.get(i - 3)?.parse::<u64>().ok();
+    Some((ticks(14)? + ticks(15)?) as f64 / 100.0)
+}
+
+/// A batch figure: `steps` plant steps done `repeats` times, the best wall
+/// time, and the CPU time of all repeats over `threads` (what the batch
+/// takes on otherwise idle cores: on a loaded machine the wall time also
+/// counts waiting for a core). Returns (wall, CPU) throughput \[steps/s\].
+fn batch_rates(repeats: usize, threads: usize, mut run: impl FnMut() -> u64) -> (f64, Option<f64>) {
+    let cpu0 = process_cpu_s();
+    let mut steps = 0;
+    let mut total = 0;
+    let wall = best_of(repeats, || {
+        steps = run();
+        total += steps;
+    });
+    let cpu = match (cpu0, process_cpu_s()) {
+        (Some(a), Some(b)) if b > a => Some(total as f64 / ((b - a) / threads as f64)),
+        _ => None,
+    };
+    (steps as f64 / wall, cpu)
+}
+
+/// "1.23 M plant steps/s (wall), 1.45 M/s on idle cores (CPU time)".
+fn rates_text(wall: f64, cpu: Option<f64>) -> String {
+    let cpu = cpu.map_or_else(
+        || "CPU time not available".to_string(),
+        |c| format!("{:.2} M/s on otherwise idle cores (CPU time)", c / 1e6),
+    );
+    format!("{:.2} M plant steps/s (wall), {cpu}", wall / 1e6)
 }
 
 /// Runs `job(i)` for `i` in `0..n` on `threads` scoped threads, contiguous
@@ -137,21 +180,19 @@ fn main() {
     let mut rng = Rng::new(2024);
     let mus: Vec<f64> = (0..n).map(|_| 0.5 + 0.2 * rng.uniform()).collect();
     let open_steps = 1000;
-    let mut total = 0;
-    let open_s = best_of(repeats, || {
-        total = parallel(n_open, threads, |i| {
+    let (open_wall, open_cpu) = batch_rates(repeats, threads, || {
+        parallel(n_open, threads, |i| {
             let mut p = ModelParams::paper_disk();
             p.object.mu = mus[i];
             let mut m = Model::new(p).expect("model");
             let r = rollout(&mut m, &traj, start, h, open_steps).expect("rollout");
             (r.object.len() - 1) as u64
-        });
+        })
     });
     if wanted("open") {
         println!(
-            "open-loop batch (simulate_batch's work: {n} x 1 s rotation experiment, {threads} threads): \
-         {:.2} M plant steps/s",
-            total as f64 / open_s / 1e6
+            "open-loop batch (simulate_batch's work: {n} x 1 s rotation experiment, {threads} threads): {}",
+            rates_text(open_wall, open_cpu)
         );
     }
 
@@ -176,8 +217,8 @@ fn main() {
         stop_after_done_ticks: None,
         record: false,
     };
-    let closed_s = best_of(repeats, || {
-        total = parallel(n_closed, threads, |i| {
+    let (closed_wall, closed_cpu) = batch_rates(repeats, threads, || {
+        parallel(n_closed, threads, |i| {
             let mut p = mp.clone();
             p.object.mu = runs[i].1;
             let mut m = Model::new(p).expect("model");
@@ -190,13 +231,12 @@ fn main() {
             run_closed_loop(&mut m, &mut ctrl, &mut sensor, runs[i].0, &options)
                 .expect("run")
                 .ticks
-        });
+        })
     });
     if wanted("closed") {
         println!(
-            "closed-loop batch (run_batch's work: {n} x 1 s, paper controller, {threads} threads): \
-         {:.2} M plant steps/s",
-            total as f64 / closed_s / 1e6
+            "closed-loop batch (run_batch's work: {n} x 1 s, paper controller, {threads} threads): {}",
+            rates_text(closed_wall, closed_cpu)
         );
     }
 }
