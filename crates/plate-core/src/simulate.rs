@@ -36,19 +36,77 @@ pub fn rollout(
         object: Vec::with_capacity(steps + 1),
         status: Vec::with_capacity(steps + 1),
     };
-    let mut state = initial;
     out.t.push(0.0);
     out.plate.push(traj.state_at(0.0));
-    out.object.push(state);
+    out.object.push(initial);
     out.status.push(ContactStatus::Stick);
+    step_through(model, traj, initial, h, steps, |t, plate, state, status| {
+        out.t.push(t);
+        out.plate.push(*plate);
+        out.object.push(*state);
+        out.status.push(status);
+    })?;
+    Ok(out)
+}
+
+/// The last sample of [`rollout`] (the same bits), without keeping the
+/// others: the object's final state and the status of the last step (Stick
+/// for `steps` = 0). Allocation-free.
+pub fn rollout_final(
+    model: &mut Model,
+    traj: &dyn PlateTrajectory,
+    initial: ObjectState,
+    h: f64,
+    steps: usize,
+) -> Result<(ObjectState, ContactStatus)> {
+    initial.validate()?;
+    let mut last = (initial, ContactStatus::Stick);
+    step_through(model, traj, initial, h, steps, |_, _, state, status| {
+        last = (*state, status);
+    })?;
+    Ok(last)
+}
+
+/// The stepping of [`rollout`]: `sample(t, plate, state, status)` after each
+/// step.
+fn step_through(
+    model: &mut Model,
+    traj: &dyn PlateTrajectory,
+    initial: ObjectState,
+    h: f64,
+    steps: usize,
+    mut sample: impl FnMut(f64, &PlateState, &ObjectState, ContactStatus),
+) -> Result<()> {
+    let mut state = initial;
     for k in 1..=steps {
         let t = k as f64 * h;
         let plate = traj.state_at(t);
         let report = model.step(&mut state, &plate, h)?;
-        out.t.push(t);
-        out.plate.push(plate);
-        out.object.push(state);
-        out.status.push(report.status);
+        sample(t, &plate, &state, report.status);
     }
-    Ok(out)
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{ModelParams, Sinusoid};
+
+    #[test]
+    fn the_final_state_alone_is_the_rollouts_last_sample() {
+        // Bit for bit: the same steps, only not kept. Through stick, slip
+        // and the start from rest (the paper's rotation motion, 0.6 s).
+        let traj = Sinusoid::new(0.008, -0.2, 5.0, 0.0, 0.0).unwrap();
+        let start = ObjectState::at_rest(0.05, 0.0, 0.0);
+        for steps in [0, 1, 600] {
+            let mut a = Model::new(ModelParams::paper_disk()).unwrap();
+            let mut b = a.clone();
+            let r = rollout(&mut a, &traj, start, 1e-3, steps).unwrap();
+            let (state, status) = rollout_final(&mut b, &traj, start, 1e-3, steps).unwrap();
+            let last = r.object[steps];
+            let bits = |s: &ObjectState| [s.x, s.y, s.theta, s.vx, s.vy, s.omega].map(f64::to_bits);
+            assert_eq!(bits(&state), bits(&last), "{steps} steps");
+            assert_eq!(status, r.status[steps]);
+        }
+    }
 }

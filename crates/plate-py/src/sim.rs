@@ -3,7 +3,7 @@
 
 use numpy::ndarray::{Array1, Array2, Array3};
 use numpy::{IntoPyArray, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
-use plate_core::simulate::{Rollout, rollout};
+use plate_core::simulate::{Rollout, rollout, rollout_final};
 use plate_core::{ContactStatus, Model, ModelParams};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -194,10 +194,28 @@ pub fn simulate_batch<'py>(
         map_indexed_interruptible(py, n, threads, block, |i| -> Result<Kept, CoreFailure> {
             let mut p = params.clone();
             p.object.mu = mus[i];
+            if !keep && i > 0 {
+                // Final samples only (the same bits as a kept rollout's last).
+                let mut model = Model::new(p)?;
+                let (o, s) = rollout_final(
+                    &mut model,
+                    traj.as_dyn(),
+                    conv::object_state(starts[i]),
+                    h,
+                    steps,
+                )?;
+                return Ok((
+                    Vec::new(),
+                    Vec::new(),
+                    vec![conv::object_row(&o)],
+                    vec![status_code(s)],
+                ));
+            }
             let r = one_rollout(&p, &traj, starts[i], h, steps)?;
             let st: Vec<u8> = r.status.iter().map(|s| status_code(*s)).collect();
             let obj: Vec<[f64; 6]> = r.object.iter().map(conv::object_row).collect();
-            // Only rollout 0 hands back t and the plate (the same for all).
+            // Only rollout 0 hands back t and the plate (the same for all),
+            // so it runs in full even when only final samples are kept.
             let (t, plate) = if i == 0 {
                 (r.t, r.plate.iter().map(conv::plate_row).collect())
             } else {
