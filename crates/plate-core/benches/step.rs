@@ -11,7 +11,7 @@
 //! 80 × 4 mm stick of 20 g along x_m at its default patch (320 cells, 4
 //! across its width), the cost of resolving an elongated object.
 //!
-//! The target is ≤ 2 µs per step for the disk (≥ 500× real time on a 2-core
+//! The target is ≤ 1 µs per step for the disk (≥ 1000× real time on a 2-core
 //! machine).
 
 use std::hint::black_box;
