@@ -150,42 +150,48 @@ fn dissipation(cells: &FrictionCells<'_>, z: [f64; 3]) -> f64 {
 }
 
 /// Solves a symmetric positive definite 3×3 system `a x = b` (upper triangle
-/// `a = [a00, a01, a02, a11, a12, a22]`) by Cholesky. None if not SPD.
+/// `a = [a00, a01, a02, a11, a12, a22]`) by the square-root-free Cholesky
+/// factorisation a = L D Lᵀ (no square roots, three divisions: a short
+/// dependency chain, as it sits between two passes over the cells). None if
+/// not SPD.
 fn solve_spd3(a: [f64; 6], b: [f64; 3]) -> Option<[f64; 3]> {
-    let l00 = a[0];
-    if !math::is_positive(l00) {
+    let d0 = a[0];
+    if !math::is_positive(d0) {
         return None;
     }
-    let l00 = math::sqrt(l00);
-    let l10 = a[1] / l00;
-    let l20 = a[2] / l00;
-    let d1 = a[3] - l10 * l10;
+    let l10 = a[1] / d0;
+    let l20 = a[2] / d0;
+    let d1 = a[3] - l10 * a[1];
     if !math::is_positive(d1) {
         return None;
     }
-    let l11 = math::sqrt(d1);
-    let l21 = (a[4] - l20 * l10) / l11;
-    let d2 = a[5] - l20 * l20 - l21 * l21;
+    let e21 = a[4] - l20 * a[1];
+    let l21 = e21 / d1;
+    let d2 = a[5] - l20 * a[2] - l21 * e21;
     if !math::is_positive(d2) {
         return None;
     }
-    let l22 = math::sqrt(d2);
-    let y0 = b[0] / l00;
-    let y1 = (b[1] - l10 * y0) / l11;
-    let y2 = (b[2] - l20 * y0 - l21 * y1) / l22;
-    let x2 = y2 / l22;
-    let x1 = (y1 - l21 * x2) / l11;
-    let x0 = (y0 - l10 * x1 - l20 * x2) / l00;
+    // L y = b, D w = y, Lᵀ x = w.
+    let y0 = b[0];
+    let y1 = b[1] - l10 * y0;
+    let y2 = b[2] - l20 * y0 - l21 * y1;
+    let x2 = y2 / d2;
+    let x1 = y1 / d1 - l21 * x2;
+    let x0 = y0 / d0 - l10 * x1 - l20 * x2;
     Some([x0, x1, x2])
 }
 
 /// The implicit friction step with its warm-start memory (the last slip
-/// velocity and the last centre of rotation of the stick test). The memory
-/// only chooses starting points; the answer is the problem's unique minimiser.
+/// velocity and friction impulses, and the last centre of rotation of the
+/// stick test). The memory only chooses starting points; the answer is the
+/// problem's unique minimiser.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FrictionSolver {
     params: SolverParams,
     last_slip: [f64; 3],
+    /// The friction's velocity change z_free − z of the last two slip steps,
+    /// the last first (the older only while the object slid both times).
+    impulses: [Option<[f64; 3]>; 2],
     last_centre: [[f64; 2]; 2],
 }
 
@@ -195,6 +201,7 @@ impl FrictionSolver {
         Self {
             params,
             last_slip: [0.0; 3],
+            impulses: [None; 2],
             last_centre: [[0.0; 2]; 2],
         }
     }
@@ -202,7 +209,22 @@ impl FrictionSolver {
     /// Forgets the warm-start memory.
     pub fn reset(&mut self) {
         self.last_slip = [0.0; 3];
+        self.impulses = [None; 2];
         self.last_centre = [[0.0; 2]; 2];
+    }
+
+    /// Remembers a slip step's outcome `z` (from `z_free`).
+    fn remember_slip(&mut self, z_free: [f64; 3], z: [f64; 3]) {
+        let impulse = [z_free[0] - z[0], z_free[1] - z[1], z_free[2] - z[2]];
+        let slid_before = self.last_slip != [0.0; 3];
+        self.impulses = [Some(impulse), self.impulses[0].filter(|_| slid_before)];
+        self.last_slip = z;
+    }
+
+    /// Forgets the slip memory (the object stuck).
+    fn remember_stick(&mut self) {
+        self.last_slip = [0.0; 3];
+        self.impulses = [None; 2];
     }
 
     /// One step: the minimiser of `½|z − z_free|²_M + h Σ cᵢ|uᵢ(z)|` with
@@ -216,7 +238,7 @@ impl FrictionSolver {
     ) -> FrictionStep {
         let (total, mx, my) = limit_sums(cells);
         if !math::is_positive(total) {
-            self.last_slip = z_free;
+            self.remember_slip(z_free, z_free);
             return FrictionStep {
                 z: z_free,
                 stuck: false,
@@ -230,17 +252,38 @@ impl FrictionSolver {
             mass[2] * z_free[2],
         ];
         let mut iterations = 0;
-        // While sliding, the last slip velocity is the natural start: if it
-        // already beats f(0) = ½ z_freeᵀ M z_free, V = 0 is not the
-        // minimiser, so the object slips, and Newton goes on from there with
-        // the pass it has just made.
+        // While sliding, the start is the last slip velocity moved by the
+        // change of the free velocity and of the friction's velocity change
+        // (extrapolated linearly from the last two steps): friction varies
+        // smoothly while the object slides, so Newton usually needs one step
+        // fewer from here than from the last velocity itself (two passes
+        // over the cells instead of three in most slip steps of the rotation
+        // experiment). If the start already beats
+        // f(0) = ½ z_freeᵀ M z_free, V = 0 is not the minimiser, so the
+        // object slips, and Newton goes on from there with the pass it has
+        // just made.
         let f_zero = 0.5 * dot(w, z_free);
         let mut start = None;
-        if self.last_slip != [0.0; 3] {
-            let parts = objective(cells, mass, z_free, h, self.last_slip);
+        if self.last_slip != [0.0; 3]
+            && let Some(last) = self.impulses[0]
+        {
+            let impulse = match self.impulses[1] {
+                Some(before) => [
+                    2.0 * last[0] - before[0],
+                    2.0 * last[1] - before[1],
+                    2.0 * last[2] - before[2],
+                ],
+                None => last,
+            };
+            let guess = [
+                z_free[0] - impulse[0],
+                z_free[1] - impulse[1],
+                z_free[2] - impulse[2],
+            ];
+            let parts = objective(cells, mass, z_free, h, guess);
             iterations += 1;
             if parts.0 < f_zero {
-                start = Some((self.last_slip, parts));
+                start = Some((guess, parts));
             }
         }
         let (z0, parts) = match start {
@@ -254,7 +297,7 @@ impl FrictionSolver {
                 &mut iterations,
             ) {
                 None => {
-                    self.last_slip = [0.0; 3];
+                    self.remember_stick();
                     return FrictionStep {
                         z: [0.0; 3],
                         stuck: true,
@@ -270,7 +313,7 @@ impl FrictionSolver {
             },
         };
         let (z, converged, it) = self.newton(cells, mass, z_free, h, z0, parts);
-        self.last_slip = z;
+        self.remember_slip(z_free, z);
         FrictionStep {
             z,
             stuck: false,
@@ -309,7 +352,7 @@ impl FrictionSolver {
                 .slip_direction(static_cells, w, h, total, centroid, &mut iterations)
                 .is_none()
             {
-                self.last_slip = [0.0; 3];
+                self.remember_stick();
                 return FrictionStep {
                     z: [0.0; 3],
                     stuck: true,
@@ -347,6 +390,18 @@ impl FrictionSolver {
         if moment == 0.0 {
             return None;
         }
+        // A cheap sufficient condition first. With G = Σcᵢ|ρᵢ − ρ̄| and
+        // r = |q − ρ̄|, Σcᵢ|ρᵢ − q| ≥ max(G − Σc r, Σc r) (triangle
+        // inequality, Jensen), so Φ(q) ≥ h max(G − Σc r, Σc r) − |w_t| r −
+        // |M_c|, whose least value over r (at r = G / 2Σc) is
+        // G (hΣc − |w_t|) / 2Σc − |M_c|. Where that is not negative, no
+        // centre can fail: the object sticks (held with a moment well inside
+        // its friction moment: most stick steps). The margin covers the
+        // rounding of G.
+        let slack = h * total - wt;
+        if holds_moment(cells, moment, slack, total, centroid) {
+            return None;
+        }
         let s = if moment > 0.0 { 1.0 } else { -1.0 };
         let slot = if s > 0.0 { 0 } else { 1 };
         let mut q = self.last_centre[slot];
@@ -373,7 +428,10 @@ impl FrictionSolver {
                     let dy = q[1] - y[l];
                     let r = math::sqrt(dx * dx + dy * dy);
                     g[l] += c[l] * r;
-                    near[l] = near[l].min(if c[l] > 0.0 { r } else { f64::INFINITY });
+                    // (A select, not f64::min: the same for these
+                    // non-NaN values, and it vectorises.)
+                    let loaded = if c[l] > 0.0 { r } else { f64::INFINITY };
+                    near[l] = if loaded < near[l] { loaded } else { near[l] };
                     let inv = if r > 1e-15 { 1.0 / r } else { 0.0 };
                     let k = c[l] * inv;
                     g0[l] += k * dx;
@@ -408,7 +466,6 @@ impl FrictionSolver {
         // like A|q − ρ̄| − |M_c| with A = hΣc − |w_t| (Jensen), so the
         // minimiser lies within R = (Φ(q) + |M_c|)/A of ρ̄, and convexity
         // gives min Φ ≥ Φ(q) − |∇Φ(q)| (R + |q − ρ̄|).
-        let slack = h * total - wt;
         let certified = |q: [f64; 2], val: f64, grad: [f64; 2]| -> bool {
             let reach = (val + moment.abs()) / slack + math::hypot(q[0] - cx, q[1] - cy);
             math::is_positive(slack) && val - math::hypot(grad[0], grad[1]) * reach >= 0.0
@@ -504,6 +561,15 @@ impl FrictionSolver {
         let mut iterations = 0;
         for _ in 0..self.params.max_iterations {
             iterations += 1;
+            // Newton that has not converged in a few steps is usually
+            // circling a kink: the object turns about one cell's point
+            // (uⱼ = 0), where the objective is not differentiable. Test that
+            // point exactly now and then.
+            if iterations % KINK_TEST_EVERY == 0
+                && let Some(zk) = kink_minimiser(cells, mass, z_free, h, z)
+            {
+                return (zk, true, iterations);
+            }
             let Some(step) = solve_spd3(hess, [-grad[0], -grad[1], -grad[2]]) else {
                 return (z, false, iterations);
             };
@@ -557,6 +623,89 @@ impl FrictionSolver {
         }
         (z, false, iterations)
     }
+}
+
+/// How often (in Newton iterations) the primal Newton tests whether the
+/// minimiser is a kink ([`kink_minimiser`]); a smooth minimiser takes 2–4.
+const KINK_TEST_EVERY: u32 = 4;
+
+/// The minimiser of the objective if it is a turn about the point of the
+/// cell j nearest to the rotation centre of `z` (the cell with the smallest
+/// |uⱼ(z)|), else None.
+///
+/// Turning about cell j means z = t dⱼ with dⱼ = (ρⱼy, −ρⱼx, 1), where
+/// |uᵢ(t dⱼ)| = |t| |ρᵢ − ρⱼ|, so along that line the objective is
+/// ½ a t² − b t + h |t| G + const (a = dⱼᵀMdⱼ, b = dⱼᵀM z_free,
+/// G = Σ cᵢ|ρᵢ − ρⱼ|), minimised in closed form. The point is the minimiser
+/// of the whole problem iff the rest of the optimality condition holds with
+/// cell j's subgradient: the residual r = M(z − z_free) − h wᵢ≠ⱼ(z) (its
+/// component along dⱼ is zero by the line's optimality) has a translational
+/// part within cell j's limit, |(r_x, r_y)| ≤ h cⱼ.
+fn kink_minimiser(
+    cells: &FrictionCells<'_>,
+    mass: [f64; 3],
+    z_free: [f64; 3],
+    h: f64,
+    z: [f64; 3],
+) -> Option<[f64; 3]> {
+    let n = cells.limit.len().min(cells.x.len()).min(cells.y.len());
+    let (mut j, mut best) = (None, f64::INFINITY);
+    for i in 0..n {
+        let ux = z[0] - z[2] * cells.y[i];
+        let uy = z[1] + z[2] * cells.x[i];
+        let u2 = ux * ux + uy * uy;
+        if cells.limit[i] > 0.0 && u2 < best {
+            (j, best) = (Some(i), u2);
+        }
+    }
+    let j = j?;
+    let (xj, yj, cj) = (cells.x[j], cells.y[j], cells.limit[j]);
+    let d = [yj, -xj, 1.0];
+    let a = mass[0] * d[0] * d[0] + mass[1] * d[1] * d[1] + mass[2];
+    let b = mass[0] * d[0] * z_free[0] + mass[1] * d[1] * z_free[1] + mass[2] * z_free[2];
+    let mut g = 0.0;
+    for i in 0..n {
+        g += cells.limit[i] * math::hypot(cells.x[i] - xj, cells.y[i] - yj);
+    }
+    let excess = math::abs(b) - h * g;
+    if !math::is_positive(excess) {
+        // t = 0: no turn at all (the stick test decides that case).
+        return None;
+    }
+    let t = if b > 0.0 { excess / a } else { -excess / a };
+    // uⱼ(zk) is exactly zero: fl(t·yⱼ) − fl(t·yⱼ) and −fl(t·xⱼ) + fl(t·xⱼ).
+    let zk = [t * yj, -(t * xj), t];
+    let w = sliding_wrench(cells, zk);
+    let r = [
+        mass[0] * (zk[0] - z_free[0]) - h * w[0],
+        mass[1] * (zk[1] - z_free[1]) - h * w[1],
+    ];
+    (math::hypot(r[0], r[1]) <= h * cj).then_some(zk)
+}
+
+/// The cheap sufficient stick condition of the stick test: whether the
+/// moment `moment` about the pressure centroid (with `slack` = hΣc − |w_t|,
+/// `total` = Σc) satisfies |M_c| ≤ G·slack / 2Σc, G = Σcᵢ|ρᵢ − ρ̄|
+/// ([`FrictionSolver::slip_direction`] derives it).
+fn holds_moment(
+    cells: &FrictionCells<'_>,
+    moment: f64,
+    slack: f64,
+    total: f64,
+    centroid: [f64; 2],
+) -> bool {
+    if !math::is_positive(slack) {
+        return false;
+    }
+    let mut g = [0.0; LANES];
+    for_each_group(cells, |x, y, c| {
+        for l in 0..LANES {
+            let (dx, dy) = (x[l] - centroid[0], y[l] - centroid[1]);
+            g[l] += c[l] * math::sqrt(dx * dx + dy * dy);
+        }
+    });
+    let spread = lane_sum(g);
+    math::abs(moment) <= (1.0 - 1e-9) * 0.5 * spread * slack / total
 }
 
 /// Σcᵢ and the first moments Σcᵢρᵢ of the limits (the pressure centroid the
@@ -725,6 +874,107 @@ mod tests {
             let res = mass[k] * (r.z[k] - zf[k]) - h * w[k];
             assert!(res.abs() < 1e-12, "component {k}: {res}");
         }
+    }
+
+    #[test]
+    fn a_turn_about_a_heavily_loaded_cell_is_found_exactly() {
+        // A pivot cell carrying more than all the others together: for a
+        // free velocity that turns about it, the others' friction can never
+        // move it (its limit exceeds their whole force), so the minimiser
+        // turns exactly about the pivot, a kink of the objective where plain
+        // Newton circles without meeting its tolerance.
+        let (mut x, mut y, mut l) = ring(12, 0.05); // Σc = 1.2 N
+        let (px, py) = (0.3, 0.1);
+        x.push(px);
+        y.push(py);
+        l.push(2.0);
+        let cells = FrictionCells {
+            x: &x,
+            y: &y,
+            limit: &l,
+        };
+        let mut s = FrictionSolver::new(SolverParams::default());
+        let h = 1e-3;
+        let mass = [0.048, 0.048, 0.02];
+        let t0 = 2.0;
+        let zf = [t0 * py, -t0 * px, t0];
+        let r = s.solve(&cells, mass, zf, h);
+        assert!(!r.stuck && r.converged, "{r:?}");
+        assert!(r.iterations <= 12, "{r:?}");
+        // On the pivot's line (exactly: its slip velocity is zero), and
+        // optimal there: the line's 1-D condition in closed form.
+        let z = r.z;
+        assert_eq!(z[0] - z[2] * py, 0.0, "{z:?}");
+        assert_eq!(z[1] + z[2] * px, 0.0, "{z:?}");
+        let g: f64 = (0..x.len())
+            .map(|i| l[i] * math::hypot(x[i] - px, y[i] - py))
+            .sum();
+        let a = mass[0] * py * py + mass[1] * px * px + mass[2];
+        let b = mass[0] * py * zf[0] - mass[1] * px * zf[1] + mass[2] * zf[2];
+        let t = (b - h * g) / a;
+        // 1e-12 relative: rounding of the sums.
+        assert!((z[2] - t).abs() < 1e-12 * t.abs(), "{} vs {t}", z[2]);
+        // And the rest of the optimality condition: the pivot's friction
+        // (at most h·c) balances the translational residual.
+        let w = sliding_wrench(&cells, z);
+        let res = [
+            mass[0] * (z[0] - zf[0]) - h * w[0],
+            mass[1] * (z[1] - zf[1]) - h * w[1],
+        ];
+        assert!(math::hypot(res[0], res[1]) <= h * 2.0);
+    }
+
+    #[test]
+    fn the_cheap_stick_condition_never_holds_a_wrench_that_slips() {
+        // Wherever the cheap condition says stick, Φ(q) ≥ 0 on a fine grid
+        // of rotation centres (both senses): no centre the exact test would
+        // find can fail. Off-centre, uneven loads; wrenches from zero to
+        // past the limit surface.
+        let (mut x, mut y, mut l) = ring(9, 0.0);
+        for (i, c) in l.iter_mut().enumerate() {
+            *c = 0.02 + 0.01 * (i % 5) as f64;
+        }
+        x.push(0.5);
+        y.push(-0.2);
+        l.push(0.3);
+        let cells = FrictionCells {
+            x: &x,
+            y: &y,
+            limit: &l,
+        };
+        let h = 1e-3;
+        let (total, mx, my) = limit_sums(&cells);
+        let centroid = [mx / total, my / total];
+        let g: f64 = (0..x.len())
+            .map(|k| l[k] * math::hypot(x[k] - centroid[0], y[k] - centroid[1]))
+            .sum();
+        let mut held = 0;
+        for i in 0..40 {
+            for j in 0..40 {
+                let a = 2.0 * core::f64::consts::PI * i as f64 / 40.0;
+                let ft = h * total * 1.1 * j as f64 / 40.0;
+                let (wx, wy) = (ft * math::cos(a), ft * math::sin(a));
+                let moment = h * g * math::sin(3.0 * a + 0.1 * j as f64);
+                let wn = moment - wx * centroid[1] + wy * centroid[0];
+                let slack = h * total - math::hypot(wx, wy);
+                if !holds_moment(&cells, moment, slack, total, centroid) {
+                    continue;
+                }
+                held += 1;
+                for u in -60..=60 {
+                    for v in -60..=60 {
+                        let q = [u as f64 * 0.05, v as f64 * 0.05];
+                        let spread: f64 = (0..x.len())
+                            .map(|k| l[k] * math::hypot(x[k] - q[0], y[k] - q[1]))
+                            .sum();
+                        let m = wn + wx * q[1] - wy * q[0];
+                        // 1e-15: rounding of the sums.
+                        assert!(h * spread - m.abs() >= -1e-15, "{i} {j} at {q:?}");
+                    }
+                }
+            }
+        }
+        assert!(held > 100, "the condition should hold for many: {held}");
     }
 
     #[test]

@@ -180,6 +180,9 @@ pub struct Model {
     mass: MassProperties,
     patch: ContactPatch,
     length: f64,
+    /// A bound on every cell's distance from the centre of mass, with room
+    /// for the rounding of the rotated offsets \[m\].
+    reach: f64,
     solver: FrictionSolver,
     fallen: bool,
     rx: Vec<f64>,
@@ -231,7 +234,11 @@ impl Model {
         params.validate()?;
         let patch = ContactPatch::new(&params.object.shape, params.resolution)?;
         let n = patch.len();
+        let reach = (0..n)
+            .map(|i| math::hypot(patch.x[i], patch.y[i]))
+            .fold(0.0, f64::max);
         Ok(Self {
+            reach: reach * (1.0 + 1e-9),
             mass: params.object.mass_properties(),
             length: params.object.shape.bounding_radius(),
             solver: FrictionSolver::new(params.solver),
@@ -322,24 +329,43 @@ impl Model {
         let (s, c) = math::sin_cos(state.theta);
         let n = self.patch.len();
         let inv_l = 1.0 / l;
-        let cells = self.patch.x[..n].iter().zip(&self.patch.y[..n]);
-        let out = self.rx[..n]
-            .iter_mut()
-            .zip(&mut self.ry[..n])
-            .zip(&mut self.sx[..n])
-            .zip(&mut self.sy[..n])
-            .zip(&mut self.on_plate[..n]);
-        let mut all_on = true;
-        for ((&bx, &by), ((((rx, ry), sx), sy), on)) in cells.zip(out) {
-            let x = c * bx - s * by;
-            let y = s * bx + c * by;
-            *rx = x;
-            *ry = y;
-            *sx = x * inv_l;
-            *sy = y * inv_l;
-            *on = geometry.contains(state.x + x, state.y + y);
-            all_on &= *on;
+        // Rotated offsets (m) and the solver's scaled ones, in groups of
+        // four so that the pass vectorises.
+        let rotate = |bx: f64, by: f64| (c * bx - s * by, s * bx + c * by);
+        let (bxg, bxt) = self.patch.x[..n].as_chunks::<4>();
+        let (byg, byt) = self.patch.y[..n].as_chunks::<4>();
+        let (rxg, rxt) = self.rx[..n].as_chunks_mut::<4>();
+        let (ryg, ryt) = self.ry[..n].as_chunks_mut::<4>();
+        let (sxg, sxt) = self.sx[..n].as_chunks_mut::<4>();
+        let (syg, syt) = self.sy[..n].as_chunks_mut::<4>();
+        let groups = bxg.iter().zip(byg).zip(rxg).zip(ryg).zip(sxg).zip(syg);
+        for (((((bx, by), rx), ry), sx), sy) in groups {
+            for k in 0..4 {
+                let (x, y) = rotate(bx[k], by[k]);
+                (rx[k], ry[k]) = (x, y);
+                (sx[k], sy[k]) = (x * inv_l, y * inv_l);
+            }
         }
+        let tail = bxt.iter().zip(byt).zip(rxt).zip(ryt).zip(sxt).zip(syt);
+        for (((((&bx, &by), rx), ry), sx), sy) in tail {
+            let (x, y) = rotate(bx, by);
+            (*rx, *ry) = (x, y);
+            (*sx, *sy) = (x * inv_l, y * inv_l);
+        }
+        // Every cell is within `reach` of the centre of mass, so with that
+        // disk on the plate every cell is (the usual case, no per-cell test).
+        let r = self.reach;
+        let all_on = (geometry.contains(state.x - r, state.y - r)
+            && geometry.contains(state.x + r, state.y + r))
+            || {
+                let mut all = true;
+                let cells = self.rx[..n].iter().zip(&self.ry[..n]);
+                for ((&x, &y), on) in cells.zip(&mut self.on_plate[..n]) {
+                    *on = geometry.contains(state.x + x, state.y + y);
+                    all &= *on;
+                }
+                all
+            };
         // The non-contact specific force is affine in the offset ρ (with the
         // point's velocity V_t + ω ẑ×ρ): sample it at ρ = 0, L x̂, L ŷ.
         let com_height = self.params.object.com_height;
@@ -359,8 +385,7 @@ impl Model {
             beta_x: -(bx.z - b0.z) / l,
             beta_y: -(by.z - b0.z) / l,
         };
-        let th = state.theta;
-        let (i_x, i_y, i_xy) = (self.mass.i_x(th), self.mass.i_y(th), self.mass.i_xy(th));
+        let [i_x, i_y, i_xy] = self.mass.heading_moments_sin_cos(s, c);
         // With thickness the contact's in-plane force F, applied at the plane,
         // h below the centre of mass, tilts the pressure. First F of sticking,
         // −m b_t(0); after a slip, the friction force of the step.
