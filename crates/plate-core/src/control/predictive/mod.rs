@@ -68,8 +68,8 @@ use segments::SegmentCtx;
 /// closed-loop tests on the paper's disk were run with.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PredictiveTuning {
-    /// Model steps of planning per tick (default 32, range 1..=1000): the
-    /// tick's compute budget (about 1.7 µs a step for the paper's disk).
+    /// Model steps of planning per tick (default 64, range 1..=1000): the
+    /// tick's compute budget (about 1 µs a step for the paper's disk).
     pub steps_per_tick: u32,
     /// Rotation: frequency of the X and Θ sinusoids \[Hz\] (default 5, range (0, 20]).
     pub rot_frequency: f64,
@@ -162,7 +162,7 @@ pub struct PredictiveTuning {
 impl Default for PredictiveTuning {
     fn default() -> Self {
         PredictiveTuning {
-            steps_per_tick: 32,
+            steps_per_tick: 64,
             rot_frequency: 5.0,
             rot_x_amplitude: 0.0145,
             rot_theta_max: 14.0_f64.to_radians(),
