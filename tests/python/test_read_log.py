@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import json
 import os
+import struct
 import subprocess
 from collections import defaultdict
 from pathlib import Path
@@ -170,10 +171,11 @@ def test_truncated_log_reads_to_the_last_complete_chunk(log_path: Path, tmp_path
     log = hp.read_log(cut)
     assert not log.complete and log.stopped_early
     # The official linear reader stops with an error at the cut chunk, after
-    # yielding every message of the complete chunks before it.
+    # yielding every message of the complete chunks before it (an McapError,
+    # or struct.error when the cut falls inside a record's length field).
     times: dict[str, list[int]] = defaultdict(list)
     with open(cut, "rb") as f:
-        with pytest.raises(McapError):
+        with pytest.raises((McapError, struct.error)):
             for _, channel, message in NonSeekingReader(f).iter_messages(log_time_order=False):
                 times[channel.topic].append(message.log_time)
     full = hp.read_log(log_path)
