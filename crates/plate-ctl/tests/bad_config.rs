@@ -82,7 +82,7 @@ fn bad_configs_exit_2_with_the_right_message() {
             &["controller.kind", "\"mpc\"", "\"predictive\" or \"paper\""],
         ),
         (
-            "steps_per_tick = 64",
+            "steps_per_tick = 48",
             "steps_per_tick = 0",
             &["controller.steps_per_tick", "0", "between 1 and 1000"],
         ),

@@ -67,7 +67,7 @@ fn chaos_run(dir: &Path, faults: Faults) -> Outcome {
     let text = std::fs::read_to_string(&cfg)
         .unwrap()
         .replacen("kind = \"predictive\"", "kind = \"paper\"", 1)
-        .replacen("steps_per_tick = 64", "", 1);
+        .replacen("steps_per_tick = 48", "", 1);
     std::fs::write(&cfg, text).unwrap();
     let log_path = dir.join("chaos.mcap");
     let url = format!("udp://127.0.0.1:{}", proxy.port);

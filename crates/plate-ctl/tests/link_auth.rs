@@ -47,7 +47,7 @@ fn keyed_config(dir: &Path, hex: Option<&str>) -> PathBuf {
     let mut text = paper_text()
         .replacen("reply_wait_us = 600.0", "reply_wait_us = 900.0", 1)
         .replacen("kind = \"predictive\"", "kind = \"paper\"", 1)
-        .replacen("steps_per_tick = 64", "", 1);
+        .replacen("steps_per_tick = 48", "", 1);
     if let Some(h) = hex {
         std::fs::write(dir.join("plant.key"), format!("{h}\n")).unwrap();
         text.push_str("\n[link]\nkey_file = \"plant.key\"\n");

@@ -68,7 +68,7 @@ use segments::SegmentCtx;
 /// closed-loop tests on the paper's disk were run with.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PredictiveTuning {
-    /// Model steps of planning per tick (default 64, range 1..=1000): the
+    /// Model steps of planning per tick (default 48, range 1..=1000): the
     /// tick's compute budget (about 1 µs a step for the paper's disk).
     pub steps_per_tick: u32,
     /// Rotation: frequency of the X and Θ sinusoids \[Hz\] (default 5, range (0, 20]).
@@ -162,7 +162,7 @@ pub struct PredictiveTuning {
 impl Default for PredictiveTuning {
     fn default() -> Self {
         PredictiveTuning {
-            steps_per_tick: 64,
+            steps_per_tick: 48,
             rot_frequency: 5.0,
             rot_x_amplitude: 0.0145,
             rot_theta_max: 14.0_f64.to_radians(),
