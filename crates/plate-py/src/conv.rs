@@ -223,19 +223,7 @@ pub fn trajectory(obj: &Bound<'_, PyAny>) -> PyResult<Trajectory> {
                     ),
                 ));
             }
-            let states: Vec<PlateState> = a
-                .rows()
-                .into_iter()
-                .map(|r| PlateState {
-                    x: r[0],
-                    x_dot: r[1],
-                    x_ddot: r[2],
-                    theta: r[3],
-                    theta_dot: r[4],
-                    theta_ddot: r[5],
-                })
-                .collect();
-            SampledTrajectory::from_states(dt, states)
+            SampledTrajectory::from_states(dt, plate_states(a))
                 .map(Trajectory::Sampled)
                 .py_err(py)
         }
@@ -327,4 +315,20 @@ pub fn sensor_unseeded(obj: &Bound<'_, PyAny>) -> PyResult<plate_core::control::
         dropout_probability: attr_f64(obj, "SensorModel", "dropout_probability")?,
         ..plate_core::control::SensorParams::default()
     })
+}
+
+/// Plate states from the rows of an (n, 6) array (X, Ẋ, Ẍ, Θ, Θ̇, Θ̈; the
+/// caller has checked the shape).
+pub(crate) fn plate_states(a: numpy::ndarray::ArrayView2<'_, f64>) -> Vec<PlateState> {
+    a.rows()
+        .into_iter()
+        .map(|r| PlateState {
+            x: r[0],
+            x_dot: r[1],
+            x_ddot: r[2],
+            theta: r[3],
+            theta_dot: r[4],
+            theta_ddot: r[5],
+        })
+        .collect()
 }

@@ -6,7 +6,6 @@ use std::path::PathBuf;
 
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyReadonlyArray1, PyReadonlyArray2};
-use plate_core::PlateState;
 use plate_core::fit::{FitData, FitOptions, Frame, FrictionFit, StaticFriction, fit_friction};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -152,18 +151,7 @@ pub fn fit_friction_arrays<'py>(
     }
     let data = FitData {
         dt,
-        plate: p
-            .rows()
-            .into_iter()
-            .map(|r| PlateState {
-                x: r[0],
-                x_dot: r[1],
-                x_ddot: r[2],
-                theta: r[3],
-                theta_dot: r[4],
-                theta_ddot: r[5],
-            })
-            .collect(),
+        plate: crate::conv::plate_states(p),
         frames: t
             .iter()
             .zip(q.rows())
