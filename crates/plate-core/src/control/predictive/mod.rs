@@ -384,6 +384,9 @@ const BAND_SIGMAS: f64 = 5.0;
 /// The μ fit's copies span this fraction of the band.
 const FIT_SPAN: f64 = 0.5;
 
+/// The narrowest band a fit over an x-slide leaves (relative half-width).
+const X_FIT_BAND: f64 = 0.25;
+
 /// Stalled segments in a row after which an error inside the tolerance is accepted.
 const STALLS_TO_RELAX: u32 = 2;
 
@@ -721,14 +724,21 @@ impl PredictiveController {
     }
 
     /// Ends the μ fit of the segment that just ended.
-    fn fit_mu(&mut self) {
+    fn fit_mu(&mut self, step: Step) {
         if let Some(fit) = self.mu_fit.finish(self.tuning.sigma_position) {
-            // the window's evidence narrows the band once
+            // the window's evidence narrows the band once; an x-slide's to
+            // no less than X_FIT_BAND: it depends little on μ (which is why
+            // it goes first), so its fit can be off by more than half the
+            // initial band (measured: 0.507 for a plant at 0.425)
             let fit = mu::MuFitResult {
                 confirmed: fit.confirmed && !self.fitted_early,
                 ..fit
             };
+            let before = self.band;
             self.apply_fit(fit);
+            if step == Step::TranslateX && self.band < before {
+                self.band = self.band.max(X_FIT_BAND.min(before));
+            }
         }
         self.fitted_early = false;
     }
@@ -737,7 +747,7 @@ impl PredictiveController {
     /// or less, take the estimate now and plan the next segment again with
     /// it (from the estimate after the `k − 1` samples played).
     fn fit_mu_early(&mut self, r: Running, k: u64) {
-        if self.fitted_early {
+        if self.fitted_early || r.cycle.step == Step::TranslateX {
             return;
         }
         let Some(fit) = self.mu_fit.peek(self.tuning.sigma_position) else {
@@ -1010,7 +1020,7 @@ impl PredictiveController {
             self.running = None;
             self.watch = None;
             self.count_stall(&r);
-            self.fit_mu();
+            self.fit_mu(r.cycle.step);
             self.mode = Mode::Hold;
         }
         if self.goal.is_none() {
