@@ -320,20 +320,7 @@ fn build_y(ctx: &Ctx, dir: f64, s: f64, x0: f64, y0: f64, target: f64) -> Option
     push_move_ticks(&mut b, dir * tilt, a_second, a_first, wmax, dt);
     let motion = ticks_for(b.duration(), dt);
     let th = AxisProfile::Bang(b);
-    let mut sl = Slide { pos: y0, vel: 0.0 };
-    let mut min_n = f64::INFINITY;
-    for k in 1..=motion {
-        let smp = th.eval(k as f64 * dt);
-        let n = sl.step_y(smp, ctx.g, ctx.mu, r, dt);
-        if n < min_n {
-            min_n = n;
-        }
-    }
-    let mut extra = 0;
-    while sl.vel != 0.0 && extra < 600 {
-        sl.step_y(AxisSample::default(), ctx.g, ctx.mu, r, dt);
-        extra += 1;
-    }
+    let (sl, min_n, extra) = play_slide(ctx, &th, motion, y0, ctx.mu, 600);
     if min_n < t.liftoff_min_normal * ctx.g {
         return None;
     }
@@ -363,22 +350,42 @@ fn build_y(ctx: &Ctx, dir: f64, s: f64, x0: f64, y0: f64, target: f64) -> Option
 fn safe_at_low_mu(ctx: &Ctx, th: &AxisProfile, motion: u64, y0: f64) -> bool {
     let t = ctx.tuning;
     let mu = ctx.mu * (1.0 - ctx.fall_band);
+    let (sl, min_n, _) = play_slide(ctx, th, motion, y0, mu, 2000);
+    let p = ctx.plate;
+    let m = t.goal_margin;
+    min_n >= t.liftoff_min_normal * ctx.g
+        && sl.vel == 0.0
+        && sl.pos >= p.y_min + m
+        && sl.pos <= p.y_max - m
+}
+
+/// The y slide of an object at rest at `y0` under the tilt `th` (`motion`
+/// ticks) with friction `mu`, then on the level plate until it stops (at
+/// most `tail_max` ticks): the slide at the end, the least normal specific
+/// force during the motion, and the ticks it coasted.
+fn play_slide(
+    ctx: &Ctx,
+    th: &AxisProfile,
+    motion: u64,
+    y0: f64,
+    mu: f64,
+    tail_max: u64,
+) -> (Slide, f64, u64) {
     let (dt, r) = (ctx.dt, ctx.radius);
     let mut sl = Slide { pos: y0, vel: 0.0 };
+    let mut min_n = f64::INFINITY;
     for k in 1..=motion {
         let n = sl.step_y(th.eval(k as f64 * dt), ctx.g, mu, r, dt);
-        if n < t.liftoff_min_normal * ctx.g {
-            return false;
+        if n < min_n {
+            min_n = n;
         }
     }
     let mut extra = 0;
-    while sl.vel != 0.0 && extra < 2000 {
+    while sl.vel != 0.0 && extra < tail_max {
         sl.step_y(AxisSample::default(), ctx.g, mu, r, dt);
         extra += 1;
     }
-    let p = ctx.plate;
-    let m = t.goal_margin;
-    sl.vel == 0.0 && sl.pos >= p.y_min + m && sl.pos <= p.y_max - m
+    (sl, min_n, extra)
 }
 
 /// What one [`YSearch::advance`] found.

@@ -836,12 +836,7 @@ impl PredictiveController {
     /// was predicted is a stall (near the friction threshold a small slide
     /// may not start at all); a moving one clears the count.
     fn count_stall(&mut self, r: &Running) {
-        let s = &self.observer.state;
-        let moved = match r.cycle.step {
-            Step::Rotate => wrap_angle(s.theta - r.start.theta),
-            Step::TranslateX => s.x - r.start.x,
-            Step::TranslateY => s.y - r.start.y,
-        };
+        let moved = search::coordinate_change(r.cycle.step, &self.observer.state, &r.start);
         if abs(r.expected) > 0.0 && abs(moved) < 0.25 * abs(r.expected) {
             self.stalls = self.stalls.saturating_add(1);
         } else {
@@ -908,7 +903,8 @@ impl PredictiveController {
                 _ => return false,
             }
         }
-        let expected = plan_change(&plan);
+        let expected =
+            search::coordinate_change(plan.cycle.step, &plan.prediction.at_rest, &plan.start);
         self.running = Some(Running {
             cycle: plan.cycle,
             start_tick: tick,
@@ -1070,15 +1066,5 @@ impl PredictiveController {
             }
         }
         rest
-    }
-}
-
-/// The change of the driven coordinate a plan predicts (at rest).
-fn plan_change(p: &Plan) -> f64 {
-    let (a, b) = (&p.prediction.at_rest, &p.start);
-    match p.cycle.step {
-        Step::Rotate => wrap_angle(a.theta - b.theta),
-        Step::TranslateX => a.x - b.x,
-        Step::TranslateY => a.y - b.y,
     }
 }

@@ -251,11 +251,7 @@ impl Job {
     }
 
     fn change(&self, p: &Prediction) -> f64 {
-        match self.step {
-            Step::Rotate => p.at_rest.theta - self.rest.theta,
-            Step::TranslateX => p.at_rest.x - self.rest.x,
-            Step::TranslateY => p.at_rest.y - self.rest.y,
-        }
+        coordinate_change(self.step, &p.at_rest, &self.rest)
     }
 
     fn candidate(&self, ctx: &SegmentCtx, s: f64) -> Cycle {
@@ -556,6 +552,16 @@ impl Job {
         };
         let s = s.clamp(s0 + 0.1 * w, s1 - 0.1 * w);
         self.launch(ctx, s, Phase::Bisect);
+    }
+}
+
+/// The change from `from` to `to` of the coordinate a segment of kind
+/// `step` drives (θ unwrapped: the states' headings are continuous).
+pub(crate) fn coordinate_change(step: Step, to: &ObjectState, from: &ObjectState) -> f64 {
+    match step {
+        Step::Rotate => to.theta - from.theta,
+        Step::TranslateX => to.x - from.x,
+        Step::TranslateY => to.y - from.y,
     }
 }
 
