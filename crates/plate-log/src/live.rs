@@ -28,6 +28,13 @@
 //! - Each accepted connection gets a 256 KiB kernel send buffer: a stalled
 //!   client fills it and then its queue, and what it misses is counted rather
 //!   than buffered for minutes.
+//! - At the end of the run ([`LiveServer::finish`]) each connection sends
+//!   everything queued for it, then a WebSocket Close frame, and waits
+//!   briefly for the client's Close in reply; all of it within 2 s, after
+//!   which a client that has not taken its messages is cut off and what was
+//!   still queued for it is counted as dropped. So every message queued for
+//!   a client is sent to it or counted as dropped (but for those of a
+//!   channel it unsubscribed from before they went out).
 
 use std::collections::VecDeque;
 use std::net::SocketAddr;
@@ -59,6 +66,9 @@ pub const DEFAULT_ADDR: &str = "127.0.0.1:8765";
 const SEND_BUFFER_BYTES: usize = 256 * 1024;
 /// How long [`LiveServer::finish`] lets clients take what is queued for them.
 const DRAIN_TIMEOUT: Duration = Duration::from_secs(2);
+/// How long a connection waits for the client's Close after sending its own
+/// (within [`DRAIN_TIMEOUT`]).
+const CLOSE_REPLY_TIMEOUT: Duration = Duration::from_millis(500);
 
 /// Options of the live stream.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -107,8 +117,9 @@ pub struct ClientStats {
     pub addr: SocketAddr,
     /// Messages handed to its connection (message data and time).
     pub sent: u64,
-    /// Messages dropped for it: its queue was full, or it was cut off at
-    /// the end of the run with messages still queued.
+    /// Messages dropped for it: its queue was full, or its connection ended
+    /// (it left, or was cut off at the end of the run) with messages still
+    /// queued.
     pub dropped: u64,
 }
 
@@ -161,6 +172,25 @@ impl Client {
 
     fn subscribed(&self, channel: usize) -> bool {
         self.subs.lock().unwrap_or_else(|e| e.into_inner())[channel].is_some()
+    }
+
+    fn queue_is_empty(&self) -> bool {
+        self.queue
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .is_empty()
+    }
+
+    /// Counts what is still queued as dropped and empties the queue: for a
+    /// client whose connection has ended, it will never go out.
+    fn drop_queued(&self) {
+        let n = {
+            let mut q = self.queue.lock().unwrap_or_else(|e| e.into_inner());
+            let n = q.len();
+            q.clear();
+            n
+        };
+        self.dropped.fetch_add(n as u64, Ordering::Relaxed);
     }
 }
 
@@ -304,7 +334,8 @@ impl LiveServer {
 
     /// Lets every client take what is queued for it (up to 2 s; a stalled
     /// client is cut off then), closes the connections and the server, and
-    /// returns every client's counts in the order they connected.
+    /// returns every client's counts in the order they connected. Call it
+    /// after the last [`Sink::put`]: what was put before is all streamed.
     pub fn finish(mut self) -> Vec<ClientStats> {
         self.shared.stopping.store(true, Ordering::SeqCst);
         for c in self.shared.clients().iter() {
@@ -407,8 +438,7 @@ async fn serve(listener: std::net::TcpListener, shared: Arc<Shared>) {
     // queued for it never went out, so it counts as dropped.
     let left: Vec<Arc<Client>> = shared.clients().drain(..).collect();
     for c in &left {
-        let n = c.queue.lock().unwrap_or_else(|e| e.into_inner()).len();
-        c.dropped.fetch_add(n as u64, Ordering::Relaxed);
+        c.drop_queued();
     }
     let mut gone = shared.gone.lock().unwrap_or_else(|e| e.into_inner());
     gone.extend(left.iter().map(|c| c.stats()));
@@ -468,6 +498,11 @@ async fn connection(stream: tokio::net::TcpStream, addr: SocketAddr, shared: Arc
         dropped: AtomicU64::new(0),
     });
     shared.clients().push(client.clone());
+    // A connection that `finish` did not see in the list (it sets
+    // `stopping` before it looks) sees `stopping` here.
+    if shared.stopping.load(Ordering::SeqCst) {
+        client.closing.store(true, Ordering::SeqCst);
+    }
 
     let reader = async {
         while let Some(Ok(msg)) = rx.next().await {
@@ -510,6 +545,12 @@ async fn connection(stream: tokio::net::TcpStream, addr: SocketAddr, shared: Arc
 
     // One message at a time off the queue, so what has not gone out yet is
     // always in the queue, where a full queue drops (and counts) it.
+    //
+    // The end: `finish` sets `closing` after the last push, so the queue is
+    // drained only if it is empty when looked at *after* `closing` was seen
+    // set. (The flush awaits, and the logging thread goes on pushing
+    // meanwhile: a queue seen empty before the flush says nothing about the
+    // queue once `closing` is set.)
     let writer = async {
         loop {
             let next = client
@@ -519,10 +560,13 @@ async fn connection(stream: tokio::net::TcpStream, addr: SocketAddr, shared: Arc
                 .pop_front();
             let Some(out) = next else {
                 if tx.flush().await.is_err() {
-                    return;
+                    return false;
                 }
                 if client.closing.load(Ordering::SeqCst) {
-                    break;
+                    if client.queue_is_empty() {
+                        break;
+                    }
+                    continue;
                 }
                 client.wake.notified().await;
                 continue;
@@ -541,21 +585,31 @@ async fn connection(stream: tokio::net::TcpStream, addr: SocketAddr, shared: Arc
                     }
                 };
                 if tx.feed(msg).await.is_err() {
-                    return;
+                    return false;
                 }
                 client.sent.fetch_add(1, Ordering::Relaxed);
             }
         }
-        let _ = tx.send(Message::Close(None)).await;
+        tx.send(Message::Close(None)).await.is_ok()
     };
 
+    // The reader ends when the client closes or goes away; the writer when
+    // everything is sent and the Close is out (true) or the connection
+    // failed (false). After our Close the client's Close (or its end of the
+    // connection) is awaited, briefly, so that the connection ends as the
+    // protocol says rather than with data still unread on either side.
+    tokio::pin!(reader);
     tokio::select! {
-        _ = reader => {},
-        _ = writer => {},
+        _ = &mut reader => {},
+        closed = writer => if closed {
+            let _ = tokio::time::timeout(CLOSE_REPLY_TIMEOUT, &mut reader).await;
+        },
     }
     let mut clients = shared.clients();
     clients.retain(|c| !Arc::ptr_eq(c, &client));
     drop(clients);
+    // Out of the list, nothing more is pushed: what is left never went out.
+    client.drop_queued();
     shared
         .gone
         .lock()

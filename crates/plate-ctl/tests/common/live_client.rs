@@ -171,7 +171,12 @@ impl LiveClient {
                     }
                 }
                 Message::Text(t) => return Some(Frame::Json(serde_json::from_str(&t).unwrap())),
-                Message::Close(_) => return None,
+                Message::Close(_) => {
+                    // Send the Close reply tungstenite queued, as a client
+                    // should, so the server need not wait for it.
+                    let _ = self.ws.flush();
+                    return None;
+                }
                 _ => continue,
             }
         }
