@@ -145,22 +145,12 @@ fn logs_equal_but_the_clock(a: &std::path::Path, b: &std::path::Path) {
 /// A `--fast` run waits for the client's subscription, then streams: every
 /// `/plate/setpoint` and `/tf` message the client gets is the log's message
 /// of the same tick, byte for byte, thinned to every 10th tick (100 Hz), and
-/// the events and the summary all arrive. The log equals a run without
-/// `--live` in everything but the loop's wall-clock timings.
-///
-/// An open defect: in some runs (one in three here when idle, most under
-/// load) the server closes the connection 10 to 60 streamed ticks before
-/// the end, with
-/// nothing counted as dropped (what did arrive is still the log's, byte for
-/// byte). Until it is found, the stream must be a complete start of what
-/// was logged (at least 80 % of it), and the test says when it was cut.
+/// the events and the summary all arrive: the whole stream, up to the last
+/// tick, before the server closes the connection. The log equals a run
+/// without `--live` in everything but the loop's wall-clock timings.
 #[test]
 fn fast_run_streams_the_logs_own_messages_and_leaves_the_log_unchanged() {
     let _serial = serial();
-    fast_run_streams_once();
-}
-
-fn fast_run_streams_once() {
     let dir = tempfile::tempdir().unwrap();
     let (plain, live) = (dir.path().join("plain.mcap"), dir.path().join("live.mcap"));
     let cfg = paper_config();
@@ -287,49 +277,44 @@ fn fast_run_streams_once() {
             Frame::Json(v) => panic!("unexpected op {v}"),
         }
     }
-    // Subscribed before the first tick: every 10th tick, in order. The open
-    // defect (see the test's doc) may end the connection early, so what
-    // arrived must be the start of that, at least 80 % of it; whether it was
-    // complete is printed.
+    // Subscribed before the first tick: every 10th tick, in order, to the
+    // last one logged.
     let last = *sp_log.keys().last().unwrap() / 1_000_000;
     let want: Vec<u64> = (0..=last).step_by(10).collect();
     for (name, got) in [("set-point", &sp_ticks), ("/tf", &tf_ticks)] {
         assert!(
-            got.len() <= want.len() && got[..] == want[..got.len()],
-            "streamed {name} ticks are not every 10th tick from 0"
-        );
-        assert!(
-            got.len() * 5 >= want.len() * 4,
-            "streamed {name} ticks: {} of {}",
+            got[..] == want[..],
+            "streamed {name} ticks: {} of {}, not every 10th tick from 0 to {last}",
             got.len(),
             want.len()
         );
     }
-    let complete = sp_ticks.len() == want.len();
-    if !complete {
-        eprintln!(
-            "stream ended early: {} of {} set-point ticks (the open defect)",
-            sp_ticks.len(),
-            want.len()
-        );
-    }
-    // Events are never thinned: the /log channel, in order (all of it when
-    // the stream was complete), and the summary.
+    // Every streamed tick's time, and no other.
+    let times: Vec<u64> = frames
+        .iter()
+        .filter_map(|f| match f {
+            Frame::Time(t) => Some(*t / 1_000_000),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(times, want, "time messages");
+    // Events are never thinned: the whole /log channel, in order, and the
+    // summary.
     let log_lines: Vec<Vec<u8>> = read_raw(&live, "/log")
         .unwrap()
         .into_iter()
         .map(|m| m.1)
         .collect();
     assert!(
-        logs.len() <= log_lines.len() && logs[..] == log_lines[..logs.len()],
+        logs == log_lines,
         "/log: {} streamed vs {} logged",
         logs.len(),
         log_lines.len()
     );
-    if complete {
-        assert!(logs == log_lines, "/log: all of it");
-        assert!(summary == Some(read_raw(&live, "/summary").unwrap()[0].1.clone()));
-    }
+    assert!(
+        summary == Some(read_raw(&live, "/summary").unwrap()[0].1.clone()),
+        "the summary"
+    );
 
     logs_equal_but_the_clock(&plain, &live);
 }
