@@ -38,19 +38,20 @@ fn main() {
         }
     }
     let t0 = Instant::now();
-    let (mut data, mut time, mut bytes) = (0u64, 0u64, 0u64);
+    let (mut data, mut time, mut bytes, mut summaries) = (0u64, 0u64, 0u64, 0u64);
     while let Some(f) = c.next() {
         match f {
-            Frame::Data { payload, .. } => {
+            Frame::Data { topic, payload, .. } => {
                 data += 1;
                 bytes += payload.len() as u64;
+                summaries += (topic == "/summary") as u64;
             }
             Frame::Time(_) => time += 1,
             Frame::Json(_) => {}
         }
     }
     println!(
-        "live_client: {data} messages ({:.1} MB) and {time} time updates in {:.1} s",
+        "live_client: {data} messages ({:.1} MB) and {time} time updates in {:.1} s; {summaries} summary",
         bytes as f64 * 1e-6,
         t0.elapsed().as_secs_f64()
     );
