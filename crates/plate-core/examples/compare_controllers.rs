@@ -428,7 +428,7 @@ fn main() {
             );
             fell += o.fell as usize;
             lifted += o.lifted as usize;
-            if o.lifted && lifted <= 3 {
+            if o.lifted && lifted <= 10 {
                 let t = o
                     .res
                     .events
@@ -442,7 +442,7 @@ fn main() {
                 Some(t) if t <= horizon && !o.fell => times.push(t),
                 _ => {
                     failed += 1;
-                    if failed <= 5 {
+                    if failed <= 40 {
                         let f = o.res.final_object;
                         println!(
                             "  {kind} fail #{k}: {s:?} -> {g:?} mu {mu:.3}: final ({:.1}, {:.1}, {:.1}) fell {} est mu {:.3}",

@@ -360,3 +360,41 @@ fn a_nominal_object_with_static_friction_is_planned_with_one_mu() {
     let c = PredictiveController::new(&mp, cp, PredictiveTuning::default());
     assert!(c.is_ok(), "{:?}", c.err());
 }
+
+/// A half turn asked for with the disk 5.9 mm to the −y side of the bar
+/// axis: inside the spot's loose width, but there every burst long and
+/// strong enough for the whole turn lifts it. The controller must still
+/// turn it (a shorter burst that is safe, or the disk slid to within 1.5 mm
+/// of the spot first) rather than probe along x until its time runs out,
+/// which it did before either existed (about one seeded random pair in a
+/// hundred is like this one). Three camera seeds; measured 3.3 to 6.0 s, so
+/// 8 s says "reached", not "fast".
+#[test]
+fn a_turn_with_no_safe_burst_where_the_object_is_is_made_at_the_spot() {
+    let mp = ModelParams::paper_disk();
+    let cp = params(&mp, Axes::ALL, 2e-3, 3.0);
+    for seed in [1661, 2, 4] {
+        let (r, c) = run(
+            predictive(&mp, cp),
+            &mp,
+            0.6,
+            (40.239409936085295, -5.924431308176857, -155.75264857749352),
+            (55.71945168129605, 14.679364782627928, 31.45619048739445),
+            seed,
+            10_000,
+        );
+        let t = r.settled_tick.map(|k| k as f64 * 1e-3);
+        let f = r.final_object;
+        println!(
+            "turn from 5.9 mm off the axis, camera seed {seed}: settled {t:?} s, final ({:.1}, {:.1}, {:.1}), mu {:.3}",
+            f.x * 1e3,
+            f.y * 1e3,
+            f.theta.to_degrees(),
+            c.progress().mu_estimate
+        );
+        assert!(!r.has(EventKind::Fell) && !r.has(EventKind::LiftOff));
+        let t = t.expect("never settled");
+        assert!(t < 8.0, "settled at {t} s");
+        assert_within_limits(&r, &cp.limits);
+    }
+}

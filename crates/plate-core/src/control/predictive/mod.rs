@@ -434,6 +434,7 @@ pub struct PredictiveController {
     init: ([f64; 4], u32),
     segments: u32,
     stuck: u32,
+    tight_spot: bool,
     region: (f64, f64, f64, f64),
     checks: Checks,
     per_count: [f64; 2],
@@ -509,6 +510,7 @@ impl PredictiveController {
             init: ([0.0; 4], 0),
             segments: 0,
             stuck: 0,
+            tight_spot: false,
             checks,
             per_count: [0.3, 0.02],
             done: false,
@@ -593,6 +595,7 @@ impl PredictiveController {
         self.done = false;
         self.stuck = 0;
         self.stalls = 0;
+        self.tight_spot = false;
         if self.fault.is_none() && self.running.is_none() {
             self.mode = Mode::Hold;
         }
@@ -697,6 +700,7 @@ impl PredictiveController {
             self.band(),
             self.done,
             !self.confirmed,
+            self.tight_spot,
             self.stuck,
             self.per_count,
             self.tuning.tail_max_ticks,
@@ -897,6 +901,7 @@ impl PredictiveController {
                 aim: [self.tuning.aim_fraction, self.tuning.reenter_fraction],
                 was_done: self.done,
                 learning: !self.confirmed,
+                tight: self.tight_spot,
             };
             match search::choose(s, &goal, &c, t) {
                 Some((step, _, _)) if step == plan.cycle.step => {}
@@ -912,6 +917,9 @@ impl PredictiveController {
             expected,
         });
         self.segments += 1;
+        if plan.cycle.step == Step::Rotate {
+            self.tight_spot = false;
+        }
         self.mode = match plan.cycle.step {
             Step::Rotate => Mode::Rotate,
             Step::TranslateX => Mode::TranslateX,
@@ -1055,6 +1063,9 @@ impl PredictiveController {
                 self.mode = Mode::Done;
             }
             Some(Outcome::Stuck) => {
+                if self.job.is_some_and(|j| j.step() == Step::Rotate) {
+                    self.tight_spot = true;
+                }
                 self.job = None;
                 self.stuck = self.stuck.saturating_add(1);
                 self.mode = Mode::Hold;

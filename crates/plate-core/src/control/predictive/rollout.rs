@@ -27,20 +27,38 @@ pub(crate) struct Prediction {
     pub at_motion_end: ObjectState,
     /// The object once it has stopped on the level plate (or the tail ran out).
     pub at_rest: ObjectState,
-    /// Smallest contact pressure over the run, relative to the mean pressure
-    /// at rest (negative: lift-off).
+    /// Smallest contact pressure while the plate moves, relative to the mean
+    /// pressure at rest (negative: lift-off).
     pub min_support: f64,
+    /// The same once the plate is level and at rest, while the object
+    /// slides to a stop and at rest: it needs only [`REST_SUPPORT`] of the
+    /// moving margin (no plate motion to get wrong, only the pose).
+    pub rest_support: f64,
     /// The centre stayed inside the safe region and the model never failed.
     pub inside: bool,
     /// Every set-point was inside the limits and brakeable.
     pub feasible: bool,
 }
 
+/// The fraction of the required least support that the object needs once
+/// the plate is level and at rest (an object resting over an edge has
+/// less support than the moving margin, and is still safe).
+pub(crate) const REST_SUPPORT: f64 = 0.25;
+
 impl Prediction {
-    /// Whether the run is safe: no loss of support beyond `min_support`, never
+    /// Whether the run is safe: no loss of support beyond `min_support` while
+    /// the plate moves (nor beyond [`REST_SUPPORT`] of it after), never
     /// outside the safe region.
     pub fn safe(&self, min_support: f64) -> bool {
-        self.feasible && self.inside && self.min_support >= min_support
+        self.feasible
+            && self.inside
+            && self.min_support >= min_support
+            && self.rest_support >= REST_SUPPORT * min_support
+    }
+
+    /// The least support over the whole run.
+    pub fn least_support(&self) -> f64 {
+        self.min_support.min(self.rest_support)
     }
 }
 
@@ -52,6 +70,7 @@ pub(crate) struct Rollout {
     state: ObjectState,
     at_motion_end: ObjectState,
     min_support: f64,
+    rest_support: f64,
     inside: bool,
     feasible: bool,
     tail_max: u64,
@@ -78,6 +97,7 @@ impl Rollout {
             state: start,
             at_motion_end: start,
             min_support: f64::INFINITY,
+            rest_support: f64::INFINITY,
             inside: true,
             feasible: true,
             tail_max,
@@ -132,8 +152,13 @@ impl Rollout {
                     } else {
                         r.min_pressure / checks.mean_pressure
                     };
-                    if support < self.min_support {
-                        self.min_support = support;
+                    let least = if self.k <= motion {
+                        &mut self.min_support
+                    } else {
+                        &mut self.rest_support
+                    };
+                    if support < *least {
+                        *least = support;
                     }
                     if r.status == ContactStatus::Fell
                         || !checks.safe.contains(self.state.x, self.state.y)
@@ -158,6 +183,7 @@ impl Rollout {
             },
             at_rest: self.state,
             min_support: self.min_support,
+            rest_support: self.rest_support,
             inside: self.inside,
             feasible: self.feasible,
         }

@@ -100,6 +100,10 @@ pub(crate) struct Job {
     iterations: u32,
     restarts: u32,
     best: Option<(f64, f64, Prediction)>,
+    /// The last safe but short full-strength candidate before its count was
+    /// raised: \[count, strength, change, prediction\]; if the longer one is
+    /// unsafe, this one goes (part of the way is better than none).
+    short: Option<(u32, f64, f64, Prediction)>,
     goal: Goal,
     mu: MuBand,
     was_done: bool,
@@ -107,6 +111,7 @@ pub(crate) struct Job {
     fresh: bool,
     from_prefix: bool,
     learning: bool,
+    tight: bool,
     /// The error that starts a segment of the chosen kind (\[m\] or \[rad\]).
     entry: f64,
     /// The running segment, replayed from the estimate, is predicted to
@@ -144,7 +149,9 @@ pub(crate) const FADE_SUPPORT: f64 = 0.5;
 impl Job {
     /// A job from `start`; `prefix` is the running segment (if any) and how
     /// many of its samples `start` is after, `was_done` whether the
-    /// controller was at the goal, `learning` whether μ is still unconfirmed.
+    /// controller was at the goal, `learning` whether μ is still unconfirmed,
+    /// `tight` whether a rotation is to be prepared at its spot closely (one
+    /// found no safe burst where the object was).
     #[allow(clippy::too_many_arguments)]
     pub fn new(
         start: ObjectState,
@@ -153,6 +160,7 @@ impl Job {
         mu: MuBand,
         was_done: bool,
         learning: bool,
+        tight: bool,
         stuck: u32,
         per_count: [f64; 2],
         tail: u64,
@@ -182,6 +190,7 @@ impl Job {
             iterations: 0,
             restarts: 0,
             best: None,
+            short: None,
             goal,
             mu,
             was_done,
@@ -189,6 +198,7 @@ impl Job {
             fresh: true,
             from_prefix: prefix.is_some(),
             learning,
+            tight,
             entry: f64::INFINITY,
             prefix_unsafe: false,
             hint: None,
@@ -196,6 +206,11 @@ impl Job {
             steps: 0,
             per_count,
         }
+    }
+
+    /// The kind of segment being sized (meaningful once the coast is done).
+    pub fn step(&self) -> Step {
+        self.step
     }
 
     /// The finished result, if any.
@@ -332,18 +347,25 @@ impl Job {
             }
             Phase::Coast => {
                 self.rest = pred.at_rest;
-                self.support0 = pred.min_support.min(1.0);
-                let choice = if self.stuck % 2 == 1 {
+                self.support0 = pred.least_support().min(1.0);
+                let c = Choice {
+                    tol,
+                    axes,
+                    aim,
+                    was_done: self.was_done,
+                    learning: self.learning,
+                    tight: self.tight,
+                };
+                let choice = choose(&self.rest, &self.goal, &c, t);
+                // after a job found nothing safe: the move to a rotation's
+                // close spot if that is what is left, else a probe
+                let to_spot = self.tight
+                    && choice.is_some_and(|(s, _, _)| s != Step::Rotate)
+                    && needs_turn(&self.rest, &self.goal, &c);
+                let choice = if self.stuck % 2 == 1 && !to_spot {
                     probe(&self.rest, &self.goal, t)
                 } else {
-                    let c = Choice {
-                        tol,
-                        axes,
-                        aim,
-                        was_done: self.was_done,
-                        learning: self.learning,
-                    };
-                    choose(&self.rest, &self.goal, &c, t)
+                    choice
                 };
                 match choice {
                     None => self.finish(Outcome::AtGoal),
@@ -393,9 +415,17 @@ impl Job {
                     self.launch(ctx, 1.0, Phase::Max);
                     return;
                 }
+                if !pred.safe(min_support)
+                    && let Some((n, s, f, p)) = self.short.take()
+                {
+                    self.count = n;
+                    self.best = Some((s, f, p));
+                    self.launch(ctx, s, Phase::BandLow);
+                    return;
+                }
                 if !pred.safe(min_support) {
                     // the count first: a long burst may drift out of the safe region
-                    if !pred.inside && self.count > 1 && self.step != Step::TranslateY {
+                    if !pred.inside && self.count > 1 {
                         self.count -= 1;
                         self.restarts += 1;
                         if self.restarts > MAX_RESTARTS {
@@ -432,6 +462,7 @@ impl Job {
                         Step::Rotate => t.rot_max_flat_periods,
                         _ => MAX_X_STROKES,
                     };
+                    self.short = Some((self.count, s, f, pred));
                     self.count = (self.count + more).min(cap);
                     self.restarts += 1;
                     self.launch(ctx, s, Phase::Max);
@@ -590,6 +621,15 @@ pub(crate) struct Choice<'a> {
     /// μ is not yet confirmed by a fit: segments whose effect depends little
     /// on μ (x-slides) go first, and teach it.
     pub learning: bool,
+    /// A rotation found no safe burst where the object was: any turn is
+    /// prepared at its spot to within [`TIGHT_SPOT`], small turns too.
+    pub tight: bool,
+}
+
+/// Whether the heading at `rest` is outside what `c` aims for.
+fn needs_turn(rest: &ObjectState, goal: &Goal, c: &Choice) -> bool {
+    let f = if c.was_done { c.aim[1] } else { c.aim[0] };
+    c.axes.theta && abs(wrap_angle(goal.theta - rest.theta)) > f * c.tol.angle
 }
 
 /// A rotation burst's drift along x (towards +x) per radian turned, with
@@ -607,6 +647,12 @@ const ROT_SLOW_SIDE_MAX: f64 = 0.002;
 /// weak burst swings it little and needs little support, and the rollout's
 /// checks still hold.
 const SMALL_TURN: f64 = 0.35;
+
+/// How close to its spot \[m\] (along y; twice this along x) a rotation
+/// is prepared once one found no safe burst further out: there even a full
+/// burst keeps its support (the paper's disk 6 mm to the fast side lifts
+/// at every strength that still turns it).
+pub(crate) const TIGHT_SPOT: f64 = 0.0015;
 
 /// Which segment comes next from the resting pose `rest`, in which
 /// direction and by how much (a magnitude); None when the pose is inside
@@ -635,8 +681,14 @@ pub(crate) fn choose(
     ];
     if need[2] {
         let xc = 0.5 * (t.plate_x[0] + t.plate_x[1]);
-        let recentre_x =
-            axes.x && abs(e[2]) > SMALL_TURN && abs(rest.x - xc) > t.rot_spot_half_length;
+        let h = 0.5 * t.rot_spot_half_length;
+        let x_spot = (goal.x - xc).clamp(-h, h) + xc;
+        let recentre_x = axes.x
+            && if c.tight {
+                abs(rest.x - x_spot) > 2.0 * TIGHT_SPOT
+            } else {
+                abs(e[2]) > SMALL_TURN && abs(rest.x - xc) > t.rot_spot_half_length
+            };
         // the burst turns fastest with the object up to a few mm to the +y
         // side of the bar axis for a counter-clockwise turn (the −y side for
         // a clockwise one), and there its drift along x moves from +x to −x
@@ -651,14 +703,17 @@ pub(crate) fn choose(
         // drifts far
         let rel = sign(e[2]) * (rest.y - y_spot);
         let recentre_y = axes.y
-            && turn > SMALL_TURN
-            && (rel > t.rot_spot_half_width
-                || rel < -ROT_SLOW_SIDE_MAX
-                || abs(rest.y) > t.rot_spot_half_width);
+            && if c.tight {
+                abs(rel) > TIGHT_SPOT
+            } else {
+                turn > SMALL_TURN
+                    && (rel > t.rot_spot_half_width
+                        || rel < -ROT_SLOW_SIDE_MAX
+                        || abs(rest.y) > t.rot_spot_half_width)
+            };
         // the x move first: it depends little on μ and teaches it
         if recentre_x {
-            let h = 0.5 * t.rot_spot_half_length;
-            let d = (goal.x - xc).clamp(-h, h) + xc - rest.x;
+            let d = x_spot - rest.x;
             return Some((Step::TranslateX, sign(d), abs(d)));
         }
         if recentre_y {
