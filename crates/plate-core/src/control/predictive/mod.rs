@@ -106,6 +106,17 @@ pub struct PredictiveTuning {
     /// x: |Ẍ| of every stroke as a fraction of the X acceleration limit
     /// (default 0.95, range (0, 1]).
     pub x_accel_fraction: f64,
+    /// y-creep: X burst amplitude \[m\] (default 0.012, range (0, stroke]),
+    /// at the rotation's frequency.
+    pub y_creep_x_amplitude: f64,
+    /// y-creep: largest tilt \[rad\] (default 12°, range (0, stroke]).
+    pub y_creep_tilt_max: f64,
+    /// y: moves shorter than this \[m\] (default 0.012, range [0, 0.1]) ...
+    pub y_creep_below: f64,
+    /// ... to a centre closer than this to the plate's y edge \[m\] (default
+    /// 0.024, range [0, 0.1]) creep instead of sliding: there a slide's
+    /// overshoot at the low end of the μ band tips the object.
+    pub y_creep_edge: f64,
     /// y: largest tilt as a fraction of the Θ stroke (default 0.97, range (0, 1]):
     /// far beyond the friction angle the slide depends less on μ.
     pub y_tilt_max_fraction: f64,
@@ -176,6 +187,10 @@ impl Default for PredictiveTuning {
             x_slow_speed_fraction: 0.6,
             x_accel_fraction: 0.95,
             x_fine_below: 0.008,
+            y_creep_x_amplitude: 0.012,
+            y_creep_tilt_max: 12.0_f64.to_radians(),
+            y_creep_below: 0.012,
+            y_creep_edge: 0.024,
             y_tilt_max_fraction: 0.97,
             y_hold_max: 0.3,
             y_liftoff_fraction: 0.65,
@@ -295,6 +310,20 @@ impl PredictiveTuning {
             1.0,
         )?;
         check_range("predictive.y_hold_max [s]", self.y_hold_max, 0.0, 2.0)?;
+        check_range(
+            "predictive.y_creep_x_amplitude [m]",
+            self.y_creep_x_amplitude,
+            1e-6,
+            p.limits.x.stroke,
+        )?;
+        check_range(
+            "predictive.y_creep_tilt_max [rad]",
+            self.y_creep_tilt_max,
+            1e-6,
+            p.limits.theta.stroke,
+        )?;
+        check_range("predictive.y_creep_below [m]", self.y_creep_below, 0.0, 0.1)?;
+        check_range("predictive.y_creep_edge [m]", self.y_creep_edge, 0.0, 0.1)?;
         check_range(
             "predictive.y_liftoff_fraction",
             self.y_liftoff_fraction,
@@ -437,7 +466,7 @@ pub struct PredictiveController {
     tight_spot: bool,
     region: (f64, f64, f64, f64),
     checks: Checks,
-    per_count: [f64; 2],
+    per_count: [f64; 3],
     done: bool,
     goal_since: u64,
     plan_steps: u64,
@@ -512,7 +541,7 @@ impl PredictiveController {
             stuck: 0,
             tight_spot: false,
             checks,
-            per_count: [0.3, 0.02],
+            per_count: [0.3, 0.02, 0.004],
             done: false,
             goal_since: 0,
             plan_steps: 0,

@@ -15,7 +15,9 @@
 
 use super::PredictiveTuning;
 use super::rollout::{Checks, Prediction, Rollout};
-use super::segments::{MAX_X_STROKES, SegmentCtx, rotation, slide_x, slide_y, step_x};
+use super::segments::{
+    MAX_CREEP_PERIODS, MAX_X_STROKES, SegmentCtx, creep_y, rotation, slide_x, slide_y, step_x,
+};
 use crate::control::planner::Step;
 use crate::control::primitives::Cycle;
 use crate::control::profile::AxisProfile;
@@ -128,8 +130,9 @@ pub(crate) struct Job {
     support0: f64,
     /// Model steps spent so far.
     pub steps: u64,
-    /// Learned effect of one count at full strength: \[rad per flat period, m per x stroke\].
-    pub per_count: [f64; 2],
+    /// Learned effect of one count at full strength: \[rad per flat period,
+    /// m per x stroke, m per y-creep count\].
+    pub per_count: [f64; 3],
 }
 
 /// How close the sizing must come: this fraction of the target...
@@ -142,6 +145,8 @@ const MAX_RESTARTS: u32 = 8;
 /// (other segments at 0.75): its time is its count of periods, so its
 /// strength is worth finding more closely.
 const ROT_RESTART: f64 = 0.82;
+/// A y-creep still unsafe at this strength gives way to a slide.
+const CREEP_GIVE_UP: f64 = 0.3;
 /// A running burst whose replay keeps less than this fraction of the
 /// required least support is faded out.
 pub(crate) const FADE_SUPPORT: f64 = 0.5;
@@ -162,7 +167,7 @@ impl Job {
         learning: bool,
         tight: bool,
         stuck: u32,
-        per_count: [f64; 2],
+        per_count: [f64; 3],
         tail: u64,
     ) -> Job {
         let (phase, rollout) = match prefix {
@@ -274,6 +279,24 @@ impl Job {
             Step::Rotate => rotation(ctx, self.dir, s, self.count, self.mu.nominal),
             Step::TranslateX if self.count == 0 => step_x(ctx, self.dir, s, self.mu.nominal),
             Step::TranslateX => slide_x(ctx, self.dir, s, self.count),
+            Step::TranslateY if self.count > 0 => {
+                let margin = (self.support0 - ctx.tuning.min_support).clamp(0.05, 1.0);
+                let xdir = if self.goal.x >= self.rest.x {
+                    1.0
+                } else {
+                    -1.0
+                };
+                creep_y(
+                    ctx,
+                    self.dir,
+                    xdir,
+                    s,
+                    self.count - 1,
+                    self.rest.y,
+                    self.target,
+                    margin,
+                )
+            }
             Step::TranslateY => {
                 let margin = (self.support0 - ctx.tuning.min_support).clamp(0.05, 1.0);
                 slide_y(
@@ -394,6 +417,15 @@ impl Job {
                                 let per = self.per_count[1].max(1e-4);
                                 (libm::ceil(target / per) as u32).clamp(1, MAX_X_STROKES)
                             }
+                            Step::TranslateY
+                                if target < t.y_creep_below
+                                    && edge_gap(ctx, self.rest.y + dir * target)
+                                        < t.y_creep_edge =>
+                            {
+                                // 1 + flat periods
+                                let per = self.per_count[2].max(1e-4);
+                                (libm::ceil(target / per) as u32).clamp(1, MAX_CREEP_PERIODS + 1)
+                            }
                             Step::TranslateY => 0,
                         };
                         match self.hint.take() {
@@ -412,6 +444,20 @@ impl Job {
                     // the sawtooth swings too far here: the fine step instead
                     self.count = 0;
                     self.restarts += 1;
+                    self.launch(ctx, 1.0, Phase::Max);
+                    return;
+                }
+                if !pred.safe(min_support)
+                    && self.step == Step::TranslateY
+                    && self.count > 0
+                    && s < CREEP_GIVE_UP
+                {
+                    // the shaking swings the object over an edge: a slide instead
+                    // (once a job: the count stays 0)
+                    self.count = 0;
+                    self.short = None;
+                    self.restarts = 0;
+                    self.s_max = 1.0;
                     self.launch(ctx, 1.0, Phase::Max);
                     return;
                 }
@@ -446,6 +492,9 @@ impl Job {
                             self.per_count[1] = f / self.count as f64
                         }
                         Step::TranslateX => {}
+                        Step::TranslateY if self.count > 0 => {
+                            self.per_count[2] = f / self.count as f64
+                        }
                         Step::TranslateY => {}
                     }
                 }
@@ -453,14 +502,15 @@ impl Job {
                 let room = match self.step {
                     Step::Rotate => self.count < t.rot_max_flat_periods,
                     Step::TranslateX => self.count > 0 && self.count < MAX_X_STROKES,
-                    Step::TranslateY => false,
+                    Step::TranslateY => self.count > 0 && self.count <= MAX_CREEP_PERIODS,
                 };
                 if f < 0.9 * self.target && room && self.restarts < MAX_RESTARTS && f > 0.0 {
                     let per = f / (self.count as f64 + 1.0);
                     let more = libm::ceil((self.target - f) / per.max(1e-6)).max(1.0) as u32;
                     let cap = match self.step {
                         Step::Rotate => t.rot_max_flat_periods,
-                        _ => MAX_X_STROKES,
+                        Step::TranslateX => MAX_X_STROKES,
+                        Step::TranslateY => MAX_CREEP_PERIODS + 1,
                     };
                     self.short = Some((self.count, s, f, pred));
                     self.count = (self.count + more).min(cap);
@@ -584,6 +634,12 @@ impl Job {
         let s = s.clamp(s0 + 0.1 * w, s1 - 0.1 * w);
         self.launch(ctx, s, Phase::Bisect);
     }
+}
+
+/// How far a centre at `y` is from the nearer of the plate's y edges \[m\].
+fn edge_gap(ctx: &SegmentCtx, y: f64) -> f64 {
+    let p = &ctx.params.plate;
+    (p.y_max - y).min(y - p.y_min)
 }
 
 /// The change from `from` to `to` of the coordinate a segment of kind

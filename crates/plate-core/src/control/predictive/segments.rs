@@ -184,6 +184,62 @@ pub(crate) fn slide_y(
     )
 }
 
+/// Most flat periods of a y-creep.
+pub(crate) const MAX_CREEP_PERIODS: u32 = 6;
+
+/// A y-creep: the plate tilted below the friction angle while X shakes
+/// along the bar. While the object slips along x, friction no longer holds
+/// it against the slope, and it creeps down it at about the slip speed
+/// times tan Θ / μ; so its travel grows smoothly from zero with the tilt,
+/// where a slide's starts at the friction angle and there depends on μ
+/// steeply. `dir` +1 towards +y (Θ < 0); `xdir` the sign of the X burst
+/// (its ramps leave the object a few mm along x, on that side); strength
+/// `s` the tilt up to [`PredictiveTuning::y_creep_tilt_max`]; `flat` flat
+/// periods of the burst; `y0`, `distance` and `margin` size the Θ̈ cap as
+/// for [`slide_y`].
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn creep_y(
+    c: &SegmentCtx,
+    dir: f64,
+    xdir: f64,
+    s: f64,
+    flat: u32,
+    y0: f64,
+    distance: f64,
+    margin: f64,
+) -> Cycle {
+    let t = c.tuning;
+    let f = t.rot_frequency;
+    let l = &c.limits.theta;
+    let tilt = s * t.y_creep_tilt_max.min(l.stroke);
+    let x = BurstProfile {
+        amplitude: xdir * t.y_creep_x_amplitude,
+        frequency: f,
+        phase: 0.0,
+        ramp: 0.5 / f,
+        flat: flat as f64 / f,
+    };
+    let reach = abs(y0).max(abs(y0 + dir * distance)) + c.radius;
+    let cap = t.y_liftoff_fraction * margin * c.g * cos(tilt) / reach.max(1e-3);
+    let accel = cap.min(0.9 * l.accel);
+    let speed = 0.9 * l.speed;
+    let mut b = BangProfile::empty();
+    push_move_ticks(&mut b, -dir * tilt, accel, accel, speed, c.dt);
+    // tilted for as long as X shakes, then back
+    let hold = x.duration() - 2.0 * b.duration();
+    if hold > 0.0 {
+        b.push(libm::round(hold / c.dt) * c.dt, 0.0);
+    }
+    push_move_ticks(&mut b, dir * tilt, accel, accel, speed, c.dt);
+    cycle(
+        Step::TranslateY,
+        AxisProfile::Burst(x),
+        AxisProfile::Bang(b),
+        c.dt,
+        s,
+    )
+}
+
 /// The rotation burst `c` ended early: its window starts ramping down at
 /// the sample after `k` (the window's value and slope are continuous there,
 /// as at a planned end). None when `c` is not a burst or is already ramping
