@@ -84,7 +84,8 @@ pub struct ControllerSection {
     /// `"paper"` (the paper's Fig. 9 scheme) (default `"paper"`).
     #[serde(default = "default_controller_kind")]
     pub kind: String,
-    /// Predictive only: model steps of planning per 1 ms tick (default 32).
+    /// Predictive only: model steps of planning per 1 ms tick (default: the
+    /// controller's own, [`plate_core::control::PredictiveTuning::steps_per_tick`]).
     pub steps_per_tick: Option<u32>,
 }
 
@@ -115,7 +116,9 @@ impl ControllerSection {
                 Ok(ControllerKind::Paper)
             }
             "predictive" => {
-                let steps_per_tick = self.steps_per_tick.unwrap_or(32);
+                let steps_per_tick = self
+                    .steps_per_tick
+                    .unwrap_or(plate_core::control::PredictiveTuning::default().steps_per_tick);
                 if !(1..=1000).contains(&steps_per_tick) {
                     return Err(value_err(
                         "controller.steps_per_tick",
