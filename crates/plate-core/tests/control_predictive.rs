@@ -398,3 +398,40 @@ fn a_turn_with_no_safe_burst_where_the_object_is_is_made_at_the_spot() {
         assert_within_limits(&r, &cp.limits);
     }
 }
+
+/// A goal 31.9 mm off the bar axis, where the disk overhangs the plate's
+/// edge by 16 mm and keeps 0.28 of its mean pressure at rest (tipping from
+/// about 37 mm). A slide short enough to land there sits near the friction
+/// angle, where 6 % less μ (the band's floor) slides it half as far again
+/// and tips it, so slides alone crept up in ever smaller steps and did not
+/// settle in 10 s; the controller creeps the last millimetres instead.
+/// Three camera seeds; 10 s is the random pairs' horizon.
+#[test]
+fn a_goal_over_the_y_edge_is_reached_without_lifting_the_object() {
+    let mp = ModelParams::paper_disk();
+    let cp = params(&mp, Axes::ALL, 2e-3, 3.0);
+    for seed in [1399, 2, 3] {
+        let (r, c) = run(
+            predictive(&mp, cp),
+            &mp,
+            0.6,
+            (26.09126063609752, -30.154719222502877, 6.744841950419726),
+            (40.640150467931534, 31.920935599935078, -168.83776669186508),
+            seed,
+            10_000,
+        );
+        let t = r.settled_tick.map(|k| k as f64 * 1e-3);
+        let f = r.final_object;
+        println!(
+            "goal over the y edge, camera seed {seed}: settled {t:?} s, final ({:.1}, {:.1}, {:.1}), mu {:.3}",
+            f.x * 1e3,
+            f.y * 1e3,
+            f.theta.to_degrees(),
+            c.progress().mu_estimate
+        );
+        assert!(!r.has(EventKind::Fell) && !r.has(EventKind::LiftOff));
+        let t = t.expect("never settled");
+        assert!(t < 10.0, "settled at {t} s");
+        assert_within_limits(&r, &cp.limits);
+    }
+}

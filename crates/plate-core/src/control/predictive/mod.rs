@@ -19,7 +19,10 @@
 //!   before y-slides and teach it. A rotation is prepared on the side of the
 //!   bar axis where the burst turns fastest, at the offset whose drift along
 //!   x carries the object towards the goal's x; small turns are made where
-//!   the object is.
+//!   the object is. A short y move to a centre near the plate's y edge
+//!   creeps (a tilt below the friction angle while X shakes) instead of
+//!   sliding. A turn with no safe burst where the object is gets prepared
+//!   at its spot to within 1.5 mm.
 //! - **μ** (module `mu`): every segment is also played at μ̂ (1 ± ε) from its
 //!   start, the copies spanning half the band while it is wide; the frames
 //!   pick the μ that explains them best. A fit confirms μ only when both

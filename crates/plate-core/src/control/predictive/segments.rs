@@ -13,6 +13,10 @@
 //! - **y-slide**: a tilt beyond the friction angle, held, then back (paper
 //!   eq. 14); `s` up to ½ grows the tilt from just under the friction angle
 //!   to the largest, beyond ½ it lengthens the hold.
+//! - **y-creep**: a tilt below the friction angle while X shakes along the
+//!   bar; `s` scales the tilt, the count is 1 + the flat periods of the X
+//!   burst. For short moves to a centre near a y edge, where a slide's
+//!   steep dependence on μ would carry the object over the edge.
 
 use super::PredictiveTuning;
 use crate::control::planner::Step;
@@ -266,4 +270,77 @@ pub(crate) fn fade_out(c: &Cycle, k: u64, dt: f64) -> Option<Cycle> {
     );
     out.predicted = c.predicted;
     Some(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::control::ControllerParams;
+    use crate::{ContactStatus, Model, ModelParams, ObjectState};
+
+    /// Plays `c` on the paper disk at plant friction `mu` from rest at
+    /// (50 mm, `y0`) and returns the y travel once it has stopped \[m\]
+    /// (infinite if it fell).
+    fn travel(c: &Cycle, mu: f64, y0: f64) -> f64 {
+        let mut mp = ModelParams::paper_disk();
+        mp.object.mu = mu;
+        let mut m = Model::new(mp).unwrap();
+        let mut s = ObjectState::at_rest(0.05, y0, 0.0);
+        for k in 1..=c.motion_ticks + 400 {
+            let sp = c.sample(k, 1e-3);
+            let r = m.step(&mut s, &sp, 1e-3).unwrap();
+            if r.status == ContactStatus::Fell {
+                return f64::INFINITY;
+            }
+        }
+        s.y - y0
+    }
+
+    /// The y-creep's travel grows smoothly from zero with the tilt and
+    /// depends on μ about as 1/μ² (the slip speed along x falls with μ too),
+    /// where a slide of about the same length sits near the friction angle
+    /// and depends on μ far more steeply. That is why a short move to an
+    /// edge creeps: 6 % less μ (the band's floor) must not carry it over.
+    #[test]
+    fn the_creep_depends_on_mu_far_less_than_a_slide_of_the_same_length() {
+        let mp = ModelParams::paper_disk();
+        let p = ControllerParams::for_model(&mp);
+        let t = PredictiveTuning::default();
+        let ctx = SegmentCtx::of(&p, &t);
+        // tilt: monotonic, from nothing
+        let mut last = 0.0;
+        for s in [0.0, 0.25, 0.5, 0.75, 1.0] {
+            let c = creep_y(&ctx, 1.0, 1.0, s, 0, 0.0, 0.01, 0.9);
+            let d = travel(&c, 0.6, 0.0);
+            assert!(d >= last - 1e-5, "travel {d} at strength {s} after {last}");
+            last = d;
+        }
+        assert!(last > 0.002, "full creep travels {last} m");
+        // a short move, as to an edge
+        let creep = creep_y(&ctx, 1.0, 1.0, 1.0, 0, 0.0, 0.01, 0.9);
+        let c_nom = travel(&creep, 0.6, 0.0);
+        let c_low = travel(&creep, 0.564, 0.0);
+        // the slide whose travel at μ = 0.6 is closest to the creep's
+        let slide = (1..=80)
+            .map(|k| slide_y(&ctx, 1.0, k as f64 * 0.0125, 0.0, 0.01, 0.6, 0.9))
+            .min_by(|a, b| {
+                let da = (travel(a, 0.6, 0.0) - c_nom).abs();
+                let db = (travel(b, 0.6, 0.0) - c_nom).abs();
+                da.total_cmp(&db)
+            })
+            .unwrap();
+        let s_nom = travel(&slide, 0.6, 0.0);
+        let s_low = travel(&slide, 0.564, 0.0);
+        std::println!(
+            "creep {:.2} -> {:.2} mm, slide {:.2} -> {:.2} mm for mu 0.6 -> 0.564",
+            c_nom * 1e3,
+            c_low * 1e3,
+            s_nom * 1e3,
+            s_low * 1e3
+        );
+        // 1/μ² gives 1.13; measured 1.10 (the creep, 4.5 mm) and 1.56 (the slide)
+        assert!(c_low / c_nom < 1.25, "creep ratio {}", c_low / c_nom);
+        assert!(s_low / s_nom > 1.4, "slide ratio {}", s_low / s_nom);
+        assert!((s_nom - c_nom).abs() < 0.5 * c_nom);
+    }
 }
