@@ -16,7 +16,8 @@
 //! - `--trace` prints a coarse trace of the goal set (`--trace-every N`: a
 //!   line every N ticks, default 100)
 //! - `--task X Y TH XG YG THG MU` runs and traces one task (mm, deg, plant
-//!   μ; `--sensor-seed S` for the camera's noise seed, as a pair's is 1000 + its index)
+//!   μ; `--sensor-seed S` for the camera's noise seed, as a pair's is 1000 + its index;
+//!   `--object` before it for another object)
 
 use std::time::Instant;
 
@@ -198,7 +199,7 @@ fn main() {
             "--task" => {
                 let v: Vec<f64> = (1..=7).map(|j| args[i + j].parse().unwrap()).collect();
                 let base = Setup {
-                    model: ModelParams::paper_disk(),
+                    model: object_model(&object),
                     sensor: SensorParams {
                         seed: sensor_seed.unwrap_or(SensorParams::default().seed),
                         ..SensorParams::default()
@@ -224,39 +225,7 @@ fn main() {
         }
         i += 1;
     }
-    let mut model = ModelParams::paper_disk();
-    match object.as_str() {
-        "disk" => {}
-        "rectangle" => {
-            model.object = ObjectParams {
-                shape: Shape::Rectangle {
-                    length: 0.06,
-                    width: 0.03,
-                },
-                mass: 0.048,
-                mu: 0.6,
-                mu_static: None,
-                com_height: 0.0,
-            }
-        }
-        "hexagon" => {
-            let r = 0.03;
-            let v: Vec<[f64; 2]> = (0..6)
-                .map(|k| {
-                    let a = k as f64 * std::f64::consts::PI / 3.0;
-                    [r * a.cos(), r * a.sin()]
-                })
-                .collect();
-            model.object = ObjectParams {
-                shape: Shape::polygon(&v).unwrap(),
-                mass: 0.048,
-                mu: 0.6,
-                mu_static: None,
-                com_height: 0.0,
-            };
-        }
-        o => panic!("unknown object {o}"),
-    }
+    let model = object_model(&object);
     let mut sensor = SensorParams::default();
     match camera.as_str() {
         "paper" => {}
@@ -468,6 +437,43 @@ fn main() {
             t0.elapsed().as_secs_f64()
         );
     }
+}
+
+fn object_model(object: &str) -> ModelParams {
+    let mut model = ModelParams::paper_disk();
+    match object {
+        "disk" => {}
+        "rectangle" => {
+            model.object = ObjectParams {
+                shape: Shape::Rectangle {
+                    length: 0.06,
+                    width: 0.03,
+                },
+                mass: 0.048,
+                mu: 0.6,
+                mu_static: None,
+                com_height: 0.0,
+            }
+        }
+        "hexagon" => {
+            let r = 0.03;
+            let v: Vec<[f64; 2]> = (0..6)
+                .map(|k| {
+                    let a = k as f64 * std::f64::consts::PI / 3.0;
+                    [r * a.cos(), r * a.sin()]
+                })
+                .collect();
+            model.object = ObjectParams {
+                shape: Shape::polygon(&v).unwrap(),
+                mass: 0.048,
+                mu: 0.6,
+                mu_static: None,
+                com_height: 0.0,
+            };
+        }
+        o => panic!("unknown object {o}"),
+    }
+    model
 }
 
 fn print_trace(res: &RunResult, every: u64) {

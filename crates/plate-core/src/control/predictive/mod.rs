@@ -425,6 +425,10 @@ const STALLS_TO_RELAX: u32 = 2;
 /// Model steps per tick of the running burst's replay (out of the tick's budget).
 const WATCH_STEPS: u32 = 12;
 
+/// A rotation is planned again when its start is further than this
+/// fraction of [`PredictiveTuning::replan_position`] from where it was planned.
+const ROT_REPLAN_FRACTION: f64 = 0.5;
+
 /// Ticks between the mid-segment looks at the μ fit.
 const EARLY_FIT_EVERY: u64 = 50;
 
@@ -915,8 +919,15 @@ impl PredictiveController {
         let a = &plan.start;
         let t = &self.tuning;
         let dv = abs(s.vx - a.vx) + abs(s.vy - a.vy);
-        if abs(s.x - a.x) > t.replan_position
-            || abs(s.y - a.y) > t.replan_position
+        // a burst's support and drift change fast with the offset from the
+        // bar axis: it starts only from closer to where it was planned
+        let pos = if plan.cycle.step == Step::Rotate {
+            ROT_REPLAN_FRACTION * t.replan_position
+        } else {
+            t.replan_position
+        };
+        if abs(s.x - a.x) > pos
+            || abs(s.y - a.y) > pos
             || abs(wrap_angle(s.theta - a.theta)) > t.replan_angle
             || dv > 0.05
         {

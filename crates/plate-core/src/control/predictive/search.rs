@@ -106,6 +106,8 @@ pub(crate) struct Job {
     /// raised: \[count, strength, change, prediction\]; if the longer one is
     /// unsafe, this one goes (part of the way is better than none).
     short: Option<(u32, f64, f64, Prediction)>,
+    /// A rotation's count was lowered to fit its target (done once a job).
+    recounted: bool,
     goal: Goal,
     mu: MuBand,
     was_done: bool,
@@ -196,6 +198,7 @@ impl Job {
             restarts: 0,
             best: None,
             short: None,
+            recounted: false,
             goal,
             mu,
             was_done,
@@ -518,6 +521,24 @@ impl Job {
                     self.launch(ctx, s, Phase::Max);
                     return;
                 }
+                // a burst that turns too far: fewer periods first (each is
+                // a fifth of a second), then the strength; once a job
+                if self.step == Step::Rotate
+                    && !self.recounted
+                    && self.count > 0
+                    && f > self.target + self.size_tolerance()
+                    && self.restarts < MAX_RESTARTS
+                {
+                    let per = f / (self.count as f64 + 1.0);
+                    let n = libm::ceil(self.target / per.max(1e-6) - 1.0).max(0.0) as u32;
+                    if n < self.count {
+                        self.recounted = true;
+                        self.count = n;
+                        self.restarts += 1;
+                        self.launch(ctx, s, Phase::Max);
+                        return;
+                    }
+                }
                 self.best = Some((s, f, pred));
                 if f <= self.target + self.size_tolerance() {
                     self.launch(ctx, s, Phase::BandLow);
@@ -685,7 +706,8 @@ pub(crate) struct Choice<'a> {
 /// Whether the heading at `rest` is outside what `c` aims for.
 fn needs_turn(rest: &ObjectState, goal: &Goal, c: &Choice) -> bool {
     let f = if c.was_done { c.aim[1] } else { c.aim[0] };
-    c.axes.theta && abs(wrap_angle(goal.theta - rest.theta)) > f * c.tol.angle
+    let e = abs(wrap_angle(goal.theta - rest.theta));
+    c.axes.theta && e > f * c.tol.angle && !(c.tight && e <= c.tol.angle)
 }
 
 /// A rotation burst's drift along x (towards +x) per radian turned, with
@@ -733,7 +755,9 @@ pub(crate) fn choose(
     let need = [
         axes.x && abs(e[0]) > f * tol.position,
         axes.y && abs(e[1]) > f * tol.position,
-        axes.theta && abs(e[2]) > f * tol.angle,
+        // a heading inside the tolerance is not worth the trip to the
+        // spot that a turn where the object is could not do without
+        axes.theta && abs(e[2]) > f * tol.angle && !(c.tight && abs(e[2]) <= tol.angle),
     ];
     if need[2] {
         let xc = 0.5 * (t.plate_x[0] + t.plate_x[1]);
