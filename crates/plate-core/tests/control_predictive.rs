@@ -272,18 +272,18 @@ fn random_pairs_at_the_nominal_mu() {
     let tasks = pairs(30, 11, None);
     let p = tally("predictive", &tasks, 10.0);
     tally("paper", &tasks, 10.0);
-    // measured 98 to 100 % over 100 pairs (seed 7), median 3.1 s; falls are
-    // never acceptable. 90 % of 30: one unlucky pair more than measured
+    // measured 100 % over 1000 pairs (seed 7; 99.7 % over 300 of seed 11),
+    // median 3.0 s; falls are never acceptable. 29 of 30: one unlucky pair
     assert_eq!(p.falls, 0);
     assert_eq!(p.lift_offs, 0);
     assert!(
-        p.ok * 100 >= 90 * tasks.len(),
+        p.ok + 1 >= tasks.len(),
         "{} of {}",
         p.ok,
         tasks.len()
     );
     let median = p.times[p.times.len() / 2];
-    assert!(median < 4.0, "median {median} s (measured 3.1 to 3.4 s)");
+    assert!(median < 4.0, "median {median} s (measured 3.0 to 3.3 s)");
 }
 
 #[test]
@@ -298,14 +298,14 @@ fn random_pairs_with_the_plant_mu_in_0_4_to_0_8_never_drop_the_object() {
     assert_eq!(p.falls, 0);
     assert_eq!(p.lift_offs, 0);
     assert_eq!(s.falls, 0);
-    // measured 98 to 100 % over 100 pairs (seed 8)
+    // measured 99.5 % over 1000 pairs (seed 8): 29 of 30, one unlucky pair
     assert!(
-        p.ok * 100 >= 90 * tasks.len(),
+        p.ok + 1 >= tasks.len(),
         "{} of {}",
         p.ok,
         tasks.len()
     );
-    // the estimate: within 5 % for most runs (measured median 2 %)
+    // the estimate: within 5 % for most runs (measured median 0.4 %)
     assert!(p.mu_err[p.mu_err.len() / 2] < 0.05);
 }
 
