@@ -276,12 +276,7 @@ fn random_pairs_at_the_nominal_mu() {
     // median 3.0 s; falls are never acceptable. 29 of 30: one unlucky pair
     assert_eq!(p.falls, 0);
     assert_eq!(p.lift_offs, 0);
-    assert!(
-        p.ok + 1 >= tasks.len(),
-        "{} of {}",
-        p.ok,
-        tasks.len()
-    );
+    assert!(p.ok + 1 >= tasks.len(), "{} of {}", p.ok, tasks.len());
     let median = p.times[p.times.len() / 2];
     assert!(median < 4.0, "median {median} s (measured 3.0 to 3.3 s)");
 }
@@ -299,12 +294,7 @@ fn random_pairs_with_the_plant_mu_in_0_4_to_0_8_never_drop_the_object() {
     assert_eq!(p.lift_offs, 0);
     assert_eq!(s.falls, 0);
     // measured 99.5 % over 1000 pairs (seed 8): 29 of 30, one unlucky pair
-    assert!(
-        p.ok + 1 >= tasks.len(),
-        "{} of {}",
-        p.ok,
-        tasks.len()
-    );
+    assert!(p.ok + 1 >= tasks.len(), "{} of {}", p.ok, tasks.len());
     // the estimate: within 5 % for most runs (measured median 0.4 %)
     assert!(p.mu_err[p.mu_err.len() / 2] < 0.05);
 }
@@ -361,6 +351,36 @@ fn a_nominal_object_with_static_friction_is_planned_with_one_mu() {
     assert!(c.is_ok(), "{:?}", c.err());
 }
 
+/// Runs the predictive controller on the paper's disk at the nominal μ
+/// from `start` to `goal` once per camera seed; each run must settle within
+/// `limit_s` with no fall and no lift-off, inside the limits.
+fn settles_for_each_seed(
+    what: &str,
+    start: (f64, f64, f64),
+    goal: (f64, f64, f64),
+    seeds: &[u64],
+    limit_s: f64,
+) {
+    let mp = ModelParams::paper_disk();
+    let cp = params(&mp, Axes::ALL, 2e-3, 3.0);
+    for &seed in seeds {
+        let (r, c) = run(predictive(&mp, cp), &mp, 0.6, start, goal, seed, 10_000);
+        let t = r.settled_tick.map(|k| k as f64 * 1e-3);
+        let f = r.final_object;
+        println!(
+            "{what}, camera seed {seed}: settled {t:?} s, final ({:.1}, {:.1}, {:.1}), mu {:.3}",
+            f.x * 1e3,
+            f.y * 1e3,
+            f.theta.to_degrees(),
+            c.progress().mu_estimate
+        );
+        assert!(!r.has(EventKind::Fell) && !r.has(EventKind::LiftOff));
+        let t = t.expect("never settled");
+        assert!(t < limit_s, "settled at {t} s");
+        assert_within_limits(&r, &cp.limits);
+    }
+}
+
 /// A half turn asked for with the disk 5.9 mm to the −y side of the bar
 /// axis: inside the spot's loose width, but there every burst long and
 /// strong enough for the whole turn lifts it. The controller must still
@@ -371,32 +391,13 @@ fn a_nominal_object_with_static_friction_is_planned_with_one_mu() {
 /// 8 s says "reached", not "fast".
 #[test]
 fn a_turn_with_no_safe_burst_where_the_object_is_is_made_at_the_spot() {
-    let mp = ModelParams::paper_disk();
-    let cp = params(&mp, Axes::ALL, 2e-3, 3.0);
-    for seed in [1661, 2, 4] {
-        let (r, c) = run(
-            predictive(&mp, cp),
-            &mp,
-            0.6,
-            (40.239409936085295, -5.924431308176857, -155.75264857749352),
-            (55.71945168129605, 14.679364782627928, 31.45619048739445),
-            seed,
-            10_000,
-        );
-        let t = r.settled_tick.map(|k| k as f64 * 1e-3);
-        let f = r.final_object;
-        println!(
-            "turn from 5.9 mm off the axis, camera seed {seed}: settled {t:?} s, final ({:.1}, {:.1}, {:.1}), mu {:.3}",
-            f.x * 1e3,
-            f.y * 1e3,
-            f.theta.to_degrees(),
-            c.progress().mu_estimate
-        );
-        assert!(!r.has(EventKind::Fell) && !r.has(EventKind::LiftOff));
-        let t = t.expect("never settled");
-        assert!(t < 8.0, "settled at {t} s");
-        assert_within_limits(&r, &cp.limits);
-    }
+    settles_for_each_seed(
+        "turn from 5.9 mm off the axis",
+        (40.239409936085295, -5.924431308176857, -155.75264857749352),
+        (55.71945168129605, 14.679364782627928, 31.45619048739445),
+        &[1661, 2, 4],
+        8.0,
+    );
 }
 
 /// A goal 31.9 mm off the bar axis, where the disk overhangs the plate's
@@ -405,33 +406,15 @@ fn a_turn_with_no_safe_burst_where_the_object_is_is_made_at_the_spot() {
 /// angle, where 6 % less μ (the band's floor) slides it half as far again
 /// and tips it, so slides alone crept up in ever smaller steps and did not
 /// settle in 10 s; the controller creeps the last millimetres instead.
-/// Three camera seeds; 10 s is the random pairs' horizon.
+/// Three camera seeds (measured 5.3 to 5.5 s); 10 s is the random pairs'
+/// horizon.
 #[test]
 fn a_goal_over_the_y_edge_is_reached_without_lifting_the_object() {
-    let mp = ModelParams::paper_disk();
-    let cp = params(&mp, Axes::ALL, 2e-3, 3.0);
-    for seed in [1399, 2, 3] {
-        let (r, c) = run(
-            predictive(&mp, cp),
-            &mp,
-            0.6,
-            (26.09126063609752, -30.154719222502877, 6.744841950419726),
-            (40.640150467931534, 31.920935599935078, -168.83776669186508),
-            seed,
-            10_000,
-        );
-        let t = r.settled_tick.map(|k| k as f64 * 1e-3);
-        let f = r.final_object;
-        println!(
-            "goal over the y edge, camera seed {seed}: settled {t:?} s, final ({:.1}, {:.1}, {:.1}), mu {:.3}",
-            f.x * 1e3,
-            f.y * 1e3,
-            f.theta.to_degrees(),
-            c.progress().mu_estimate
-        );
-        assert!(!r.has(EventKind::Fell) && !r.has(EventKind::LiftOff));
-        let t = t.expect("never settled");
-        assert!(t < 10.0, "settled at {t} s");
-        assert_within_limits(&r, &cp.limits);
-    }
+    settles_for_each_seed(
+        "goal over the y edge",
+        (26.09126063609752, -30.154719222502877, 6.744841950419726),
+        (40.640150467931534, 31.920935599935078, -168.83776669186508),
+        &[1399, 2, 3],
+        10.0,
+    );
 }

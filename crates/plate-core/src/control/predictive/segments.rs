@@ -169,10 +169,7 @@ pub(crate) fn slide_y(
     } else {
         (hi, (u - 1.0) * t.y_hold_max)
     };
-    let reach = abs(y0).max(abs(y0 + dir * distance)) + c.radius;
-    let cap = t.y_liftoff_fraction * margin * c.g * cos(tilt) / reach.max(1e-3);
-    let accel = cap.min(0.9 * l.accel);
-    let speed = 0.9 * l.speed;
+    let (accel, speed) = tilt_rates(c, dir, tilt, y0, distance, margin);
     let mut b = BangProfile::empty();
     push_move_ticks(&mut b, -dir * tilt, accel, accel, speed, c.dt);
     if hold > 0.0 {
@@ -186,6 +183,25 @@ pub(crate) fn slide_y(
         c.dt,
         s,
     )
+}
+
+/// The Θ̈ and Θ̇ of a tilt to `tilt` and back for an object whose centre
+/// starts at `y0` and moves about `distance` towards `dir`'s side: the Θ̈·y
+/// term of the normal force (paper eq. 3) takes at most
+/// [`PredictiveTuning::y_liftoff_fraction`] × `margin` of g cos Θ over the
+/// object's reach from the bar axis.
+fn tilt_rates(
+    c: &SegmentCtx,
+    dir: f64,
+    tilt: f64,
+    y0: f64,
+    distance: f64,
+    margin: f64,
+) -> (f64, f64) {
+    let l = &c.limits.theta;
+    let reach = abs(y0).max(abs(y0 + dir * distance)) + c.radius;
+    let cap = c.tuning.y_liftoff_fraction * margin * c.g * cos(tilt) / reach.max(1e-3);
+    (cap.min(0.9 * l.accel), 0.9 * l.speed)
 }
 
 /// Most flat periods of a y-creep.
@@ -223,10 +239,7 @@ pub(crate) fn creep_y(
         ramp: 0.5 / f,
         flat: flat as f64 / f,
     };
-    let reach = abs(y0).max(abs(y0 + dir * distance)) + c.radius;
-    let cap = t.y_liftoff_fraction * margin * c.g * cos(tilt) / reach.max(1e-3);
-    let accel = cap.min(0.9 * l.accel);
-    let speed = 0.9 * l.speed;
+    let (accel, speed) = tilt_rates(c, dir, tilt, y0, distance, margin);
     let mut b = BangProfile::empty();
     push_move_ticks(&mut b, -dir * tilt, accel, accel, speed, c.dt);
     // tilted for as long as X shakes, then back
