@@ -90,6 +90,14 @@ impl ActuatorLimits {
         self.x.contains(sp.x, sp.x_dot, sp.x_ddot)
             && self.theta.contains(sp.theta, sp.theta_dot, sp.theta_ddot)
     }
+
+    /// Whether a set-point is inside the limits and each axis, braking from
+    /// it at `brake` \[m/s², rad/s²\], stops inside its stroke.
+    pub(crate) fn brakeable(&self, sp: &SetPoint, brake: [f64; 2]) -> bool {
+        self.contains(sp)
+            && braking_excursion(sp.x, sp.x_dot, brake[0]) <= self.x.stroke
+            && braking_excursion(sp.theta, sp.theta_dot, brake[1]) <= self.theta.stroke
+    }
 }
 
 /// Largest excursion |p| reached if the axis brakes now at `decel` (> 0) and

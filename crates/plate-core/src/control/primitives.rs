@@ -117,17 +117,8 @@ impl Cycle {
 
     /// Whether every tick is inside the limits and brakeable.
     pub(crate) fn verify(&self, ctx: &Ctx) -> bool {
-        let (bx, bt) = (ctx.brake_x(), ctx.brake_theta());
-        for k in 1..=self.motion_ticks {
-            let s = self.sample(k, ctx.dt);
-            if !ctx.limits.contains(&s)
-                || braking_excursion(s.x, s.x_dot, bx) > ctx.limits.x.stroke
-                || braking_excursion(s.theta, s.theta_dot, bt) > ctx.limits.theta.stroke
-            {
-                return false;
-            }
-        }
-        true
+        let brake = [ctx.brake_x(), ctx.brake_theta()];
+        (1..=self.motion_ticks).all(|k| ctx.limits.brakeable(&self.sample(k, ctx.dt), brake))
     }
 }
 

@@ -856,14 +856,9 @@ impl PredictiveController {
         let Some(c) = segments::fade_out(&r.cycle, k - 1, dt) else {
             return;
         };
-        let l = &self.checks.limits;
-        let b = self.checks.brake;
-        let feasible = (k..=c.motion_ticks).all(|j| {
-            let sp = c.sample(j, dt);
-            l.contains(&sp)
-                && super::limits::braking_excursion(sp.x, sp.x_dot, b[0]) <= l.x.stroke
-                && super::limits::braking_excursion(sp.theta, sp.theta_dot, b[1]) <= l.theta.stroke
-        });
+        let ch = &self.checks;
+        let feasible =
+            (k..=c.motion_ticks).all(|j| ch.limits.brakeable(&c.sample(j, dt), ch.brake));
         if !feasible {
             return;
         }

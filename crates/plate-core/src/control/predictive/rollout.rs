@@ -1,7 +1,6 @@
 //! One candidate segment played on the controller's own copy of the model,
 //! a budgeted number of steps at a time.
 
-use crate::control::limits::braking_excursion;
 use crate::control::primitives::Cycle;
 use crate::control::{ActuatorLimits, SetPoint};
 use crate::{ContactStatus, Model, ObjectState, PlateGeometry};
@@ -134,11 +133,7 @@ impl Rollout {
             *budget -= 1;
             self.k += 1;
             let sp: SetPoint = self.cycle.sample(self.k, dt);
-            let l = &checks.limits;
-            if !l.contains(&sp)
-                || braking_excursion(sp.x, sp.x_dot, checks.brake[0]) > l.x.stroke
-                || braking_excursion(sp.theta, sp.theta_dot, checks.brake[1]) > l.theta.stroke
-            {
+            if !checks.limits.brakeable(&sp, checks.brake) {
                 self.feasible = false;
                 continue;
             }
