@@ -277,13 +277,20 @@ impl Job {
         coordinate_change(self.step, &p.at_rest, &self.rest)
     }
 
+    /// The fraction of the mean pressure a tilt's Θ̈·y term may take away:
+    /// the object's least support at rest less the required minimum (an
+    /// object overhanging an edge has less to give).
+    fn y_margin(&self, ctx: &SegmentCtx) -> f64 {
+        (self.support0 - ctx.tuning.min_support).clamp(0.05, 1.0)
+    }
+
     fn candidate(&self, ctx: &SegmentCtx, s: f64) -> Cycle {
         match self.step {
             Step::Rotate => rotation(ctx, self.dir, s, self.count, self.mu.nominal),
             Step::TranslateX if self.count == 0 => step_x(ctx, self.dir, s, self.mu.nominal),
             Step::TranslateX => slide_x(ctx, self.dir, s, self.count),
             Step::TranslateY if self.count > 0 => {
-                let margin = (self.support0 - ctx.tuning.min_support).clamp(0.05, 1.0);
+                let margin = self.y_margin(ctx);
                 let xdir = if self.goal.x >= self.rest.x {
                     1.0
                 } else {
@@ -301,7 +308,7 @@ impl Job {
                 )
             }
             Step::TranslateY => {
-                let margin = (self.support0 - ctx.tuning.min_support).clamp(0.05, 1.0);
+                let margin = self.y_margin(ctx);
                 slide_y(
                     ctx,
                     self.dir,
@@ -396,11 +403,11 @@ impl Job {
                 match choice {
                     None => self.finish(Outcome::AtGoal),
                     Some((step, dir, target)) => {
-                        let f = if self.was_done { aim[1] } else { aim[0] };
-                        self.entry = f * match step {
-                            Step::Rotate => tol.angle,
-                            _ => tol.position,
-                        };
+                        self.entry = c.entry_fraction()
+                            * match step {
+                                Step::Rotate => tol.angle,
+                                _ => tol.position,
+                            };
                         self.step = step;
                         self.dir = dir;
                         self.target = target;
@@ -408,7 +415,7 @@ impl Job {
                             Step::Rotate => {
                                 let per = self.per_count[0].max(1e-3);
                                 let n = libm::ceil(target / per - 1.0).max(0.0);
-                                (n as u32).min(t.rot_max_flat_periods)
+                                (n as u32).min(max_count(step, t))
                             }
                             Step::TranslateX
                                 if target < t.x_fine_below
@@ -418,7 +425,7 @@ impl Job {
                             }
                             Step::TranslateX => {
                                 let per = self.per_count[1].max(1e-4);
-                                (libm::ceil(target / per) as u32).clamp(1, MAX_X_STROKES)
+                                (libm::ceil(target / per) as u32).clamp(1, max_count(step, t))
                             }
                             Step::TranslateY
                                 if target < t.y_creep_below
@@ -427,7 +434,7 @@ impl Job {
                             {
                                 // 1 + flat periods
                                 let per = self.per_count[2].max(1e-4);
-                                (libm::ceil(target / per) as u32).clamp(1, MAX_CREEP_PERIODS + 1)
+                                (libm::ceil(target / per) as u32).clamp(1, max_count(step, t))
                             }
                             Step::TranslateY => 0,
                         };
@@ -502,21 +509,15 @@ impl Job {
                     }
                 }
                 // too short even at full strength: more periods or strokes
-                let room = match self.step {
-                    Step::Rotate => self.count < t.rot_max_flat_periods,
-                    Step::TranslateX => self.count > 0 && self.count < MAX_X_STROKES,
-                    Step::TranslateY => self.count > 0 && self.count <= MAX_CREEP_PERIODS,
-                };
+                // (a count of 0 is another segment for x and y: the fine
+                // step, the slide)
+                let room = (self.step == Step::Rotate || self.count > 0)
+                    && self.count < max_count(self.step, t);
                 if f < 0.9 * self.target && room && self.restarts < MAX_RESTARTS && f > 0.0 {
                     let per = f / (self.count as f64 + 1.0);
                     let more = libm::ceil((self.target - f) / per.max(1e-6)).max(1.0) as u32;
-                    let cap = match self.step {
-                        Step::Rotate => t.rot_max_flat_periods,
-                        Step::TranslateX => MAX_X_STROKES,
-                        Step::TranslateY => MAX_CREEP_PERIODS + 1,
-                    };
                     self.short = Some((self.count, s, f, pred));
-                    self.count = (self.count + more).min(cap);
+                    self.count = (self.count + more).min(max_count(self.step, t));
                     self.restarts += 1;
                     self.launch(ctx, s, Phase::Max);
                     return;
@@ -657,6 +658,16 @@ impl Job {
     }
 }
 
+/// The largest count of a segment of kind `step`: flat periods of a
+/// rotation, slow strokes of an x-slide, 1 + flat periods of a y-creep.
+fn max_count(step: Step, t: &PredictiveTuning) -> u32 {
+    match step {
+        Step::Rotate => t.rot_max_flat_periods,
+        Step::TranslateX => MAX_X_STROKES,
+        Step::TranslateY => MAX_CREEP_PERIODS + 1,
+    }
+}
+
 /// How far a centre at `y` is from the nearer of the plate's y edges \[m\].
 fn edge_gap(ctx: &SegmentCtx, y: f64) -> f64 {
     let p = &ctx.params.plate;
@@ -703,11 +714,23 @@ pub(crate) struct Choice<'a> {
     pub tight: bool,
 }
 
-/// Whether the heading at `rest` is outside what `c` aims for.
+impl Choice<'_> {
+    /// The fraction of the tolerance an error must exceed to start a segment.
+    fn entry_fraction(&self) -> f64 {
+        if self.was_done {
+            self.aim[1]
+        } else {
+            self.aim[0]
+        }
+    }
+}
+
+/// Whether the heading at `rest` is outside what `c` aims for. A heading
+/// inside the tolerance is not worth the trip to the close spot that a turn
+/// where the object is could not do without.
 fn needs_turn(rest: &ObjectState, goal: &Goal, c: &Choice) -> bool {
-    let f = if c.was_done { c.aim[1] } else { c.aim[0] };
     let e = abs(wrap_angle(goal.theta - rest.theta));
-    c.axes.theta && e > f * c.tol.angle && !(c.tight && e <= c.tol.angle)
+    c.axes.theta && e > c.entry_fraction() * c.tol.angle && !(c.tight && e <= c.tol.angle)
 }
 
 /// A rotation burst's drift along x (towards +x) per radian turned, with
@@ -746,7 +769,7 @@ pub(crate) fn choose(
     t: &PredictiveTuning,
 ) -> Option<(Step, f64, f64)> {
     let (tol, axes) = (c.tol, c.axes);
-    let f = if c.was_done { c.aim[1] } else { c.aim[0] };
+    let f = c.entry_fraction();
     let e = [
         goal.x - rest.x,
         goal.y - rest.y,
@@ -755,9 +778,7 @@ pub(crate) fn choose(
     let need = [
         axes.x && abs(e[0]) > f * tol.position,
         axes.y && abs(e[1]) > f * tol.position,
-        // a heading inside the tolerance is not worth the trip to the
-        // spot that a turn where the object is could not do without
-        axes.theta && abs(e[2]) > f * tol.angle && !(c.tight && abs(e[2]) <= tol.angle),
+        needs_turn(rest, goal, c),
     ];
     if need[2] {
         let xc = 0.5 * (t.plate_x[0] + t.plate_x[1]);
