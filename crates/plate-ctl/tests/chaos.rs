@@ -21,19 +21,13 @@ use common::*;
 
 use std::path::{Path, PathBuf};
 use std::process::Output;
-use std::sync::Mutex;
 use std::time::Duration;
 
 use plate_log::{LogData, SummaryMsg, read_log, read_messages};
 use plate_wire::Command;
 
-/// One test at a time: each is a real-time run whose plant and proxy
-/// threads must keep up on a 2-core machine.
-static SERIAL: Mutex<()> = Mutex::new(());
-
-fn serial() -> std::sync::MutexGuard<'static, ()> {
-    SERIAL.lock().unwrap_or_else(|e| e.into_inner())
-}
+// One test at a time (`serial()`): each is a real-time run whose plant and
+// proxy threads must keep up on a 2-core machine.
 
 struct Outcome {
     out: Output,

@@ -72,21 +72,16 @@ fn sigkill_loses_at_most_about_one_second() {
 fn sigint_ends_cleanly_with_a_complete_log() {
     let dir = tempfile::tempdir().unwrap();
     let log_path = dir.path().join("int.mcap");
-    let child = Command::new(BIN)
-        .args([
-            "run",
-            "--config",
-            s(&paper_config()),
-            "--log",
-            s(&log_path),
-            "--quiet",
-            "--duration-s",
-            "30",
-        ])
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
+    let child = spawn(&[
+        "run",
+        "--config",
+        s(&paper_config()),
+        "--log",
+        s(&log_path),
+        "--quiet",
+        "--duration-s",
+        "30",
+    ]);
     std::thread::sleep(Duration::from_millis(1500));
     let pid = child.id().to_string();
     let st = Command::new("kill").args(["-INT", &pid]).status().unwrap();

@@ -20,7 +20,6 @@ use common::*;
 
 use std::net::UdpSocket;
 use std::path::{Path, PathBuf};
-use std::sync::Mutex;
 use std::time::Duration;
 
 use plate_log::{SummaryMsg, read_log, read_messages};
@@ -28,12 +27,6 @@ use plate_wire::{Command, Gate, Key, Link, PlateSample};
 
 const KEY_HEX: &str = "3f9a0c5be1d24786a9f0c3e5b7d1e2f40a1b2c3d4e5f60718293a4b5c6d7e8f9";
 const OTHER_HEX: &str = "00000000000000000000000000000000ffffffffffffffffffffffffffffffff";
-
-static SERIAL: Mutex<()> = Mutex::new(());
-
-fn serial() -> std::sync::MutexGuard<'static, ()> {
-    SERIAL.lock().unwrap_or_else(|e| e.into_inner())
-}
 
 fn key(hex: &str) -> Key {
     Key::from_hex(hex).unwrap()
@@ -69,21 +62,16 @@ fn keyed_plant(hex: Option<&str>) -> ModelPlant {
 }
 
 fn run_plate_ctl(cfg: &Path, log: &Path, port: u16) -> std::process::Child {
-    std::process::Command::new(BIN)
-        .args([
-            "run",
-            "--config",
-            s(cfg),
-            "--log",
-            s(log),
-            "--quiet",
-            "--plant",
-            &format!("udp://127.0.0.1:{port}"),
-        ])
-        .stdout(std::process::Stdio::piped())
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap()
+    spawn(&[
+        "run",
+        "--config",
+        s(cfg),
+        "--log",
+        s(log),
+        "--quiet",
+        "--plant",
+        &format!("udp://127.0.0.1:{port}"),
+    ])
 }
 
 /// The key, in hex or raw, is nowhere in these bytes.

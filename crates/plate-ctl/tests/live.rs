@@ -11,8 +11,7 @@ use common::live_client::{Frame, LiveClient, live_addr};
 use common::*;
 
 use std::collections::BTreeMap;
-use std::process::{Child, Command, Stdio};
-use std::sync::Mutex;
+use std::process::Child;
 use std::time::{Duration, Instant};
 
 use base64::Engine;
@@ -20,23 +19,10 @@ use foxglove::Decode;
 use foxglove::messages::FrameTransforms;
 use plate_log::{CHANNELS, Encoding, SetpointMsg, read_log, read_raw};
 
-/// One test at a time: the real-time test's plate-ctl runs under SCHED_FIFO
-/// where it may, and on two cores it can starve another test's client past
-/// the server's end-of-run drain (which then counts the rest as dropped).
-static SERIAL: Mutex<()> = Mutex::new(());
-
-fn serial() -> std::sync::MutexGuard<'static, ()> {
-    SERIAL.lock().unwrap_or_else(|e| e.into_inner())
-}
-
-fn spawn(args: &[&str]) -> Child {
-    Command::new(BIN)
-        .args(args)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap()
-}
+// One test at a time (`serial()`): the real-time test's plate-ctl runs under
+// SCHED_FIFO where it may, and on two cores it can starve another test's
+// client past the server's end-of-run drain (which then counts the rest as
+// dropped).
 
 /// Waits for the child, at most `limit` (then kills it and fails: the run hung).
 fn wait(mut child: Child, limit: Duration) -> (i32, String) {
@@ -504,25 +490,22 @@ fn live_without_log_streams_only() {
     let _serial = serial();
     let dir = tempfile::tempdir().unwrap();
     let cfg = paper_config();
-    let mut child = Command::new(BIN)
-        .args([
-            "run",
-            "--config",
-            s(&cfg),
-            "--fast",
-            "--quiet",
-            "--duration-s",
-            "1",
-            "--live",
-            "127.0.0.1:0",
-            "--live-wait-s",
-            "60",
-        ])
-        .current_dir(dir.path())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
+    let mut child = piped(&[
+        "run",
+        "--config",
+        s(&cfg),
+        "--fast",
+        "--quiet",
+        "--duration-s",
+        "1",
+        "--live",
+        "127.0.0.1:0",
+        "--live-wait-s",
+        "60",
+    ])
+    .current_dir(dir.path())
+    .spawn()
+    .unwrap();
     let (addr, stderr) = live_addr(child.stderr.take().unwrap());
     let mut c = LiveClient::connect(addr, None);
     c.subscribe(&["/controller/status", "/summary"]);

@@ -11,7 +11,6 @@ use common::*;
 
 use std::net::UdpSocket;
 use std::sync::Arc;
-use std::sync::Mutex;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
 
@@ -19,14 +18,9 @@ use plate_core::{Model, ModelParams, ObjectState, PlateState};
 use plate_log::{SummaryMsg, read_log, read_messages};
 use plate_wire::{Command, ObjectPose, PlateSample, Reply};
 
-/// One test at a time: the real-time case needs its plant thread to answer
-/// within `reply_wait_us`, which a CPU-bound neighbour test on this 2-core
-/// machine could prevent.
-static SERIAL: Mutex<()> = Mutex::new(());
-
-fn serial() -> std::sync::MutexGuard<'static, ()> {
-    SERIAL.lock().unwrap_or_else(|e| e.into_inner())
-}
+// One test at a time (`serial()`): the real-time case needs its plant thread
+// to answer within `reply_wait_us`, which a CPU-bound neighbour test on this
+// 2-core machine could prevent.
 
 /// A lockstep plant on 127.0.0.1: the plate-core model with ideal
 /// actuators (what the built-in plant does), answering at most

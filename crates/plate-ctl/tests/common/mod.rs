@@ -2,7 +2,8 @@
 #![allow(dead_code)]
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::{Child, Command, Output, Stdio};
+use std::sync::{Mutex, MutexGuard};
 
 /// The binary under test.
 pub const BIN: &str = env!("CARGO_BIN_EXE_plate-ctl");
@@ -29,6 +30,25 @@ pub fn config_with(dir: &Path, name: &str, from: &str, to: &str) -> PathBuf {
 /// Runs the binary with `args` and waits.
 pub fn run(args: &[&str]) -> Output {
     Command::new(BIN).args(args).output().unwrap()
+}
+
+/// The binary with `args`, stdout and stderr piped, ready to spawn.
+pub fn piped(args: &[&str]) -> Command {
+    let mut c = Command::new(BIN);
+    c.args(args).stdout(Stdio::piped()).stderr(Stdio::piped());
+    c
+}
+
+/// Starts the binary with `args`, stdout and stderr piped.
+pub fn spawn(args: &[&str]) -> Child {
+    piped(args).spawn().unwrap()
+}
+
+/// Holds the test binary's one lock: the tests that take it run one at a
+/// time (each test file says why it needs to).
+pub fn serial() -> MutexGuard<'static, ()> {
+    static SERIAL: Mutex<()> = Mutex::new(());
+    SERIAL.lock().unwrap_or_else(|e| e.into_inner())
 }
 
 /// stdout and stderr as text.
