@@ -8,7 +8,27 @@
 
 mod common;
 
-use common::{config_with, run, texts};
+use std::path::Path;
+
+use common::rapier_plant::RapierPlant;
+use common::{config_with, paper_config, run, s, texts};
+
+/// A `--fast --quiet` run of `cfg` logged to `log`, with `extra` arguments;
+/// it must end with the goal reached or not (exit 0 or 1).
+fn logged_run(cfg: &Path, log: &Path, extra: &[&str]) {
+    let mut args = vec![
+        "run",
+        "--config",
+        s(cfg),
+        "--log",
+        s(log),
+        "--fast",
+        "--quiet",
+    ];
+    args.extend(extra);
+    let o = run(&args);
+    assert!(o.status.code().is_some_and(|c| c <= 1), "{:?}", texts(&o));
+}
 
 /// The number after `mu = ` on the report's first line.
 fn fitted_mu(report: &str) -> f64 {
@@ -33,17 +53,8 @@ fn fit_friction_recovers_the_plant_mu_of_a_plate_ctl_log() {
             &format!("mu = {mu} "),
         );
         let log = dir.path().join(format!("mu{mu}.mcap"));
-        let o = run(&[
-            "run",
-            "--config",
-            cfg.to_str().unwrap(),
-            "--log",
-            log.to_str().unwrap(),
-            "--fast",
-            "--quiet",
-        ]);
-        assert!(o.status.code().is_some_and(|c| c <= 1), "{:?}", texts(&o));
-        let o = run(&["fit-friction", log.to_str().unwrap()]);
+        logged_run(&cfg, &log, &[]);
+        let o = run(&["fit-friction", s(&log)]);
         let (out, err) = texts(&o);
         println!("{out}{err}");
         assert_eq!(o.status.code(), Some(0), "{err}");
@@ -68,15 +79,12 @@ fn fit_friction_refuses_bad_files_and_logs_without_slides() {
     // Not a log at all.
     let junk = dir.path().join("junk.mcap");
     std::fs::write(&junk, "not an mcap file").unwrap();
-    let o = run(&["fit-friction", junk.to_str().unwrap()]);
+    let o = run(&["fit-friction", s(&junk)]);
     let (_, err) = texts(&o);
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(err.contains("not an MCAP log"), "{err}");
     // A missing file.
-    let o = run(&[
-        "fit-friction",
-        dir.path().join("none.mcap").to_str().unwrap(),
-    ]);
+    let o = run(&["fit-friction", s(&dir.path().join("none.mcap"))]);
     assert_eq!(o.status.code(), Some(2));
     // A run whose goal is its start: the plate never moves, nothing slides.
     let cfg = config_with(
@@ -86,19 +94,8 @@ fn fit_friction_refuses_bad_files_and_logs_without_slides() {
         "[goal]\nx_mm = 30.0\ny_mm = -20.0\ntheta_deg = 0.0",
     );
     let log = dir.path().join("still.mcap");
-    let o = run(&[
-        "run",
-        "--config",
-        cfg.to_str().unwrap(),
-        "--log",
-        log.to_str().unwrap(),
-        "--fast",
-        "--quiet",
-        "--duration-s",
-        "1",
-    ]);
-    assert!(o.status.code().is_some_and(|c| c <= 1), "{:?}", texts(&o));
-    let o = run(&["fit-friction", log.to_str().unwrap()]);
+    logged_run(&cfg, &log, &["--duration-s", "1"]);
+    let o = run(&["fit-friction", s(&log)]);
     let (_, err) = texts(&o);
     println!("{err}");
     assert_eq!(o.status.code(), Some(2), "{err}");
@@ -114,50 +111,16 @@ fn fit_friction_refuses_bad_files_and_logs_without_slides() {
 /// model does not explain the data (the interval assumes it does).
 #[test]
 fn fit_friction_warns_when_the_model_does_not_explain_the_log() {
-    use plate_core::{ObjectParams, PlateState, Shape};
-    use plate_sim::validation::{Representation, scene_params};
-    use plate_sim::{Plant, Scene};
-    use std::sync::Arc;
-    use std::sync::atomic::{AtomicBool, Ordering};
-
-    let object = ObjectParams::new(Shape::disk(0.034).unwrap(), 0.048, 0.6).unwrap();
-    let mut rep = Representation {
-        balls: 50,
-        ..Representation::default()
-    };
-    rep.solver.max_dt = 250e-6;
-    let scene = Scene::new(
-        scene_params(&object, &rep).unwrap(),
-        [0.03, -0.02, 0.0],
-        PlateState::default(),
-    )
-    .unwrap();
-    let mut plant = Plant::new(scene);
-    let sock = std::net::UdpSocket::bind("127.0.0.1:0").unwrap();
-    let port = sock.local_addr().unwrap().port();
-    let stop = Arc::new(AtomicBool::new(false));
-    let st = stop.clone();
-    let server =
-        std::thread::spawn(move || plate_sim::plant::serve(&sock, &mut plant, &st, None).unwrap());
+    let plant = RapierPlant::start();
     let dir = tempfile::tempdir().unwrap();
     let log = dir.path().join("rapier.mcap");
-    let o = run(&[
-        "run",
-        "--config",
-        common::paper_config().to_str().unwrap(),
-        "--log",
-        log.to_str().unwrap(),
-        "--fast",
-        "--quiet",
-        "--duration-s",
-        "3",
-        "--plant",
-        &format!("udp://127.0.0.1:{port}"),
-    ]);
-    stop.store(true, Ordering::Relaxed);
-    server.join().unwrap();
-    assert!(o.status.code().is_some_and(|c| c <= 1), "{:?}", texts(&o));
-    let o = run(&["fit-friction", log.to_str().unwrap()]);
+    logged_run(
+        &paper_config(),
+        &log,
+        &["--duration-s", "3", "--plant", &plant.url()],
+    );
+    plant.finish();
+    let o = run(&["fit-friction", s(&log)]);
     let (out, err) = texts(&o);
     println!("{out}{err}");
     assert_eq!(o.status.code(), Some(0), "{err}");

@@ -15,36 +15,12 @@
 mod common;
 use common::*;
 
-use std::net::UdpSocket;
-use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
-
-use plate_core::{ObjectParams, PlateState, Shape};
+use common::rapier_plant::RapierPlant;
 use plate_log::{SummaryMsg, read_log, read_messages};
-use plate_sim::validation::{Representation, scene_params};
-use plate_sim::{Plant, Scene};
 
 #[test]
 fn rapier_plant_reaches_the_goal() {
-    let object = ObjectParams::new(Shape::disk(0.034).unwrap(), 0.048, 0.6).unwrap();
-    let mut rep = Representation {
-        balls: 50,
-        ..Representation::default()
-    };
-    rep.solver.max_dt = 250e-6;
-    let scene = Scene::new(
-        scene_params(&object, &rep).unwrap(),
-        [0.03, -0.02, 0.0],
-        PlateState::default(),
-    )
-    .unwrap();
-    let mut plant = Plant::new(scene);
-    let sock = UdpSocket::bind("127.0.0.1:0").unwrap();
-    let port = sock.local_addr().unwrap().port();
-    let stop = Arc::new(AtomicBool::new(false));
-    let st = stop.clone();
-    let server =
-        std::thread::spawn(move || plate_sim::plant::serve(&sock, &mut plant, &st, None).unwrap());
+    let plant = RapierPlant::start();
 
     let dir = tempfile::tempdir().unwrap();
     // Acceptance for the goal set on rapier: ±3 mm and ±5 deg (the
@@ -62,7 +38,7 @@ fn rapier_plant_reaches_the_goal() {
     );
     std::fs::write(&cfg, text).unwrap();
     let log_path = dir.path().join("rapier.mcap");
-    let plant_arg = format!("udp://127.0.0.1:{port}");
+    let plant_arg = plant.url();
     let o = run(&[
         "run",
         "--config",
@@ -77,8 +53,7 @@ fn rapier_plant_reaches_the_goal() {
         "30",
     ]);
     let (out, err) = texts(&o);
-    stop.store(true, Ordering::Relaxed);
-    let counters = server.join().unwrap();
+    let counters = plant.finish();
     assert_eq!(o.status.code(), Some(0), "{out}\n{err}");
     assert!(out.contains("goal REACHED"), "{out}");
 

@@ -67,6 +67,7 @@ pub fn s(p: &Path) -> &str {
 pub mod chaos;
 pub mod live_client;
 pub mod model_plant;
+pub mod rapier_plant;
 
 /// The paper config's actuator limits: X stroke, speed, accel, Θ stroke,
 /// speed, accel (SI).
