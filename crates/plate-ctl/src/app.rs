@@ -321,13 +321,12 @@ pub fn run(args: &RunArgs, stop: Arc<AtomicBool>) -> Result<RunOutcome, AppError
         tol_angle: s.run.tol_angle,
     };
 
-    let outline = shape(&s.run.shape)?.outline();
     let scene = SceneSpec {
         plate: {
             let p = s.run.plate;
             [p.x_min, p.x_max, p.y_min, p.y_max]
         },
-        outline,
+        outline: s.model.object.shape.outline(),
         goal: ObjectPose {
             x: s.run.goal[0],
             y: s.run.goal[1],
@@ -368,7 +367,7 @@ pub fn run(args: &RunArgs, stop: Arc<AtomicBool>) -> Result<RunOutcome, AppError
                 "started_utc_unix_s".into(),
                 started_utc_unix_s().to_string(),
             );
-            Some(McapSink::create(path, WriterOptions::default(), &meta)?)
+            Some(McapSink::create(path, *recorder.options(), &meta)?)
         }
     };
 

@@ -22,7 +22,7 @@ pub struct LiveArgs {
     /// to whole ticks (1..=1000; the log keeps every tick).
     #[arg(
         long,
-        default_value_t = 100.0,
+        default_value_t = 1000.0 / LiveOptions::default().every_ticks as f64,
         requires = "live",
         allow_negative_numbers = true
     )]
