@@ -169,20 +169,22 @@ fn color(r: f64, g: f64, b: f64, a: f64) -> Color {
     Color { r, g, b, a }
 }
 
+/// The point at `q` (x, y) and height `z`.
+fn point(q: [f64; 2], z: f64) -> Point3 {
+    Point3 {
+        x: q[0],
+        y: q[1],
+        z,
+    }
+}
+
 fn outline_loop(outline: &[[f64; 2]], z: f64, c: Color, thickness: f64) -> LinePrimitive {
     LinePrimitive {
         r#type: line_primitive::Type::LineLoop as i32,
         pose: Some(pose(0.0, 0.0, 0.0, quat_z(0.0))),
         thickness,
         scale_invariant: true,
-        points: outline
-            .iter()
-            .map(|p| Point3 {
-                x: p[0],
-                y: p[1],
-                z,
-            })
-            .collect(),
+        points: outline.iter().map(|&p| point(p, z)).collect(),
         color: Some(c),
         colors: vec![],
         indices: vec![],
@@ -226,34 +228,16 @@ pub fn scene_update(t_ns: u64, s: &SceneSpec) -> SceneUpdate {
     let mut object = entity(t, FRAME_OBJECT, "object");
     // A fan from the centroid (the frame origin) fills a convex outline.
     let n = s.outline.len();
-    let mut points = Vec::with_capacity(3 * n);
+    let per_edge = if s.height > 0.0 { 9 } else { 3 };
+    let mut points = Vec::with_capacity(per_edge * n);
     for i in 0..n {
         let a = s.outline[i];
         let b = s.outline[(i + 1) % n];
-        points.push(Point3 {
-            x: 0.0,
-            y: 0.0,
-            z: top,
-        });
-        points.push(Point3 {
-            x: a[0],
-            y: a[1],
-            z: top,
-        });
-        points.push(Point3 {
-            x: b[0],
-            y: b[1],
-            z: top,
-        });
+        points.extend([point([0.0, 0.0], top), point(a, top), point(b, top)]);
         if s.height > 0.0 {
             // the side wall of this edge: two triangles from the plate up
-            let p = |q: [f64; 2], z: f64| Point3 {
-                x: q[0],
-                y: q[1],
-                z,
-            };
-            points.extend([p(a, 0.0), p(b, 0.0), p(b, top)]);
-            points.extend([p(a, 0.0), p(b, top), p(a, top)]);
+            points.extend([point(a, 0.0), point(b, 0.0), point(b, top)]);
+            points.extend([point(a, 0.0), point(b, top), point(a, top)]);
         }
     }
     object.triangles.push(TriangleListPrimitive {
@@ -285,16 +269,8 @@ pub fn scene_update(t_ns: u64, s: &SceneSpec) -> SceneUpdate {
         thickness: 3.0,
         scale_invariant: true,
         points: vec![
-            Point3 {
-                x: 0.0,
-                y: 0.0,
-                z: top + 2.0 * z,
-            },
-            Point3 {
-                x: reach,
-                y: 0.0,
-                z: top + 2.0 * z,
-            },
+            point([0.0, 0.0], top + 2.0 * z),
+            point([reach, 0.0], top + 2.0 * z),
         ],
         color: Some(color(0.1, 0.1, 0.1, 1.0)),
         colors: vec![],
@@ -321,16 +297,8 @@ pub fn scene_update(t_ns: u64, s: &SceneSpec) -> SceneUpdate {
         thickness: 2.0,
         scale_invariant: true,
         points: vec![
-            Point3 {
-                x: s.goal.x,
-                y: s.goal.y,
-                z,
-            },
-            Point3 {
-                x: s.goal.x + reach * cs,
-                y: s.goal.y + reach * sn,
-                z,
-            },
+            point([s.goal.x, s.goal.y], z),
+            point([s.goal.x + reach * cs, s.goal.y + reach * sn], z),
         ],
         color: Some(color(0.1, 0.6, 0.2, 1.0)),
         colors: vec![],
