@@ -229,6 +229,19 @@ const PLATE_STATE_FIELDS: [FieldSpec; 7] = [
     field!("theta_ddot_rad_s2", F64, "rad/s²", "Θ̈"),
 ];
 
+/// The six plate-state fields of `/plate/setpoint` and `/plate/measured`
+/// (X, Ẋ, Ẍ, Θ, Θ̇, Θ̈, named as in [`PlateSample`]), in that order: the
+/// table's plate-state fields after `tick`.
+pub const PLATE_FIELDS: [&str; 6] = {
+    let mut names = [""; 6];
+    let mut i = 0;
+    while i < 6 {
+        names[i] = PLATE_STATE_FIELDS[i + 1].name;
+        i += 1;
+    }
+    names
+};
+
 const fn concat_fields<const A: usize, const B: usize, const N: usize>(
     a: [FieldSpec; A],
     b: [FieldSpec; B],

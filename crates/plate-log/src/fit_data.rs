@@ -4,18 +4,15 @@
 use plate_core::PlateState;
 use plate_core::fit::{FitData, Frame};
 
+use crate::channels::PLATE_FIELDS;
 use crate::error::LogError;
 use crate::reader::{ChannelData, LogData};
 use crate::writer::NS_PER_TICK;
 
-fn missing(what: String) -> LogError {
-    LogError::NotFittable(what)
-}
-
 fn channel<'a>(log: &'a LogData, topic: &str) -> Result<&'a ChannelData, LogError> {
     match log.channel(topic) {
         Some(c) if !c.is_empty() => Ok(c),
-        _ => Err(missing(format!(
+        _ => Err(LogError::NotFittable(format!(
             "it has no messages on {topic} (a log written by `plate-ctl run` has them)"
         ))),
     }
@@ -23,25 +20,16 @@ fn channel<'a>(log: &'a LogData, topic: &str) -> Result<&'a ChannelData, LogErro
 
 fn f64s<'a>(c: &'a ChannelData, field: &str) -> Result<&'a [f64], LogError> {
     c.f64(field)
-        .ok_or_else(|| missing(format!("{} has no float field {field}", c.topic)))
+        .ok_or_else(|| LogError::NotFittable(format!("{} has no float field {field}", c.topic)))
 }
 
 fn u64s<'a>(c: &'a ChannelData, field: &str) -> Result<&'a [u64], LogError> {
     c.u64(field)
-        .ok_or_else(|| missing(format!("{} has no integer field {field}", c.topic)))
+        .ok_or_else(|| LogError::NotFittable(format!("{} has no integer field {field}", c.topic)))
 }
 
 fn plate_states(c: &ChannelData) -> Result<Vec<PlateState>, LogError> {
-    let cols = [
-        "x_m",
-        "x_dot_m_s",
-        "x_ddot_m_s2",
-        "theta_rad",
-        "theta_dot_rad_s",
-        "theta_ddot_rad_s2",
-    ]
-    .map(|f| f64s(c, f));
-    let [x, xd, xdd, t, td, tdd] = cols;
+    let [x, xd, xdd, t, td, tdd] = PLATE_FIELDS.map(|f| f64s(c, f));
     let (x, xd, xdd, t, td, tdd) = (x?, xd?, xdd?, t?, td?, tdd?);
     Ok((0..c.len())
         .map(|i| PlateState {
@@ -68,7 +56,7 @@ pub fn fit_data(log: &LogData) -> Result<FitData, LogError> {
     for c in [sp, meas] {
         let ticks = u64s(c, "tick")?;
         if let Some(i) = ticks.iter().enumerate().position(|(i, &t)| t != i as u64) {
-            return Err(missing(format!(
+            return Err(LogError::NotFittable(format!(
                 "{} is not one record per tick from tick 0: record {i} is tick {} (records were dropped; rerun with --fast, which never drops)",
                 c.topic, ticks[i]
             )));
