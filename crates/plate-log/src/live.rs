@@ -39,7 +39,7 @@
 use std::collections::VecDeque;
 use std::net::SocketAddr;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
-use std::sync::{Arc, Condvar, Mutex};
+use std::sync::{Arc, Condvar, Mutex, MutexGuard};
 use std::thread::JoinHandle;
 use std::time::Duration;
 
@@ -160,7 +160,7 @@ impl Client {
     }
 
     fn push(&self, out: Out) {
-        let mut q = self.queue.lock().unwrap_or_else(|e| e.into_inner());
+        let mut q = lock(&self.queue);
         if q.len() >= self.capacity {
             q.pop_front();
             self.dropped.fetch_add(1, Ordering::Relaxed);
@@ -171,27 +171,29 @@ impl Client {
     }
 
     fn subscribed(&self, channel: usize) -> bool {
-        self.subs.lock().unwrap_or_else(|e| e.into_inner())[channel].is_some()
+        lock(&self.subs)[channel].is_some()
     }
 
     fn queue_is_empty(&self) -> bool {
-        self.queue
-            .lock()
-            .unwrap_or_else(|e| e.into_inner())
-            .is_empty()
+        lock(&self.queue).is_empty()
     }
 
     /// Counts what is still queued as dropped and empties the queue: for a
     /// client whose connection has ended, it will never go out.
     fn drop_queued(&self) {
         let n = {
-            let mut q = self.queue.lock().unwrap_or_else(|e| e.into_inner());
+            let mut q = lock(&self.queue);
             let n = q.len();
             q.clear();
             n
         };
         self.dropped.fetch_add(n as u64, Ordering::Relaxed);
     }
+}
+
+/// Locks `m`, and takes the value even when a thread panicked holding it.
+fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
+    m.lock().unwrap_or_else(|e| e.into_inner())
 }
 
 struct Shared {
@@ -208,8 +210,8 @@ struct Shared {
 }
 
 impl Shared {
-    fn clients(&self) -> std::sync::MutexGuard<'_, Vec<Arc<Client>>> {
-        self.clients.lock().unwrap_or_else(|e| e.into_inner())
+    fn clients(&self) -> MutexGuard<'_, Vec<Arc<Client>>> {
+        lock(&self.clients)
     }
 }
 
@@ -313,21 +315,15 @@ impl LiveServer {
     /// true if one has.
     pub fn wait_for_subscriber(&self, timeout: Duration) -> bool {
         let (m, cv) = &self.shared.subscribed;
-        let g = m.lock().unwrap_or_else(|e| e.into_inner());
         let (g, _) = cv
-            .wait_timeout_while(g, timeout, |s| !*s)
+            .wait_timeout_while(lock(m), timeout, |s| !*s)
             .unwrap_or_else(|e| e.into_inner());
         *g
     }
 
     /// The counts of the clients connected now and of those that have left.
     pub fn clients(&self) -> Vec<ClientStats> {
-        let mut v = self
-            .shared
-            .gone
-            .lock()
-            .unwrap_or_else(|e| e.into_inner())
-            .clone();
+        let mut v = lock(&self.shared.gone).clone();
         v.extend(self.shared.clients().iter().map(|c| c.stats()));
         in_connection_order(v)
     }
@@ -346,12 +342,7 @@ impl LiveServer {
         if let Some(t) = self.thread.take() {
             let _ = t.join();
         }
-        let gone = self
-            .shared
-            .gone
-            .lock()
-            .unwrap_or_else(|e| e.into_inner())
-            .clone();
+        let gone = lock(&self.shared.gone).clone();
         in_connection_order(gone)
     }
 }
@@ -440,8 +431,7 @@ async fn serve(listener: std::net::TcpListener, shared: Arc<Shared>) {
     for c in &left {
         c.drop_queued();
     }
-    let mut gone = shared.gone.lock().unwrap_or_else(|e| e.into_inner());
-    gone.extend(left.iter().map(|c| c.stats()));
+    lock(&shared.gone).extend(left.iter().map(|c| c.stats()));
 }
 
 fn offers_subprotocol(req: &Request) -> bool {
@@ -513,7 +503,7 @@ async fn connection(stream: tokio::net::TcpStream, addr: SocketAddr, shared: Arc
                 Ok(ClientMessage::Subscribe(s)) => {
                     let mut any = false;
                     {
-                        let mut subs = client.subs.lock().unwrap_or_else(|e| e.into_inner());
+                        let mut subs = lock(&client.subs);
                         for sub in s.subscriptions {
                             let i = sub.channel_id as usize;
                             if (1..=CHANNELS.len()).contains(&i) {
@@ -524,12 +514,12 @@ async fn connection(stream: tokio::net::TcpStream, addr: SocketAddr, shared: Arc
                     }
                     if any {
                         let (m, cv) = &shared.subscribed;
-                        *m.lock().unwrap_or_else(|e| e.into_inner()) = true;
+                        *lock(m) = true;
                         cv.notify_all();
                     }
                 }
                 Ok(ClientMessage::Unsubscribe(u)) => {
-                    let mut subs = client.subs.lock().unwrap_or_else(|e| e.into_inner());
+                    let mut subs = lock(&client.subs);
                     for s in subs.iter_mut() {
                         if s.is_some_and(|id| u.subscription_ids.contains(&id)) {
                             *s = None;
@@ -553,11 +543,7 @@ async fn connection(stream: tokio::net::TcpStream, addr: SocketAddr, shared: Arc
     // queue once `closing` is set.)
     let writer = async {
         loop {
-            let next = client
-                .queue
-                .lock()
-                .unwrap_or_else(|e| e.into_inner())
-                .pop_front();
+            let next = lock(&client.queue).pop_front();
             let Some(out) = next else {
                 if tx.flush().await.is_err() {
                     return false;
@@ -571,24 +557,23 @@ async fn connection(stream: tokio::net::TcpStream, addr: SocketAddr, shared: Arc
                 client.wake.notified().await;
                 continue;
             };
-            {
-                let msg = match out {
-                    Out::Time(t) => Message::binary(Time::new(t).to_bytes()),
-                    Out::Data {
-                        channel,
-                        log_time,
-                        data,
-                    } => {
-                        let sub = client.subs.lock().unwrap_or_else(|e| e.into_inner())[channel];
-                        let Some(sub) = sub else { continue };
-                        Message::binary(MessageData::new(sub, log_time, &data[..]).to_bytes())
-                    }
-                };
-                if tx.feed(msg).await.is_err() {
-                    return false;
+            let msg = match out {
+                Out::Time(t) => Message::binary(Time::new(t).to_bytes()),
+                Out::Data {
+                    channel,
+                    log_time,
+                    data,
+                } => {
+                    let Some(sub) = lock(&client.subs)[channel] else {
+                        continue;
+                    };
+                    Message::binary(MessageData::new(sub, log_time, &data[..]).to_bytes())
                 }
-                client.sent.fetch_add(1, Ordering::Relaxed);
+            };
+            if tx.feed(msg).await.is_err() {
+                return false;
             }
+            client.sent.fetch_add(1, Ordering::Relaxed);
         }
         tx.send(Message::Close(None)).await.is_ok()
     };
@@ -610,11 +595,7 @@ async fn connection(stream: tokio::net::TcpStream, addr: SocketAddr, shared: Arc
     drop(clients);
     // Out of the list, nothing more is pushed: what is left never went out.
     client.drop_queued();
-    shared
-        .gone
-        .lock()
-        .unwrap_or_else(|e| e.into_inner())
-        .push(client.stats());
+    lock(&shared.gone).push(client.stats());
 }
 
 #[cfg(test)]
