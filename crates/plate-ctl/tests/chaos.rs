@@ -152,14 +152,7 @@ fn check_no_stale_reply_used(log: &LogData) -> usize {
     let m = log.channel("/plate/measured").unwrap();
     let stale = m.u64("stale").unwrap();
     let mut used = 0;
-    for f in [
-        "x_m",
-        "x_dot_m_s",
-        "x_ddot_m_s2",
-        "theta_rad",
-        "theta_dot_rad_s",
-        "theta_ddot_rad_s2",
-    ] {
+    for f in plate_log::channels::PLATE_FIELDS {
         let (a, b) = (sp.f64(f).unwrap(), m.f64(f).unwrap());
         used = 0;
         for t in 1..b.len() {
@@ -300,14 +293,7 @@ fn a_200_ms_outage_faults_in_time_and_brings_the_plate_to_rest() {
     // proxy saw none beyond the limits (check_wire).
     let sp = o.log.channel("/plate/setpoint").unwrap();
     let n = sp.len() - 1;
-    for f in [
-        "x_m",
-        "x_dot_m_s",
-        "x_ddot_m_s2",
-        "theta_rad",
-        "theta_dot_rad_s",
-        "theta_ddot_rad_s2",
-    ] {
+    for f in plate_log::channels::PLATE_FIELDS {
         assert_eq!(sp.f64(f).unwrap()[n], 0.0, "{f} not at rest at the end");
     }
     // The outage is in /events: the silence, the timeout and, once the

@@ -230,14 +230,7 @@ fn silent_case(fast: bool) {
     // And from then on the set-point goes back to level and rest, within the limits.
     let sp = log.channel("/plate/setpoint").unwrap();
     let n = sp.len() - 1;
-    for f in [
-        "x_m",
-        "x_dot_m_s",
-        "x_ddot_m_s2",
-        "theta_rad",
-        "theta_dot_rad_s",
-        "theta_ddot_rad_s2",
-    ] {
+    for f in plate_log::channels::PLATE_FIELDS {
         assert_eq!(sp.f64(f).unwrap()[n], 0.0, "{f} not at rest at the end");
     }
     let ev = log
