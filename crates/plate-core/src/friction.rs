@@ -181,16 +181,17 @@ fn solve_spd3(a: [f64; 6], b: [f64; 3]) -> Option<[f64; 3]> {
     Some([x0, x1, x2])
 }
 
-/// The implicit friction step with its warm-start memory (the last slip
-/// velocity and friction impulses, and the last centre of rotation of the
-/// stick test). The memory only chooses starting points; the answer is the
-/// problem's unique minimiser.
+/// The implicit friction step with its warm-start memory (the last friction
+/// impulses, and the last centre of rotation of the stick test). The memory
+/// only chooses starting points; the answer is the problem's unique
+/// minimiser.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FrictionSolver {
     params: SolverParams,
-    last_slip: [f64; 3],
     /// The friction's velocity change z_free − z of the last two slip steps,
-    /// the last first (the older only while the object slid both times).
+    /// the last first; a slip step that ended at z = 0 exactly, like a stick
+    /// step, leaves none (the older is kept only while the object slid both
+    /// times).
     impulses: [Option<[f64; 3]>; 2],
     last_centre: [[f64; 2]; 2],
 }
@@ -200,7 +201,6 @@ impl FrictionSolver {
     pub fn new(params: SolverParams) -> Self {
         Self {
             params,
-            last_slip: [0.0; 3],
             impulses: [None; 2],
             last_centre: [[0.0; 2]; 2],
         }
@@ -208,7 +208,6 @@ impl FrictionSolver {
 
     /// Forgets the warm-start memory.
     pub fn reset(&mut self) {
-        self.last_slip = [0.0; 3];
         self.impulses = [None; 2];
         self.last_centre = [[0.0; 2]; 2];
     }
@@ -216,14 +215,11 @@ impl FrictionSolver {
     /// Remembers a slip step's outcome `z` (from `z_free`).
     fn remember_slip(&mut self, z_free: [f64; 3], z: [f64; 3]) {
         let impulse = [z_free[0] - z[0], z_free[1] - z[1], z_free[2] - z[2]];
-        let slid_before = self.last_slip != [0.0; 3];
-        self.impulses = [Some(impulse), self.impulses[0].filter(|_| slid_before)];
-        self.last_slip = z;
+        self.impulses = [(z != [0.0; 3]).then_some(impulse), self.impulses[0]];
     }
 
     /// Forgets the slip memory (the object stuck).
     fn remember_stick(&mut self) {
-        self.last_slip = [0.0; 3];
         self.impulses = [None; 2];
     }
 
@@ -264,9 +260,7 @@ impl FrictionSolver {
         // just made.
         let f_zero = 0.5 * dot(w, z_free);
         let mut start = None;
-        if self.last_slip != [0.0; 3]
-            && let Some(last) = self.impulses[0]
-        {
+        if let Some(last) = self.impulses[0] {
             let impulse = match self.impulses[1] {
                 Some(before) => [
                     2.0 * last[0] - before[0],
