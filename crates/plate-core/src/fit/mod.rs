@@ -318,19 +318,14 @@ impl Fitter<'_> {
         out.into_iter().map(|r| r.map_err(FitError::from)).collect()
     }
 
-    /// The objective over log μ with μ_s given by `mu_static(μ)`.
+    /// −2 log L over a log coefficient x, replayed with the (μ, μ_s) pair
+    /// `at(x)`: [`over_mu`] or [`over_mu_static`].
     fn objective<'s>(
         &'s mut self,
-        mu_static: impl Fn(f64) -> Option<f64> + 's,
+        at: impl Fn(f64) -> (f64, Option<f64>) + 's,
     ) -> impl FnMut(&[f64]) -> Result<Vec<f64>, FitError> + 's {
         move |xs: &[f64]| {
-            let pairs: Vec<(f64, Option<f64>)> = xs
-                .iter()
-                .map(|&x| {
-                    let mu = libm::exp(x);
-                    (mu, mu_static(mu))
-                })
-                .collect();
+            let pairs: Vec<(f64, Option<f64>)> = xs.iter().map(|&x| at(x)).collect();
             Ok(self
                 .batch(&pairs)?
                 .iter()
@@ -339,21 +334,20 @@ impl Fitter<'_> {
         }
     }
 
-    /// The minimum over log μ ∈ [lo, hi] with μ_s = `mu_static(μ)`, from a
-    /// grid of `points`; also the grid's values.
+    /// The minimum over x ∈ [lo, hi] of the [`Fitter::objective`] with the
+    /// pairs `at(x)`, from a grid of `points`; also the grid's values.
     fn minimum(
         &mut self,
         lo: f64,
         hi: f64,
         points: usize,
         threshold: f64,
-        mu_static: impl Fn(f64) -> Option<f64> + Copy,
+        at: impl Fn(f64) -> (f64, Option<f64>),
     ) -> Result<(Minimum, Vec<f64>), FitError> {
-        let batch = BATCH;
         let xs = grid(lo, hi, points);
-        let mut f = self.objective(mu_static);
+        let mut f = self.objective(at);
         let vs = f(&xs)?;
-        let m = minimize(&mut f, &xs, &vs, batch, TOL, threshold)?;
+        let m = minimize(&mut f, &xs, &vs, BATCH, TOL, threshold)?;
         Ok((m, vs))
     }
 
@@ -366,19 +360,19 @@ impl Fitter<'_> {
         Ok(())
     }
 
-    /// The profile of −2 log L over the anchors: at each log μ, the anchors
-    /// are refitted (two Gauss-Newton steps from the current ones) before
-    /// the likelihood is taken, so an interval from it accounts for the
-    /// anchors' own uncertainty.
-    fn profiled<'s>(
-        &'s mut self,
-        mu_static: impl Fn(f64) -> Option<f64> + 's,
-    ) -> impl FnMut(&[f64]) -> Result<Vec<f64>, FitError> + 's {
+    /// The profile of −2 log L over the anchors, at each log μ with
+    /// `mu_static`: the anchors are refitted (two Gauss-Newton steps from
+    /// the current ones) before the likelihood is taken, so an interval from
+    /// it accounts for the anchors' own uncertainty.
+    fn profiled(
+        &mut self,
+        mu_static: Option<f64>,
+    ) -> impl FnMut(&[f64]) -> Result<Vec<f64>, FitError> + '_ {
         move |xs: &[f64]| {
             let mut out = Vec::with_capacity(xs.len());
             for &x in xs {
                 let mu = libm::exp(x);
-                let p = with_friction(self.params, mu, mu_static(mu).map(|s| s.max(mu)))?;
+                let p = with_friction(self.params, mu, mu_static.map(|s| s.max(mu)))?;
                 let mut w = self.windows.clone();
                 for _ in 0..2 {
                     anchor_step(&p, self.data, &mut w, self.threads)?;
@@ -520,7 +514,7 @@ pub fn fit_friction(
             mu_min: options.mu_min,
         });
     }
-    let (mut m, grid_values) = fitter.minimum(lo, hi, GRID, c, |_| None)?;
+    let (mut m, grid_values) = fitter.minimum(lo, hi, GRID, c, over_mu(None))?;
     let spread = grid_values.iter().copied().fold(f64::MIN, f64::max)
         - grid_values.iter().copied().fold(f64::MAX, f64::min);
     if spread < c {
@@ -538,13 +532,13 @@ pub fn fit_friction(
         fitter.reanchor(libm::exp(m.x), None)?;
         let (a, b) = ((m.x - LOCAL).max(lo), (m.x + LOCAL).min(hi));
         let before = m.x;
-        m = fitter.minimum(a, b, 5, c, |_| None)?.0;
+        m = fitter.minimum(a, b, 5, c, over_mu(None))?.0;
         if (m.x - before).abs() < SETTLED {
             break;
         }
     }
     let ci = {
-        let mut f = fitter.profiled(|_| None);
+        let mut f = fitter.profiled(None);
         let m = Minimum {
             value: f(&[m.x])?[0],
             ..m
@@ -570,7 +564,7 @@ pub fn fit_friction(
                 for &xs in xs_batch {
                     let mu_s = libm::exp(xs);
                     let (a, b) = ((x0 - PROFILE_BELOW).max(lo), xs);
-                    let (inner, _) = fitter.minimum(a, b, 9, c, move |_| Some(mu_s))?;
+                    let (inner, _) = fitter.minimum(a, b, 9, c, over_mu(Some(mu_s)))?;
                     best_mu.insert(xs.to_bits(), inner.x);
                     out.push(inner.value);
                 }
@@ -587,9 +581,11 @@ pub fn fit_friction(
                 let mu_s = libm::exp(xs);
                 fitter.reanchor(libm::exp(xm), Some(mu_s))?;
                 let (a, b) = ((xm - LOCAL).max(lo), (xm + LOCAL).min(xs));
-                let m2 = fitter.minimum(a, b, 5, c, move |_| Some(mu_s))?.0;
+                let m2 = fitter.minimum(a, b, 5, c, over_mu(Some(mu_s)))?.0;
                 let (a, b) = ((xs - LOCAL).max(m2.x), (xs + LOCAL).min(hi));
-                let s2 = static_search_in(&mut fitter, libm::exp(m2.x), a, b, 5, c)?;
+                let s2 = fitter
+                    .minimum(a, b, 5, c, over_mu_static(libm::exp(m2.x)))?
+                    .0;
                 let moved = (m2.x - xm).abs().max((s2.x - xs).abs());
                 (xm, xs, value) = (m2.x, s2.x, s2.value);
                 if moved < SETTLED {
@@ -599,7 +595,7 @@ pub fn fit_friction(
             let mu_s = libm::exp(xs);
             mu = libm::exp(xm);
             let ci2 = {
-                let mut f = fitter.profiled(move |_| Some(mu_s));
+                let mut f = fitter.profiled(Some(mu_s));
                 let m2 = Minimum {
                     x: xm,
                     value: f(&[xm])?[0],
@@ -648,39 +644,14 @@ pub fn fit_friction(
     })
 }
 
-/// The μ_s minimum with μ fixed, over log μ_s ∈ [lo, hi], from a grid of
-/// `points`.
-fn static_search_in(
-    fitter: &mut Fitter,
-    mu: f64,
-    lo: f64,
-    hi: f64,
-    points: usize,
-    c: f64,
-) -> Result<Minimum, FitError> {
-    let batch = BATCH;
-    let xs = grid(lo, hi, points);
-    let mut f = static_objective(fitter, mu);
-    let vs = f(&xs)?;
-    minimize(&mut f, &xs, &vs, batch, TOL, c)
+/// The pairs of a search over x = log μ with `mu_static`.
+fn over_mu(mu_static: Option<f64>) -> impl Fn(f64) -> (f64, Option<f64>) + Copy {
+    move |x| (libm::exp(x), mu_static)
 }
 
-/// −2 log L over log μ_s with μ fixed.
-fn static_objective<'a>(
-    fitter: &'a mut Fitter<'_>,
-    mu: f64,
-) -> impl FnMut(&[f64]) -> Result<Vec<f64>, FitError> + 'a {
-    move |xs: &[f64]| {
-        let pairs: Vec<(f64, Option<f64>)> = xs
-            .iter()
-            .map(|&x| (mu, Some(libm::exp(x).max(mu))))
-            .collect();
-        Ok(fitter
-            .batch(&pairs)?
-            .iter()
-            .map(Sums::neg2_log_likelihood)
-            .collect())
-    }
+/// The pairs of a search over x = log μ_s with `mu` fixed.
+fn over_mu_static(mu: f64) -> impl Fn(f64) -> (f64, Option<f64>) + Copy {
+    move |x| (mu, Some(libm::exp(x)))
 }
 
 /// The μ_s minimum with μ fixed over log μ_s ∈ [lo, hi], and its interval.
@@ -692,8 +663,8 @@ fn static_search(
     points: usize,
     c: f64,
 ) -> Result<(Minimum, [Option<f64>; 2]), FitError> {
-    let m = static_search_in(fitter, mu, lo, hi, points, c)?;
-    let mut f = static_objective(fitter, mu);
+    let (m, _) = fitter.minimum(lo, hi, points, c, over_mu_static(mu))?;
+    let mut f = fitter.objective(over_mu_static(mu));
     let ci = interval(&mut f, &m, c, lo, hi)?;
     Ok((m, ci))
 }
