@@ -120,6 +120,7 @@ pub fn friction_limits(
         match solve3(
             [[s[0], s[1], s[2]], [s[1], s[3], s[4]], [s[2], s[4], s[5]]],
             t,
+            1e-9,
         ) {
             Some(p) => (p[0], p[1], p[2]),
             None => {
@@ -245,6 +246,7 @@ pub fn no_tension_limits(
         let Some(p) = solve3(
             [[s[0], s[1], s[2]], [s[1], s[3], s[4]], [s[2], s[4], s[5]]],
             t,
+            1e-9,
         ) else {
             break;
         };
@@ -301,8 +303,9 @@ pub fn no_tension_limits(
     }
 }
 
-/// Solves a 3×3 system by Cramer's rule; None when (nearly) singular.
-fn solve3(a: [[f64; 3]; 3], b: [f64; 3]) -> Option<[f64; 3]> {
+/// Solves a 3×3 system `a x = b` by Cramer's rule; None when (nearly)
+/// singular: unless det a is finite and |det a| > `rel` · |a00 a11 a22|.
+pub(crate) fn solve3(a: [[f64; 3]; 3], b: [f64; 3], rel: f64) -> Option<[f64; 3]> {
     let det = |m: [[f64; 3]; 3]| {
         m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
             - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
@@ -310,7 +313,7 @@ fn solve3(a: [[f64; 3]; 3], b: [f64; 3]) -> Option<[f64; 3]> {
     };
     let d = det(a);
     let scale = a[0][0] * a[1][1] * a[2][2];
-    if !math::is_positive(d.abs() - 1e-9 * scale.abs()) || !d.is_finite() {
+    if !math::is_positive(d.abs() - rel * scale.abs()) || !d.is_finite() {
         return None;
     }
     let mut x = [0.0; 3];

@@ -456,27 +456,12 @@ fn anchor_step(
     Ok(())
 }
 
-/// Solves the 3×3 system `a x = b` (Cramer's rule); None when singular.
+/// Solves the 3×3 system `a x = b` ([`crate::pressure::solve3`]); None
+/// also when the diagonal's product is zero or the solution is not finite.
 fn solve3(a: [[f64; 3]; 3], b: [f64; 3]) -> Option<[f64; 3]> {
-    let det = |m: [[f64; 3]; 3]| {
-        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
-            - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
-            + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
-    };
-    let d = det(a);
+    let x = crate::pressure::solve3(a, b, 1e-12)?;
     let scale = a[0][0].abs() * a[1][1].abs() * a[2][2].abs();
-    if !(d.is_finite() && d.abs() > 1e-12 * scale && scale > 0.0) {
-        return None;
-    }
-    let mut x = [0.0; 3];
-    for (col, xi) in x.iter_mut().enumerate() {
-        let mut m = a;
-        for row in 0..3 {
-            m[row][col] = b[row];
-        }
-        *xi = det(m) / d;
-    }
-    x.iter().all(|v| v.is_finite()).then_some(x)
+    (scale > 0.0 && x.iter().all(|v| v.is_finite())).then_some(x)
 }
 
 /// Fits μ (and, where the data can tell, μ_s) of `params`' object to
