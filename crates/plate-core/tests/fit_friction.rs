@@ -55,6 +55,22 @@ fn rotation_log(mu: f64, seed: u64) -> FitData {
     synthetic(&disk(mu), plate, [0.05, 0.0, 0.0], seed)
 }
 
+/// The plate states at the end of steps 1..=`ticks` of `x` along X, Θ
+/// level.
+fn x_motion(x: &BangProfile, ticks: usize) -> Vec<PlateState> {
+    (1..=ticks)
+        .map(|k| {
+            let s = x.eval(k as f64 * DT);
+            PlateState {
+                x: s.p,
+                x_dot: s.v,
+                x_ddot: s.a,
+                ..PlateState::default()
+            }
+        })
+        .collect()
+}
+
 /// Three x-slide cycles of the kind of eq. (13): a gentle push of 8 mm
 /// (2 m/s², below μg for every μ here: the object rides along) stopped
 /// hard (30 m/s², far above μg: it slides on), and a gentle return, with
@@ -64,19 +80,10 @@ fn x_slide_log(mu: f64, seed: u64) -> FitData {
     let mut x = BangProfile::empty();
     x.push_move(0.008, 2.0, 30.0);
     x.push_move(-0.008, 2.0, 2.0);
-    let ticks = (x.duration() / DT).ceil() as usize;
-    let cycle = (1..=ticks).map(|k| {
-        let s = x.eval(k as f64 * DT);
-        PlateState {
-            x: s.p,
-            x_dot: s.v,
-            x_ddot: s.a,
-            ..PlateState::default()
-        }
-    });
+    let cycle = x_motion(&x, (x.duration() / DT).ceil() as usize);
     let mut plate = vec![PlateState::default(); 100];
     for _ in 0..3 {
-        plate.extend(cycle.clone());
+        plate.extend_from_slice(&cycle);
         plate.extend(vec![PlateState::default(); 150]);
     }
     synthetic(&disk(mu), plate, [0.03, 0.0, 0.0], seed)
@@ -192,18 +199,7 @@ fn data_that_cannot_tell_mu_are_refused_saying_why() {
     let mut x = BangProfile::empty();
     x.push_move(0.005, 1.0, 1.0);
     x.push_move(-0.005, 1.0, 1.0);
-    let plate: Vec<PlateState> = (1..=400)
-        .map(|k| {
-            let s = x.eval(k as f64 * DT);
-            PlateState {
-                x: s.p,
-                x_dot: s.v,
-                x_ddot: s.a,
-                ..PlateState::default()
-            }
-        })
-        .collect();
-    let data = synthetic(&disk(0.6), plate.clone(), [0.05, 0.0, 0.0], 3);
+    let data = synthetic(&disk(0.6), x_motion(&x, 400), [0.05, 0.0, 0.0], 3);
     let o = FitOptions {
         mu_min: 0.2,
         ..options()
