@@ -307,8 +307,8 @@ pub enum CoreFailure {
     Plate(PlateError),
     /// A typed control error.
     Control(ControlError),
-    /// A friction fit's refusal (mapped by the fit module).
-    Fit(plate_core::fit::FitError),
+    /// A friction fit's refusal (mapped by [`fit_error`]).
+    Fit(FitError),
     /// A panic (bug).
     Panic(Panicked),
 }

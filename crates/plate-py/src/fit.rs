@@ -35,27 +35,26 @@ fn options(
 fn run(
     py: Python<'_>,
     model: &Bound<'_, PyAny>,
-    data: impl FnOnce() -> Result<FitData, PyErrOrLog> + Send,
+    data: impl FnOnce() -> Result<FitData, Failure> + Send,
     options: FitOptions,
 ) -> PyResult<FrictionFit> {
     let params = conv::model(model)?;
     let out = py.detach(move || {
         let data = data()?;
         guarded(|| fit_friction(&params, &data, &options).map_err(CoreFailure::Fit))
-            .map_err(PyErrOrLog::Core)
+            .map_err(Failure::Core)
     });
     out.map_err(|e| match e {
-        PyErrOrLog::Core(c) => c.to_py(py, ""),
-        PyErrOrLog::Log(l) => crate::log::log_error(py, &l),
-        PyErrOrLog::LogPanic(p) => p.to_py(py),
+        Failure::Core(c) => c.to_py(py, ""),
+        Failure::Log(l) => crate::log::log_error(py, &l),
     })
 }
 
-/// A failure carried out of the GIL-free section.
-enum PyErrOrLog {
+/// A failure carried out of the GIL-free section: the fit's (or a panic,
+/// the log reader's too), or the log reader's error.
+enum Failure {
     Core(CoreFailure),
     Log(plate_log::LogError),
-    LogPanic(crate::errors::Panicked),
 }
 
 /// The fit as a dict of plain values and one `(m, 3)` residual array.
@@ -187,8 +186,8 @@ pub fn fit_friction_log<'py>(
             plate_log::read_log(&path).and_then(|log| plate_log::fit_data(&log))
         })
         .map_err(|e| match e {
-            Ok(l) => PyErrOrLog::Log(l),
-            Err(p) => PyErrOrLog::LogPanic(p),
+            Ok(l) => Failure::Log(l),
+            Err(p) => Failure::Core(CoreFailure::Panic(p)),
         })
     };
     let fit = run(py, model, read, o)?;
