@@ -809,6 +809,19 @@ mod tests {
         (x, y, l)
     }
 
+    /// The optimality residual M(z − z_free) − h·wrench(z): zero at a
+    /// minimiser where every cell slides.
+    fn residual(
+        cells: &FrictionCells<'_>,
+        mass: [f64; 3],
+        z_free: [f64; 3],
+        h: f64,
+        z: [f64; 3],
+    ) -> [f64; 3] {
+        let w = sliding_wrench(cells, z);
+        core::array::from_fn(|k| mass[k] * (z[k] - z_free[k]) - h * w[k])
+    }
+
     #[test]
     fn translation_inside_the_cone_sticks_exactly() {
         let (x, y, l) = ring(12, 0.1); // Σc = 2.4 N
@@ -863,9 +876,7 @@ mod tests {
         let zf = [0.03, -0.01, 0.02];
         let r = s.solve(&cells, mass, zf, h);
         assert!(!r.stuck && r.converged);
-        let w = sliding_wrench(&cells, r.z);
-        for k in 0..3 {
-            let res = mass[k] * (r.z[k] - zf[k]) - h * w[k];
+        for (k, res) in residual(&cells, mass, zf, h, r.z).into_iter().enumerate() {
             assert!(res.abs() < 1e-12, "component {k}: {res}");
         }
     }
@@ -910,11 +921,7 @@ mod tests {
         assert!((z[2] - t).abs() < 1e-12 * t.abs(), "{} vs {t}", z[2]);
         // And the rest of the optimality condition: the pivot's friction
         // (at most h·c) balances the translational residual.
-        let w = sliding_wrench(&cells, z);
-        let res = [
-            mass[0] * (z[0] - zf[0]) - h * w[0],
-            mass[1] * (z[1] - zf[1]) - h * w[1],
-        ];
+        let res = residual(&cells, mass, zf, h, z);
         assert!(math::hypot(res[0], res[1]) <= h * 2.0);
     }
 
