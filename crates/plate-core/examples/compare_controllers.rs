@@ -5,21 +5,14 @@
 //! and p90 settle time, falls, lift-offs and the tick-compute quantiles.
 //!
 //! Run: `cargo run --release -p plate-core --example compare_controllers -- [OPTIONS]`
-//! - `--pairs N` random pairs (default 200; 0 skips them)
-//! - `--seed S` seed of the pairs (default 7)
-//! - `--mu-band LO HI` draw the plant's μ uniformly from [LO, HI] (the
-//!   controllers start from 0.6)
-//! - `--camera paper|slow|dropout` the default 1 kHz camera; 60 Hz with
-//!   17 ms latency; 30 % dropout with 10 ms latency
-//! - `--object disk|rectangle|hexagon`
-//! - `--only predictive|paper`
-//! - `--trace` prints a coarse trace of the goal set (`--trace-every N`: a
-//!   line every N ticks, default 100)
-//! - `--task X Y TH XG YG THG MU` runs and traces one task (mm, deg, plant
-//!   μ; `--sensor-seed S` for the camera's noise seed, as a pair's is 1000 + its index;
-//!   `--object` before it for another object)
+//! (`--help` lists them: the number of pairs and their seed, a band for the
+//! plant's μ, the camera, the object, one controller only, a trace of the
+//! goal set, one traced task, and the predictive controller's starting μ band).
 
+use std::process::ExitCode;
 use std::time::Instant;
+
+use clap::{Parser, ValueEnum};
 
 use plate_core::control::sensor::Rng;
 use plate_core::control::{
@@ -36,22 +29,32 @@ struct Setup {
     axes: Axes,
     pos_tol: f64,
     ang_tol: f64,
+    /// The predictive controller's starting μ band (relative half-width);
+    /// `None` keeps its tuning's default.
+    prior_band: Option<f64>,
 }
 
-fn controller(kind: &str, s: &Setup) -> AnyController {
+fn controller(kind: Kind, s: &Setup) -> Result<AnyController, String> {
     let mut cp = ControllerParams::for_model(&s.model);
     cp.mu = 0.6;
     cp.axes = s.axes;
     cp.tolerance.position = s.pos_tol;
     cp.tolerance.angle = s.ang_tol;
-    if kind == "paper" {
-        AnyController::Paper(Controller::new(cp).unwrap())
-    } else {
-        cp.tuning.fault_decel_fraction = 0.9;
-        AnyController::Predictive(
-            PredictiveController::new(&s.model, cp, PredictiveTuning::default()).unwrap(),
-        )
-    }
+    Ok(match kind {
+        Kind::Paper => AnyController::Paper(Controller::new(cp).map_err(|e| e.to_string())?),
+        Kind::Predictive => {
+            cp.tuning.fault_decel_fraction = 0.9;
+            let mut tuning = PredictiveTuning::default();
+            if let Some(b) = s.prior_band {
+                tuning.mu_band_initial = b;
+                tuning.mu_band_min = tuning.mu_band_min.min(b);
+            }
+            AnyController::Predictive(
+                PredictiveController::new(&s.model, cp, tuning)
+                    .map_err(|e| format!("--prior-band: {e}"))?,
+            )
+        }
+    })
 }
 
 struct Outcome {
@@ -64,21 +67,22 @@ struct Outcome {
 }
 
 fn run(
-    kind: &str,
+    kind: Kind,
     s: &Setup,
     plant_mu: f64,
     start: (f64, f64, f64),
     goal: (f64, f64, f64),
     max_ticks: u64,
     timed: bool,
-) -> Outcome {
+) -> Result<Outcome, String> {
     let mut mp = s.model.clone();
     mp.object.mu = plant_mu;
-    let mut model = Model::new(mp).unwrap();
-    let mut ctrl = controller(kind, s);
-    ctrl.set_goal(Goal::from_mm_deg(goal.0, goal.1, goal.2))
-        .unwrap();
-    let mut sensor = Sensor::new(s.sensor).unwrap();
+    let mut model = Model::new(mp.clone()).map_err(|e| format!("plant mu {plant_mu}: {e}"))?;
+    let mut ctrl = controller(kind, s)?;
+    let goal_pose = Goal::from_mm_deg(goal.0, goal.1, goal.2);
+    ctrl.set_goal(goal_pose)
+        .map_err(|e| format!("goal {goal:?}: {e}"))?;
+    let mut sensor = Sensor::new(s.sensor).map_err(|e| e.to_string())?;
     let init = ObjectState::at_rest(start.0 * 1e-3, start.1 * 1e-3, start.2.to_radians());
     let mut compute_ns = Vec::new();
     let res = if timed {
@@ -90,20 +94,15 @@ fn run(
             let t0 = Instant::now();
             let sp = ctrl.update(obs.as_ref(), &measured, tick);
             compute_ns.push(t0.elapsed().as_nanos() as u64);
-            model.step(&mut object, &sp, 1e-3).unwrap();
+            model
+                .step(&mut object, &sp, 1e-3)
+                .map_err(|e| format!("plant step: {e}"))?;
             measured = sp;
         }
-        let mut model = Model::new({
-            let mut m = s.model.clone();
-            m.object.mu = plant_mu;
-            m
-        })
-        .unwrap();
-        let mut ctrl2 = controller(kind, s);
-        ctrl2
-            .set_goal(Goal::from_mm_deg(goal.0, goal.1, goal.2))
-            .unwrap();
-        let mut sensor = Sensor::new(s.sensor).unwrap();
+        let mut model = Model::new(mp).map_err(|e| e.to_string())?;
+        let mut ctrl2 = controller(kind, s)?;
+        ctrl2.set_goal(goal_pose).map_err(|e| e.to_string())?;
+        let mut sensor = Sensor::new(s.sensor).map_err(|e| e.to_string())?;
         run_closed_loop(
             &mut model,
             &mut ctrl2,
@@ -115,7 +114,7 @@ fn run(
                 record: true,
             },
         )
-        .unwrap()
+        .map_err(|e| e.to_string())?
     } else {
         run_closed_loop(
             &mut model,
@@ -128,133 +127,200 @@ fn run(
                 record: true,
             },
         )
-        .unwrap()
+        .map_err(|e| e.to_string())?
     };
-    Outcome {
+    Ok(Outcome {
         settled: res.settled_tick.map(|t| t as f64 * 1e-3),
         fell: res.has(EventKind::Fell),
         lifted: res.has(EventKind::LiftOff),
         mu: ctrl.progress().mu_estimate,
         res,
         compute_ns,
-    }
+    })
+}
+
+/// A settle time for printing.
+fn secs(t: Option<f64>) -> String {
+    t.map_or("never".to_string(), |t| format!("{t:.3} s"))
 }
 
 fn quantile(v: &mut [f64], q: f64) -> f64 {
     if v.is_empty() {
         return f64::NAN;
     }
-    v.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    v.sort_by(f64::total_cmp);
     v[((v.len() - 1) as f64 * q).round() as usize]
 }
 
-fn main() {
-    let args: Vec<String> = std::env::args().collect();
-    let mut pairs = 200usize;
-    let mut seed = 7u64;
-    let mut mu_band: Option<(f64, f64)> = None;
-    let mut camera = "paper".to_string();
-    let mut object = "disk".to_string();
-    let mut only: Option<String> = None;
-    let mut trace = false;
-    let mut trace_every = 100u64;
-    let mut sensor_seed: Option<u64> = None;
-    let mut i = 1;
-    while i < args.len() {
-        match args[i].as_str() {
-            "--pairs" => {
-                pairs = args[i + 1].parse().unwrap();
-                i += 1;
-            }
-            "--seed" => {
-                seed = args[i + 1].parse().unwrap();
-                i += 1;
-            }
-            "--mu-band" => {
-                mu_band = Some((args[i + 1].parse().unwrap(), args[i + 2].parse().unwrap()));
-                i += 2;
-            }
-            "--camera" => {
-                camera = args[i + 1].clone();
-                i += 1;
-            }
-            "--object" => {
-                object = args[i + 1].clone();
-                i += 1;
-            }
-            "--only" => {
-                only = Some(args[i + 1].clone());
-                i += 1;
-            }
-            "--trace" => trace = true,
-            "--trace-every" => {
-                trace_every = args[i + 1].parse().unwrap();
-                trace = true;
-                i += 1;
-            }
-            "--sensor-seed" => {
-                sensor_seed = Some(args[i + 1].parse().unwrap());
-                i += 1;
-            }
-            "--task" => {
-                let v: Vec<f64> = (1..=7).map(|j| args[i + j].parse().unwrap()).collect();
-                let base = Setup {
-                    model: object_model(&object),
-                    sensor: SensorParams {
-                        seed: sensor_seed.unwrap_or(SensorParams::default().seed),
-                        ..SensorParams::default()
-                    },
-                    axes: Axes::ALL,
-                    pos_tol: 2e-3,
-                    ang_tol: 3f64.to_radians(),
-                };
-                let o = run(
-                    only.as_deref().unwrap_or("predictive"),
-                    &base,
-                    v[6],
-                    (v[0], v[1], v[2]),
-                    (v[3], v[4], v[5]),
-                    10_000,
-                    false,
-                );
-                println!("settled {:?} fell {}", o.settled, o.fell);
-                print_trace(&o.res, trace_every);
-                return;
-            }
-            a => panic!("unknown argument {a}"),
+/// Which controller.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum Kind {
+    /// The model-predictive controller.
+    Predictive,
+    /// The paper's Fig. 9 scheme.
+    Paper,
+}
+
+impl Kind {
+    fn name(self) -> &'static str {
+        match self {
+            Kind::Predictive => "predictive",
+            Kind::Paper => "paper",
         }
-        i += 1;
     }
-    let model = object_model(&object);
+}
+
+/// The camera model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum Camera {
+    /// The default 1 kHz camera.
+    Paper,
+    /// 60 Hz with 17 ms latency.
+    Slow,
+    /// 30 % of frames dropped, 10 ms latency.
+    Dropout,
+}
+
+/// The object on the plate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum Object {
+    /// The paper's disk.
+    Disk,
+    /// A 60 × 30 mm rectangle.
+    Rectangle,
+    /// A regular hexagon of circumradius 30 mm.
+    Hexagon,
+}
+
+/// The predictive controller next to the paper's scheme: the paper's goal
+/// set, the single-axis experiments and seeded random start/goal pairs.
+#[derive(Debug, Parser)]
+#[command(name = "compare_controllers")]
+struct Args {
+    /// Random start/goal pairs (0 skips them).
+    #[arg(long, default_value_t = 200)]
+    pairs: usize,
+    /// Seed of the pairs (and of the plant μ drawn for each).
+    #[arg(long, default_value_t = 7)]
+    seed: u64,
+    /// Draw each pair's plant μ uniformly from [LO, HI] (the controllers start from 0.6).
+    #[arg(long, num_args = 2, value_names = ["LO", "HI"])]
+    mu_band: Option<Vec<f64>>,
+    /// Camera model.
+    #[arg(long, value_enum, default_value_t = Camera::Paper)]
+    camera: Camera,
+    /// Object on the plate.
+    #[arg(long, value_enum, default_value_t = Object::Disk)]
+    object: Object,
+    /// Run one controller only.
+    #[arg(long, value_enum)]
+    only: Option<Kind>,
+    /// Print a coarse trace of the goal set and the single-axis runs.
+    #[arg(long)]
+    trace: bool,
+    /// A trace line every N ticks (implies --trace) [default: 100].
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+    trace_every: Option<u64>,
+    /// Run and trace one task only: start x, y [mm], θ [deg], goal x, y [mm],
+    /// θ [deg], plant μ.
+    #[arg(
+        long,
+        num_args = 7,
+        allow_negative_numbers = true,
+        value_names = ["X_MM", "Y_MM", "THETA_DEG", "XG_MM", "YG_MM", "THETAG_DEG", "MU"]
+    )]
+    task: Option<Vec<f64>>,
+    /// Camera noise seed of --task (pair k of a batch uses 1000 + k).
+    #[arg(long, requires = "task")]
+    sensor_seed: Option<u64>,
+    /// The predictive controller's starting μ band, relative half-width
+    /// (its default is 0.35: μ unknown to ±35 %; a μ calibrated beforehand
+    /// warrants a narrower one).
+    #[arg(long, value_name = "REL")]
+    prior_band: Option<f64>,
+}
+
+fn main() -> ExitCode {
+    let args = Args::parse();
+    match compare(&args) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("compare_controllers: {e}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn compare(args: &Args) -> Result<(), String> {
+    let mu_band = match args.mu_band.as_deref() {
+        None => None,
+        Some(&[lo, hi]) if lo.is_finite() && hi.is_finite() && 0.0 < lo && lo <= hi => {
+            Some((lo, hi))
+        }
+        Some(v) => {
+            return Err(format!(
+                "--mu-band {v:?}: expected LO HI with 0 < LO <= HI (e.g. 0.4 0.8)"
+            ));
+        }
+    };
+    let trace = args.trace || args.trace_every.is_some();
+    let trace_every = args.trace_every.unwrap_or(100);
+    let model = object_model(args.object);
+    let object = format!("{:?}", args.object).to_lowercase();
     let mut sensor = SensorParams::default();
-    match camera.as_str() {
-        "paper" => {}
-        "slow" => {
+    match args.camera {
+        Camera::Paper => {}
+        Camera::Slow => {
             sensor.rate_hz = 60.0;
             sensor.latency = 0.017;
         }
-        "dropout" => {
+        Camera::Dropout => {
             sensor.dropout_probability = 0.3;
             sensor.latency = 0.010;
         }
-        c => panic!("unknown camera {c}"),
     }
-    let kinds: Vec<&str> = match &only {
-        Some(k) => vec![k.as_str()],
-        None => vec!["predictive", "paper"],
-    };
     let base = Setup {
         model: model.clone(),
         sensor,
         axes: Axes::ALL,
         pos_tol: 2e-3,
         ang_tol: 3f64.to_radians(),
+        prior_band: args.prior_band,
     };
+    // bad tuning is reported before any run
+    controller(Kind::Predictive, &base)?;
+    if let Some(v) = args.task.as_deref() {
+        let setup = Setup {
+            sensor: SensorParams {
+                seed: args.sensor_seed.unwrap_or(sensor.seed),
+                ..sensor
+            },
+            ..base
+        };
+        let o = run(
+            args.only.unwrap_or(Kind::Predictive),
+            &setup,
+            v[6],
+            (v[0], v[1], v[2]),
+            (v[3], v[4], v[5]),
+            10_000,
+            false,
+        )?;
+        println!("settled {}, fell {}", secs(o.settled), o.fell);
+        print_trace(&o.res, trace_every);
+        return Ok(());
+    }
+    let kinds: Vec<Kind> = match args.only {
+        Some(k) => vec![k],
+        None => vec![Kind::Predictive, Kind::Paper],
+    };
+    let camera = format!("{:?}", args.camera).to_lowercase();
     println!(
         "object {object}, camera {camera}, plant mu {:?}",
         mu_band.unwrap_or((0.6, 0.6))
     );
-    for kind in &kinds {
+    for &kind in &kinds {
+        let name = kind.name();
         let o = run(
             kind,
             &base,
@@ -263,7 +329,7 @@ fn main() {
             (70.0, 20.0, 120.0),
             12_000,
             true,
-        );
+        )?;
         let mut c: Vec<f64> = o.compute_ns.iter().map(|&n| n as f64 * 1e-3).collect();
         let (p50, p99, p999, mx) = (
             quantile(&mut c, 0.5),
@@ -273,8 +339,8 @@ fn main() {
         );
         let f = o.res.final_object;
         println!(
-            "{kind:>10} goal set (30,-20,0)->(70,20,120) +-2mm +-3deg: settled {:?} s, fell {}, lift-off {}, final ({:.2}, {:.2}, {:.2}), mu {:.3}; tick us p50 {p50:.1} p99 {p99:.1} p99.9 {p999:.1} max {mx:.1}",
-            o.settled,
+            "{name:>10} goal set (30,-20,0)->(70,20,120) +-2mm +-3deg: settled {}, fell {}, lift-off {}, final ({:.2}, {:.2}, {:.2}), mu {:.3}; tick us p50 {p50:.1} p99 {p99:.1} p99.9 {p999:.1} max {mx:.1}",
+            secs(o.settled),
             o.fell,
             o.lifted,
             f.x * 1e3,
@@ -298,10 +364,11 @@ fn main() {
             (70.0, 0.0, 0.0),
             8000,
             false,
-        );
+        )?;
         println!(
-            "{kind:>10} x 25.1 -> 70 mm (+-1 mm): settled {:?} s, fell {}",
-            o.settled, o.fell
+            "{name:>10} x 25.1 -> 70 mm (+-1 mm): settled {}, fell {}",
+            secs(o.settled),
+            o.fell
         );
         if trace {
             print_trace(&o.res, trace_every);
@@ -319,41 +386,26 @@ fn main() {
             (50.0, 20.0, 0.0),
             8000,
             false,
-        );
+        )?;
         println!(
-            "{kind:>10} y -30.1 -> 20 mm (+-1 mm): settled {:?} s, fell {}",
-            o.settled, o.fell
+            "{name:>10} y -30.1 -> 20 mm (+-1 mm): settled {}, fell {}",
+            secs(o.settled),
+            o.fell
         );
         if trace {
             print_trace(&o.res, trace_every);
         }
-        if false {
-            for r in o.res.records.iter().step_by(50) {
-                println!(
-                    "  t={:6.3} X={:6.2} Th={:6.2}  x={:6.2} y={:6.2} th={:7.2} {:?} {:?}",
-                    r.tick as f64 * 1e-3,
-                    r.setpoint.x * 1e3,
-                    r.setpoint.theta.to_degrees(),
-                    r.object.x * 1e3,
-                    r.object.y * 1e3,
-                    r.object.theta.to_degrees(),
-                    r.mode,
-                    r.status
-                );
-            }
-        }
     }
-    if pairs == 0 {
-        return;
+    if args.pairs == 0 {
+        return Ok(());
     }
-    let probe = controller("paper", &base);
-    let AnyController::Paper(probe) = probe else {
-        unreachable!()
+    let AnyController::Paper(probe) = controller(Kind::Paper, &base)? else {
+        unreachable!("controller(Paper) builds the paper's scheme")
     };
     let (x_lo, x_hi, y_lo, y_hi) = probe.reachable_region();
-    let mut rng = Rng::new(seed);
+    let mut rng = Rng::new(args.seed);
     let mut tasks = Vec::new();
-    for _ in 0..pairs {
+    for _ in 0..args.pairs {
         let mut pose = || loop {
             let p = (
                 (x_lo + (x_hi - x_lo) * rng.uniform()) * 1e3,
@@ -373,7 +425,8 @@ fn main() {
         tasks.push((s, g, mu));
     }
     let horizon = if mu_band.is_some() { 15.0 } else { 10.0 };
-    for kind in &kinds {
+    for &kind in &kinds {
+        let name = kind.name();
         let mut times = Vec::new();
         let (mut fell, mut lifted, mut failed) = (0, 0, 0);
         let mut mu_err = Vec::new();
@@ -394,7 +447,7 @@ fn main() {
                 *g,
                 (horizon * 1000.0) as u64 + 1000,
                 false,
-            );
+            )?;
             fell += o.fell as usize;
             lifted += o.lifted as usize;
             if o.lifted && lifted <= 10 {
@@ -404,7 +457,7 @@ fn main() {
                     .iter()
                     .find(|e| e.kind == EventKind::LiftOff)
                     .map(|e| e.tick);
-                println!("  {kind} lift-off #{k} at tick {t:?}: {s:?} -> {g:?} plant mu {mu:.3}");
+                println!("  {name} lift-off #{k} at tick {t:?}: {s:?} -> {g:?} plant mu {mu:.3}");
             }
             mu_err.push((o.mu / mu - 1.0).abs());
             match o.settled {
@@ -414,7 +467,7 @@ fn main() {
                     if failed <= 40 {
                         let f = o.res.final_object;
                         println!(
-                            "  {kind} fail #{k}: {s:?} -> {g:?} mu {mu:.3}: final ({:.1}, {:.1}, {:.1}) fell {} est mu {:.3}",
+                            "  {name} fail #{k}: {s:?} -> {g:?} mu {mu:.3}: final ({:.1}, {:.1}, {:.1}) fell {} est mu {:.3}",
                             f.x * 1e3,
                             f.y * 1e3,
                             f.theta.to_degrees(),
@@ -428,7 +481,7 @@ fn main() {
         let n = tasks.len();
         let ok = times.len();
         println!(
-            "{kind:>10} {n} pairs: {:.1} % within {horizon} s, median {:.2} s, p90 {:.2} s, falls {fell}, lift-offs {lifted}, |mu err| median {:.3} p90 {:.3} ({:.1} s wall)",
+            "{name:>10} {n} pairs: {:.1} % within {horizon} s, median {:.2} s, p90 {:.2} s, falls {fell}, lift-offs {lifted}, |mu err| median {:.3} p90 {:.3} ({:.1} s wall)",
             100.0 * ok as f64 / n as f64,
             quantile(&mut times.clone(), 0.5),
             quantile(&mut times, 0.9),
@@ -437,13 +490,14 @@ fn main() {
             t0.elapsed().as_secs_f64()
         );
     }
+    Ok(())
 }
 
-fn object_model(object: &str) -> ModelParams {
+fn object_model(object: Object) -> ModelParams {
     let mut model = ModelParams::paper_disk();
     match object {
-        "disk" => {}
-        "rectangle" => {
+        Object::Disk => {}
+        Object::Rectangle => {
             model.object = ObjectParams {
                 shape: Shape::Rectangle {
                     length: 0.06,
@@ -455,7 +509,7 @@ fn object_model(object: &str) -> ModelParams {
                 com_height: 0.0,
             }
         }
-        "hexagon" => {
+        Object::Hexagon => {
             let r = 0.03;
             let v: Vec<[f64; 2]> = (0..6)
                 .map(|k| {
@@ -464,14 +518,13 @@ fn object_model(object: &str) -> ModelParams {
                 })
                 .collect();
             model.object = ObjectParams {
-                shape: Shape::polygon(&v).unwrap(),
+                shape: Shape::polygon(&v).expect("a regular hexagon is a convex polygon"),
                 mass: 0.048,
                 mu: 0.6,
                 mu_static: None,
                 com_height: 0.0,
             };
         }
-        o => panic!("unknown object {o}"),
     }
     model
 }
