@@ -71,6 +71,7 @@ def fit_friction_arrays(
     threads: int,
     /,
 ) -> dict[str, Any]: ...
+def fit_defaults() -> dict[str, Any]: ...
 def fit_friction_log(
     model: Any,
     path: str,

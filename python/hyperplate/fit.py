@@ -33,6 +33,9 @@ from .model import Model
 
 __all__ = ["FitData", "FrictionFit", "fit_friction"]
 
+# the keywords' defaults are plate-core's (FitOptions::default())
+_D = _native.fit_defaults()
+
 
 @dataclass(frozen=True, eq=False)
 class FitData:
@@ -134,10 +137,10 @@ def fit_friction(
     data: str | os.PathLike[str] | FitData,
     model: Model,
     *,
-    mu_range: tuple[float, float] = (0.02, 2.0),
-    confidence_threshold: float = 3.841458820694124,
-    min_quiet_steps: int = 60,
-    fit_static: bool = True,
+    mu_range: tuple[float, float] = tuple(_D["mu_range"]),
+    confidence_threshold: float = float(_D["confidence_threshold"]),
+    min_quiet_steps: int = int(_D["min_quiet_steps"]),
+    fit_static: bool = bool(_D["fit_static"]),
     threads: int | None = None,
 ) -> FrictionFit:
     """Fit μ (and μ_s where the data can tell it) of ``model``'s object.

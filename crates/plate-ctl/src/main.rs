@@ -122,6 +122,12 @@ fn install_sigint() -> Arc<AtomicBool> {
     stop
 }
 
+/// Reports a failed command and gives its exit code.
+fn fail(e: &app::AppError) -> i32 {
+    eprintln!("plate-ctl: error: {e}");
+    e.exit_code()
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let code = match cli.cmd {
@@ -141,10 +147,7 @@ fn main() -> ExitCode {
         } => {
             let live = match live.spec() {
                 Ok(l) => l,
-                Err(e) => {
-                    eprintln!("plate-ctl: error: {e}");
-                    return ExitCode::from(e.exit_code() as u8);
-                }
+                Err(e) => return ExitCode::from(fail(&e) as u8),
             };
             let args = RunArgs {
                 config,
@@ -178,10 +181,7 @@ fn main() -> ExitCode {
                     }
                     out.exit_code()
                 }
-                Err(e) => {
-                    eprintln!("plate-ctl: error: {e}");
-                    e.exit_code()
-                }
+                Err(e) => fail(&e),
             }
         }
         Cmd::Inspect { log } => match app::inspect(&log) {
@@ -189,10 +189,7 @@ fn main() -> ExitCode {
                 print!("{s}");
                 exit::OK
             }
-            Err(e) => {
-                eprintln!("plate-ctl: error: {e}");
-                e.exit_code()
-            }
+            Err(e) => fail(&e),
         },
         Cmd::FitFriction { log, threads } => {
             match plate_ctl::fit::fit_log(&log, threads as usize) {
@@ -217,10 +214,7 @@ fn main() -> ExitCode {
         } => {
             let live = match live.spec() {
                 Ok(l) => l,
-                Err(e) => {
-                    eprintln!("plate-ctl: error: {e}");
-                    return ExitCode::from(e.exit_code() as u8);
-                }
+                Err(e) => return ExitCode::from(fail(&e) as u8),
             };
             let args = RunArgs {
                 config,
@@ -245,10 +239,7 @@ fn main() -> ExitCode {
                     println!("{}", app::bench_report(&out));
                     exit::OK
                 }
-                Err(e) => {
-                    eprintln!("plate-ctl: error: {e}");
-                    e.exit_code()
-                }
+                Err(e) => fail(&e),
             }
         }
     };

@@ -13,6 +13,19 @@ use pyo3::types::PyDict;
 use crate::conv;
 use crate::errors::{CoreFailure, guarded, type_error};
 
+/// The defaults of `hyperplate.fit_friction`'s keywords (plate-core's
+/// `FitOptions::default()`, so that they have one home).
+#[pyfunction]
+pub fn fit_defaults(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
+    let o = FitOptions::default();
+    let d = PyDict::new(py);
+    d.set_item("mu_range", (o.mu_min, o.mu_max))?;
+    d.set_item("confidence_threshold", o.threshold)?;
+    d.set_item("min_quiet_steps", o.min_quiet_steps)?;
+    d.set_item("fit_static", o.fit_static)?;
+    Ok(d)
+}
+
 /// The fit options from the keyword values of `hyperplate.fit_friction`.
 fn options(
     mu_range: (f64, f64),

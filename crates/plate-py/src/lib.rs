@@ -197,6 +197,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(log::read_transforms, m)?)?;
     m.add_function(wrap_pyfunction!(fit::fit_friction_arrays, m)?)?;
     m.add_function(wrap_pyfunction!(fit::fit_friction_log, m)?)?;
+    m.add_function(wrap_pyfunction!(fit::fit_defaults, m)?)?;
     m.add("MODE_NAMES", plate_core::control::Mode::NAMES.to_vec())?;
     m.add("FAULT_NAMES", control::fault_names())?;
     m.add_function(wrap_pyfunction!(control::run, m)?)?;

@@ -933,10 +933,11 @@ impl PredictiveController {
         if plan.from_prefix
             && let Some(goal) = self.goal
         {
+            // the same aim as the job that planned it (relaxed after stalls)
             let c = search::Choice {
                 tol: &self.params.tolerance,
                 axes: self.params.axes,
-                aim: [self.tuning.aim_fraction, self.tuning.reenter_fraction],
+                aim: self.aim(),
                 was_done: self.done,
                 learning: !self.confirmed,
                 tight: self.tight_spot,
