@@ -9,8 +9,8 @@
 use plate_core::control::sensor::Rng;
 use plate_core::control::{
     ActuatorLimits, AnyController, Axes, ControlError, Controller, ControllerParams, EventKind,
-    Goal, GoalController, PredictiveController, PredictiveTuning, RunOptions, RunResult, Sensor,
-    SensorParams, run_closed_loop,
+    Goal, GoalController, Mode, PredictiveController, PredictiveTuning, RunOptions, RunResult,
+    Sensor, SensorParams, run_closed_loop,
 };
 use plate_core::{Model, ModelParams, ObjectState};
 
@@ -140,7 +140,8 @@ fn goal_set_single_axes_and_limits_next_to_the_paper_scheme() {
     // x: the sawtooth moves about 20 mm per 0.4 s; 1.2 s is the target
     assert!(t(&xr).expect("x never settled") <= 1.2);
     // y: tilt slides, sized inside the μ band (wide until the first slide
-    // has placed μ); measured 1.66 s
+    // has placed μ; a slide unsafe at its low end is cut only as far as
+    // that needs); measured 1.51 s
     assert!(t(&yr).expect("y never settled") <= 2.5);
     assert_within_limits(&xr, &cx.limits);
     assert_within_limits(&yr, &cy.limits);
@@ -417,4 +418,51 @@ fn a_goal_over_the_y_edge_is_reached_without_lifting_the_object() {
         &[1399, 2, 3],
         10.0,
     );
+}
+
+/// With μ known to ±6 % (a calibrated prior), the paper's y experiment
+/// (−30.1 → 20 mm, ±1 mm, the disk overhanging the −y edge by 14 mm at
+/// the start): the slide sized for the goal lands 14 mm too far at the
+/// band's low end and tips the disk there, so it must be cut. It is cut
+/// only as far as the low end needs (the largest strength safe there, by
+/// bisection), which carries the disk most of the way in one slide: at
+/// most two y segments in all. A plain 0.75× cut took it 27 mm and needed
+/// three (1.36 s). Three camera seeds; measured 0.62 s (one slide) for
+/// two and 1.05 s (two) for the third.
+#[test]
+fn a_slide_cut_for_the_band_low_end_is_cut_no_further_than_it_needs() {
+    let mp = ModelParams::paper_disk();
+    let cp = params(&mp, Axes::Y_ONLY, 1e-3, 2.0);
+    let tuning = PredictiveTuning {
+        mu_band_initial: 0.06,
+        ..PredictiveTuning::default()
+    };
+    for seed in [3, 4, 5] {
+        let mut c = cp;
+        c.tuning.fault_decel_fraction = 0.9;
+        let ctrl = AnyController::Predictive(PredictiveController::new(&mp, c, tuning).unwrap());
+        let (r, _) = run(
+            ctrl,
+            &mp,
+            0.6,
+            (50.0, -30.1, 0.0),
+            (50.0, 20.0, 0.0),
+            seed,
+            5000,
+        );
+        let t = r.settled_tick.map(|k| k as f64 * 1e-3);
+        let slides = r
+            .records
+            .windows(2)
+            .filter(|w| w[1].mode == Mode::TranslateY && w[0].mode != Mode::TranslateY)
+            .count();
+        println!(
+            "y -30.1 -> 20 mm, mu known to 6 %, camera seed {seed}: {t:?} s in {slides} y segments"
+        );
+        assert!(!r.has(EventKind::Fell) && !r.has(EventKind::LiftOff));
+        assert!(slides <= 2, "{slides} y segments");
+        // 1.25 s: the measured 1.05 s for two slides and a camera seed's spread
+        assert!(t.expect("never settled") <= 1.25);
+        assert_within_limits(&r, &cp.limits);
+    }
 }

@@ -74,6 +74,12 @@ enum Phase {
     Bisect,
     BandLow,
     BandHigh,
+    /// A y-slide sized for the goal failed at the band's low end: the
+    /// largest strength that is safe there, by bisection (rollouts at the
+    /// low end only).
+    BandSearch,
+    /// The nominal rollout of the strength the band search settled on.
+    Nominal,
     Done(Outcome),
 }
 
@@ -102,6 +108,14 @@ pub(crate) struct Job {
     iterations: u32,
     restarts: u32,
     best: Option<(f64, f64, Prediction)>,
+    /// The smallest strength found unsafe at the nominal μ or at the band's
+    /// low end (2: none): a safe but short y-slide below it is grown
+    /// towards it, never beyond.
+    unsafe_above: f64,
+    /// Band search: the largest strength found safe at the band's low end
+    /// (0: none yet) and the smallest found unsafe there.
+    band_safe: f64,
+    band_unsafe: f64,
     /// The last safe but short full-strength candidate before its count was
     /// raised: \[count, strength, change, prediction\]; if the longer one is
     /// unsafe, this one goes (part of the way is better than none).
@@ -142,11 +156,18 @@ const SIZE_TOLERANCE: f64 = 0.04;
 /// ... and at most this fraction of the error that starts a segment.
 const SIZE_LANDING: f64 = 0.8;
 const MAX_ITERATIONS: u32 = 6;
+/// Halvings of a y-slide's band search once a safe strength is found
+/// (each one a rollout at the band's low end).
+const BAND_SEARCH_ITERATIONS: u32 = 2;
+/// Below this strength a segment is not worth making.
+const MIN_STRENGTH: f64 = 0.02;
 const MAX_RESTARTS: u32 = 8;
 /// A rotation found unsafe is tried again at this fraction of its strength
 /// (other segments at 0.75): its time is its count of periods, so its
 /// strength is worth finding more closely.
 const ROT_RESTART: f64 = 0.82;
+/// The same for the other segments.
+const RESTART_FACTOR: f64 = 0.75;
 /// A y-creep still unsafe at this strength gives way to a slide.
 const CREEP_GIVE_UP: f64 = 0.3;
 /// A running burst whose replay keeps less than this fraction of the
@@ -197,6 +218,9 @@ impl Job {
             iterations: 0,
             restarts: 0,
             best: None,
+            unsafe_above: 2.0,
+            band_safe: 0.0,
+            band_unsafe: 1.0,
             short: None,
             recounted: false,
             goal,
@@ -246,7 +270,7 @@ impl Job {
             if self.fresh {
                 // every rollout starts from a clean model at its μ
                 let mu = match self.phase {
-                    Phase::BandLow => self.mu.low,
+                    Phase::BandLow | Phase::BandSearch => self.mu.low,
                     Phase::BandHigh => self.mu.high,
                     _ => self.mu.nominal,
                 };
@@ -344,10 +368,10 @@ impl Job {
         self.s_max = if self.step == Step::Rotate {
             ROT_RESTART
         } else {
-            0.75
+            RESTART_FACTOR
         } * s;
         self.best = None;
-        if self.restarts > MAX_RESTARTS || self.s_max < 0.02 {
+        if self.restarts > MAX_RESTARTS || self.s_max < MIN_STRENGTH {
             self.finish(Outcome::Stuck);
         } else {
             self.launch(ctx, self.s_max, Phase::Max);
@@ -491,6 +515,7 @@ impl Job {
                         }
                         return;
                     }
+                    self.unsafe_above = self.unsafe_above.min(s);
                     self.restart(ctx, s);
                     return;
                 }
@@ -541,7 +566,19 @@ impl Job {
                     }
                 }
                 self.best = Some((s, f, pred));
-                if f <= self.target + self.size_tolerance() {
+                if self.is_slide_y()
+                    && f < self.target - self.size_tolerance()
+                    && s < self.unsafe_above
+                    && self.unsafe_above <= 1.0
+                    && self.band_safe < s
+                {
+                    // a stronger slide was unsafe, this one is short: the
+                    // strength between them
+                    self.lo = (s, f);
+                    self.hi = (self.unsafe_above, f64::INFINITY);
+                    self.iterations = 0;
+                    self.bisect(ctx);
+                } else if f <= self.target + self.size_tolerance() {
                     self.launch(ctx, s, Phase::BandLow);
                 } else {
                     self.lo = (0.0, 0.0);
@@ -607,6 +644,54 @@ impl Job {
                     self.bisect(ctx);
                 }
             }
+            Phase::BandLow if !pred.safe(min_support) && self.is_slide_y() => {
+                // the slide sized for the goal is unsafe at the band's low
+                // end: the largest strength below it that is safe there
+                let s = cycle.amplitude;
+                self.band_safe = 0.0;
+                self.band_unsafe = s;
+                self.unsafe_above = self.unsafe_above.min(s);
+                self.iterations = 0;
+                self.launch(ctx, RESTART_FACTOR * s, Phase::BandSearch);
+            }
+            Phase::BandSearch => {
+                let s = cycle.amplitude;
+                if pred.safe(min_support) {
+                    self.band_safe = s;
+                } else {
+                    self.band_unsafe = s;
+                    self.unsafe_above = self.unsafe_above.min(s);
+                }
+                if self.band_safe == 0.0 {
+                    // down geometrically until one is safe
+                    let next = RESTART_FACTOR * s;
+                    if next < MIN_STRENGTH {
+                        self.finish(Outcome::Stuck);
+                    } else {
+                        self.launch(ctx, next, Phase::BandSearch);
+                    }
+                } else if self.iterations < BAND_SEARCH_ITERATIONS {
+                    // then halve the gap to the unsafe one
+                    self.iterations += 1;
+                    self.launch(
+                        ctx,
+                        0.5 * (self.band_safe + self.band_unsafe),
+                        Phase::BandSearch,
+                    );
+                } else {
+                    self.launch(ctx, self.band_safe, Phase::Nominal);
+                }
+            }
+            Phase::Nominal => {
+                let s = cycle.amplitude;
+                if pred.safe(min_support) {
+                    let f = self.dir * self.change(&pred);
+                    self.best = Some((s, f, pred));
+                    self.launch(ctx, s, Phase::BandHigh);
+                } else {
+                    self.restart(ctx, s);
+                }
+            }
             Phase::BandLow | Phase::BandHigh => {
                 let s = cycle.amplitude;
                 if !pred.safe(min_support) {
@@ -633,6 +718,11 @@ impl Job {
             }
             Phase::Done(_) => {}
         }
+    }
+
+    /// A y-slide (not a creep) is being sized.
+    fn is_slide_y(&self) -> bool {
+        self.step == Step::TranslateY && self.count == 0
     }
 
     /// How close the sizing must come to the target: [`SIZE_TOLERANCE`] of
