@@ -22,7 +22,11 @@
 //!   the object is. A short y move to a centre near the plate's y edge
 //!   creeps (a tilt below the friction angle while X shakes) instead of
 //!   sliding. A turn with no safe burst where the object is gets prepared
-//!   at its spot to within 1.5 mm.
+//!   at its spot to within 1.5 mm. Each candidate is sized at μ̂ and then
+//!   checked at both ends of the band. A y-slide that fails at the low end
+//!   is cut by bisection to the largest strength that passes there. A
+//!   slide that is safe but short, below a stronger one found unsafe, is
+//!   grown towards that one.
 //! - **μ** (module `mu`): every segment is also played at μ̂ (1 ± ε) from its
 //!   start, the copies spanning half the band while it is wide; the frames
 //!   pick the μ that explains them best. A fit confirms μ only when both
