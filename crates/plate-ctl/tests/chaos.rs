@@ -37,10 +37,21 @@ struct Outcome {
     chaos: ChaosStats,
 }
 
-/// A real-time paper run through a proxy with `faults`; the config's
-/// reply wait is the longest allowed (900 µs) so that a loaded machine
-/// does not add misses of its own.
-fn chaos_run(dir: &Path, faults: Faults) -> Outcome {
+/// The production plant timeout, which the outage test measures.
+const PLANT_TIMEOUT_MS: f64 = 20.0;
+/// The plant timeout of the loss and reordering runs. They test what the
+/// link does with each datagram, and 200 ms of silence is beyond any run
+/// of lost datagrams they draw (5 % loss: 200 in a row has probability
+/// 10⁻²⁶⁰). A shared 2-core VM that stalls the loop or the plant thread
+/// for 20 ms (measured: wake-ups up to 17 ms late with the host taking
+/// 13 % of the CPU) would otherwise end them in a timeout the fault did
+/// not cause.
+const LINK_TEST_TIMEOUT_MS: f64 = 200.0;
+
+/// A real-time paper run through a proxy with `faults` and the given plant
+/// timeout; the config's reply wait is the longest allowed (900 µs) so
+/// that a loaded machine does not add misses of its own.
+fn chaos_run(dir: &Path, faults: Faults, plant_timeout_ms: f64) -> Outcome {
     let plant = ModelPlant::start(Duration::from_secs(90));
     let proxy = ChaosProxy::start(
         plant.port,
@@ -58,10 +69,17 @@ fn chaos_run(dir: &Path, faults: Faults) -> Outcome {
         "reply_wait_us = 600.0",
         "reply_wait_us = 900.0",
     );
-    let text = std::fs::read_to_string(&cfg)
-        .unwrap()
+    let text = std::fs::read_to_string(&cfg).unwrap();
+    let timeout = format!("plant_timeout_ms = {PLANT_TIMEOUT_MS:.1}");
+    assert!(text.contains(&timeout), "paper.toml has no `{timeout}`");
+    let text = text
         .replacen("kind = \"predictive\"", "kind = \"paper\"", 1)
-        .replacen("steps_per_tick = 48", "", 1);
+        .replacen("steps_per_tick = 48", "", 1)
+        .replacen(
+            &timeout,
+            &format!("plant_timeout_ms = {plant_timeout_ms:.1}"),
+            1,
+        );
     std::fs::write(&cfg, text).unwrap();
     let log_path = dir.join("chaos.mcap");
     let url = format!("udp://127.0.0.1:{}", proxy.port);
@@ -185,6 +203,7 @@ fn loss_case(p: f64, seed: u64) {
             seed,
             ..Default::default()
         },
+        LINK_TEST_TIMEOUT_MS,
     );
     let (out, err) = texts(&o.out);
     assert_eq!(o.out.status.code(), Some(0), "{out}\n{err}\n{:?}", o.chaos);
@@ -229,6 +248,7 @@ fn duplicates_and_reordering_never_use_a_stale_reply() {
             seed: 7,
             ..Default::default()
         },
+        LINK_TEST_TIMEOUT_MS,
     );
     let (out, err) = texts(&o.out);
     assert!(
@@ -262,6 +282,7 @@ fn a_200_ms_outage_faults_in_time_and_brings_the_plate_to_rest() {
             seed: 200,
             ..Default::default()
         },
+        PLANT_TIMEOUT_MS,
     );
     let (out, err) = texts(&o.out);
     assert_eq!(o.out.status.code(), Some(3), "{out}\n{err}");
