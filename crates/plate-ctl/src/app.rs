@@ -240,13 +240,20 @@ pub fn controller(s: &Setup) -> Result<Box<dyn ControlLaw>, AppError> {
     };
     let mut c = match s.run.controller {
         ControllerKind::Paper => AnyController::Paper(Controller::new(p)?),
-        ControllerKind::Predictive { steps_per_tick } => {
+        ControllerKind::Predictive {
+            steps_per_tick,
+            mu_band_initial,
+        } => {
             // the predictive segments use more of the stroke: the fault law
             // brakes at 0.9 of the limits
             p.tuning.fault_decel_fraction = 0.9;
+            let d = PredictiveTuning::default();
             let t = PredictiveTuning {
                 steps_per_tick,
-                ..PredictiveTuning::default()
+                mu_band_initial,
+                // the band's floor is never wider than where it starts
+                mu_band_min: d.mu_band_min.min(mu_band_initial),
+                ..d
             };
             AnyController::Predictive(PredictiveController::new(&s.model, p, t)?)
         }

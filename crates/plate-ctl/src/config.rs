@@ -87,6 +87,12 @@ pub struct ControllerSection {
     /// Predictive only: model steps of planning per 1 ms tick (default: the
     /// controller's own, [`plate_core::control::PredictiveTuning::steps_per_tick`]).
     pub steps_per_tick: Option<u32>,
+    /// Predictive only: how well `object.mu` is known, as the relative
+    /// half-width of the μ band the controller starts from (default: its
+    /// own, [`plate_core::control::PredictiveTuning::mu_band_initial`]; a μ
+    /// fitted beforehand, e.g. by `plate-ctl fit-friction`, warrants its
+    /// interval's relative half-width).
+    pub mu_band_initial: Option<f64>,
 }
 
 fn default_controller_kind() -> String {
@@ -98,6 +104,7 @@ impl Default for ControllerSection {
         Self {
             kind: default_controller_kind(),
             steps_per_tick: None,
+            mu_band_initial: None,
         }
     }
 }
@@ -110,6 +117,13 @@ impl ControllerSection {
                     return Err(value_err(
                         "controller.steps_per_tick",
                         n,
+                        "only with kind = \"predictive\"",
+                    ));
+                }
+                if let Some(b) = self.mu_band_initial {
+                    return Err(value_err(
+                        "controller.mu_band_initial",
+                        b,
                         "only with kind = \"predictive\"",
                     ));
                 }
@@ -126,7 +140,20 @@ impl ControllerSection {
                         "between 1 and 1000 model steps per tick",
                     ));
                 }
-                Ok(ControllerKind::Predictive { steps_per_tick })
+                let mu_band_initial = self
+                    .mu_band_initial
+                    .unwrap_or(plate_core::control::PredictiveTuning::default().mu_band_initial);
+                if !(0.0..0.9).contains(&mu_band_initial) {
+                    return Err(value_err(
+                        "controller.mu_band_initial",
+                        mu_band_initial,
+                        "at least 0 and below 0.9 (a relative half-width: 0.06 is mu known to 6 %)",
+                    ));
+                }
+                Ok(ControllerKind::Predictive {
+                    steps_per_tick,
+                    mu_band_initial,
+                })
             }
             other => Err(value_err(
                 "controller.kind",
@@ -138,14 +165,16 @@ impl ControllerSection {
 }
 
 /// The goal-set controller a run uses.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum ControllerKind {
     /// The paper's Fig. 9 scheme.
     Paper,
-    /// The model-predictive controller, with its planning budget.
+    /// The model-predictive controller, with its planning budget and prior.
     Predictive {
         /// Model steps of planning per tick.
         steps_per_tick: u32,
+        /// Relative half-width of the μ band it starts from.
+        mu_band_initial: f64,
     },
 }
 
@@ -1046,6 +1075,43 @@ mod tests {
         assert!(e.contains("goal.x_mm") && e.contains("170"), "{e}");
         let e = with("mu = 0.6 ", "mu = \"high\" ").unwrap_err().to_string();
         assert!(e.contains("mu") && e.contains("invalid type"), "{e}");
+    }
+
+    #[test]
+    fn the_mu_prior_is_the_controllers_unless_given_and_predictive_only() {
+        let d = plate_core::control::PredictiveTuning::default();
+        let c = with("steps_per_tick = 48 ", "steps_per_tick = 48 ").unwrap();
+        assert_eq!(
+            c.controller,
+            ControllerKind::Predictive {
+                steps_per_tick: 48,
+                mu_band_initial: d.mu_band_initial
+            }
+        );
+        let c = with(
+            "steps_per_tick = 48 ",
+            "steps_per_tick = 48\nmu_band_initial = 0.06 ",
+        )
+        .unwrap();
+        assert_eq!(
+            c.controller,
+            ControllerKind::Predictive {
+                steps_per_tick: 48,
+                mu_band_initial: 0.06
+            }
+        );
+        let paper = PAPER
+            .replacen("kind = \"predictive\"", "kind = \"paper\"", 1)
+            .replacen("steps_per_tick = 48 ", "mu_band_initial = 0.06 ", 1);
+        let e = Config::parse(&paper, "t.toml")
+            .unwrap()
+            .to_run()
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("controller.mu_band_initial") && e.contains("only with kind"),
+            "{e}"
+        );
     }
 
     #[test]

@@ -94,6 +94,11 @@ fn bad_configs_exit_2_with_the_right_message() {
                 "only with kind = \"predictive\"",
             ],
         ),
+        (
+            "steps_per_tick = 48",
+            "steps_per_tick = 48\nmu_band_initial = 0.95",
+            &["controller.mu_band_initial", "0.95", "below 0.9"],
+        ),
         // The controller cannot make the object slide along x with |X''| <= 3 m/s^2 < mu g.
         (
             "x_accel_m_s2 = 20.0",
