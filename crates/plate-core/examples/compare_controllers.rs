@@ -44,11 +44,10 @@ fn controller(kind: Kind, s: &Setup) -> Result<AnyController, String> {
         Kind::Paper => AnyController::Paper(Controller::new(cp).map_err(|e| e.to_string())?),
         Kind::Predictive => {
             cp.tuning.fault_decel_fraction = 0.9;
-            let mut tuning = PredictiveTuning::default();
-            if let Some(b) = s.prior_band {
-                tuning.mu_band_initial = b;
-                tuning.mu_band_min = tuning.mu_band_min.min(b);
-            }
+            let tuning = match s.prior_band {
+                Some(b) => PredictiveTuning::default().with_mu_band_initial(b),
+                None => PredictiveTuning::default(),
+            };
             AnyController::Predictive(
                 PredictiveController::new(&s.model, cp, tuning)
                     .map_err(|e| format!("--prior-band: {e}"))?,

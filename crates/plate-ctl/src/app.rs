@@ -247,14 +247,11 @@ pub fn controller(s: &Setup) -> Result<Box<dyn ControlLaw>, AppError> {
             // the predictive segments use more of the stroke: the fault law
             // brakes at 0.9 of the limits
             p.tuning.fault_decel_fraction = 0.9;
-            let d = PredictiveTuning::default();
             let t = PredictiveTuning {
                 steps_per_tick,
-                mu_band_initial,
-                // the band's floor is never wider than where it starts
-                mu_band_min: d.mu_band_min.min(mu_band_initial),
-                ..d
-            };
+                ..PredictiveTuning::default()
+            }
+            .with_mu_band_initial(mu_band_initial);
             AnyController::Predictive(PredictiveController::new(&s.model, p, t)?)
         }
     };

@@ -235,6 +235,17 @@ fn check_count(name: &'static str, v: u64, min: u64, max: u64) -> Result<(), Con
 }
 
 impl PredictiveTuning {
+    /// The same tuning starting from a μ band of relative half-width
+    /// `band` (how well the nominal μ is known), its floor lowered to it
+    /// where it would be wider than the start.
+    pub fn with_mu_band_initial(self, band: f64) -> PredictiveTuning {
+        PredictiveTuning {
+            mu_band_initial: band,
+            mu_band_min: self.mu_band_min.min(band),
+            ..self
+        }
+    }
+
     /// Checks every field's range (see the field docs) against `p`'s limits.
     pub fn validate(&self, p: &ControllerParams) -> Result<(), ControlError> {
         check_count(
