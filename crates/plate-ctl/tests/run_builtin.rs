@@ -215,13 +215,22 @@ fn realtime_with_a_stall_is_bit_identical_to_fast_and_does_not_burst() {
     for k in 1..slot.len() {
         assert_eq!(slot[k], slot[k - 1] + 1 + skipped[k], "tick {k}");
     }
-    // After the skip the ticks run on time again: no tick in 1002..1100 is a whole period late.
-    // (A burst of catch-up ticks would show as ~40 ticks each started late by the backlog.)
-    let after_late = late[1002..1100].iter().filter(|&&l| l >= 1_000_000).count();
-    assert!(
-        after_late <= 2,
-        "{after_late} late ticks right after the stall"
-    );
+    // No catch-up burst anywhere: every tick that woke a whole period or
+    // more late skipped exactly the deadlines it missed, so none ran for a
+    // deadline already past. (A burst would be ~40 ticks after the stall
+    // each started late by the backlog with nothing skipped.) This holds
+    // however often the VM itself wakes the loop late; counting late ticks
+    // after the stall did not: it failed a clean-clone CI run on a day the
+    // VM woke 12-16 % of ticks late.
+    for k in 1..late.len() {
+        assert_eq!(
+            skipped[k],
+            late[k] / 1_000_000,
+            "tick {k} woke {} ns late and skipped {}",
+            late[k],
+            skipped[k]
+        );
+    }
     let ev = b.channel("/events").unwrap();
     assert!(ev.text("kind").unwrap().iter().any(|k| k == "overrun"));
     assert!(stderr.contains("skipped"), "{stderr}");
