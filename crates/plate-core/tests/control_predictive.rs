@@ -427,8 +427,9 @@ fn a_goal_over_the_y_edge_is_reached_without_lifting_the_object() {
 /// only as far as the low end needs (the largest strength safe there, by
 /// bisection), which carries the disk most of the way in one slide: at
 /// most two y segments in all. A plain 0.75× cut took it 27 mm and needed
-/// three (1.36 s). Three camera seeds; measured 0.62 s (one slide) for
-/// two and 1.05 s (two) for the third.
+/// three (1.36 s). Three camera seeds; measured 0.60 s (one slide) for
+/// each, the in-flight guard on (without it 0.62 s for two and 1.05 s in
+/// two slides for the third).
 #[test]
 fn a_slide_cut_for_the_band_low_end_is_cut_no_further_than_it_needs() {
     let mp = ModelParams::paper_disk();
@@ -461,8 +462,73 @@ fn a_slide_cut_for_the_band_low_end_is_cut_no_further_than_it_needs() {
         );
         assert!(!r.has(EventKind::Fell) && !r.has(EventKind::LiftOff));
         assert!(slides <= 2, "{slides} y segments");
-        // 1.25 s: the measured 1.05 s for two slides and a camera seed's spread
+        // 1.25 s: the 1.05 s measured without the guard for two slides, and a
+        // camera seed's spread
         assert!(t.expect("never settled") <= 1.25);
         assert_within_limits(&r, &cp.limits);
     }
+}
+
+/// The in-flight guard of a y-slide, with μ unknown to ±35 %: the paper's y
+/// experiment (−30.1 → 20 mm, ±1 mm) is planned for the goal at μ̂, and
+/// the guard brakes the slide from its own frames where the band's low
+/// end would carry the disk too far. At the nominal μ that takes at most
+/// two y segments (measured: a 2 mm probe the guard brakes at the
+/// friction angle, then the whole way in one slide, 1.09 s; planned safe
+/// open-loop across the band instead, three slides and 1.52 s); at μ 0.42
+/// and 0.78 (near the band's ends) it reaches the goal without a fall or a
+/// lift-off, inside the limits.
+#[test]
+fn a_y_slide_guarded_in_flight_reaches_the_goal_in_two_segments() {
+    let mp = ModelParams::paper_disk();
+    let cp = params(&mp, Axes::Y_ONLY, 1e-3, 2.0);
+    let guarded = PredictiveTuning::default();
+    let open_loop = PredictiveTuning {
+        y_guard_sigmas: 0.0,
+        ..guarded
+    };
+    let mut times = [0.0_f64; 2];
+    for (i, tuning) in [guarded, open_loop].into_iter().enumerate() {
+        for (mu, seed) in [(0.6, 3), (0.6, 4), (0.42, 5), (0.78, 6)] {
+            if i == 1 && mu != 0.6 {
+                continue;
+            }
+            let mut c = cp;
+            c.tuning.fault_decel_fraction = 0.9;
+            let ctrl =
+                AnyController::Predictive(PredictiveController::new(&mp, c, tuning).unwrap());
+            let (r, _) = run(
+                ctrl,
+                &mp,
+                mu,
+                (50.0, -30.1, 0.0),
+                (50.0, 20.0, 0.0),
+                seed,
+                8000,
+            );
+            let t = r.settled_tick.map(|k| k as f64 * 1e-3);
+            let slides = r
+                .records
+                .windows(2)
+                .filter(|w| w[1].mode == Mode::TranslateY && w[0].mode != Mode::TranslateY)
+                .count();
+            println!(
+                "guard {}: y -30.1 -> 20 mm at plant mu {mu}, camera seed {seed}: {t:?} s in {slides} y segments",
+                i == 0
+            );
+            assert!(!r.has(EventKind::Fell) && !r.has(EventKind::LiftOff));
+            assert_within_limits(&r, &cp.limits);
+            let t = t.expect("never settled");
+            if mu == 0.6 {
+                times[i] = times[i].max(t);
+                if i == 0 {
+                    assert!(slides <= 2, "{slides} y segments");
+                }
+            }
+        }
+    }
+    // 1.2 s: the measured 1.09 s and a camera seed's spread; the guard
+    // saves at least 0.3 s of the 0.43 s measured
+    assert!(times[0] <= 1.2, "guarded: {} s", times[0]);
+    assert!(times[1] - times[0] >= 0.3, "{times:?}");
 }

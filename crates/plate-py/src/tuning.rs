@@ -144,6 +144,7 @@ fields!(PredictiveTuning {
     reenter_fraction,
     x_speed_estimate,
     y_speed_estimate,
+    y_guard_sigmas,
 });
 
 /// The paper scheme's fields the predictive controller also uses (input

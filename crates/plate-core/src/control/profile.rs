@@ -77,6 +77,32 @@ impl BangProfile {
         self.push(vpk / decel, -s * decel);
     }
 
+    /// The profile up to time `t` \[s\] (the segment running at `t` cut
+    /// there), to be continued by further segments: its state at `t` is this
+    /// profile's.
+    pub fn truncated(&self, t: f64) -> BangProfile {
+        let mut out = BangProfile::empty();
+        let mut t0 = 0.0;
+        for i in 0..self.len {
+            if t <= t0 {
+                break;
+            }
+            let d = self.durations[i].min(t - t0);
+            out.push(d, self.accels[i]);
+            t0 += self.durations[i];
+        }
+        out
+    }
+
+    /// The largest |acceleration| of any segment.
+    pub fn peak_accel(&self) -> f64 {
+        let mut a: f64 = 0.0;
+        for i in 0..self.len {
+            a = a.max(libm::fabs(self.accels[i]));
+        }
+        a
+    }
+
     /// Total duration \[s\].
     pub fn duration(&self) -> f64 {
         let mut t = 0.0;

@@ -50,6 +50,7 @@
 //! limits, the camera frames and the plate's encoders. It never sees the
 //! plant's μ.
 
+pub(crate) mod guard;
 pub(crate) mod mu;
 pub(crate) mod observer;
 pub(crate) mod rollout;
@@ -65,6 +66,7 @@ use super::primitives::Cycle;
 use super::util::{abs, wrap_angle};
 use super::{ControllerParams, FaultReason, Goal, Mode, Observation, Progress, SetPoint};
 use crate::{Model, ModelParams, ObjectState, PlateGeometry, PlateState};
+use guard::{GuardCtx, SlideGuard, Verdict};
 use mu::MuFit;
 use observer::Observer;
 use rollout::{Checks, Rollout};
@@ -175,6 +177,13 @@ pub struct PredictiveTuning {
     pub x_speed_estimate: f64,
     /// The same for a y-slide \[m/s\] (default 0.1, range (0, 10]).
     pub y_speed_estimate: f64,
+    /// y-slides are timed in flight from their own frames (module `guard`):
+    /// a μ is ruled out once it explains the camera's y worse than the best
+    /// by this many standard deviations (default 5, range [0, 20]). 0 turns
+    /// the guard off: y-slides are then planned safe open-loop across the
+    /// band. Thin objects only (a thick one's tipping is not in the guard's
+    /// one-dimensional model).
+    pub y_guard_sigmas: f64,
 }
 
 impl Default for PredictiveTuning {
@@ -218,6 +227,7 @@ impl Default for PredictiveTuning {
             reenter_fraction: 0.8,
             x_speed_estimate: 0.08,
             y_speed_estimate: 0.1,
+            y_guard_sigmas: 5.0,
         }
     }
 }
@@ -420,6 +430,7 @@ impl PredictiveTuning {
             1e-6,
             10.0,
         )?;
+        check_range("predictive.y_guard_sigmas", self.y_guard_sigmas, 0.0, 20.0)?;
         Ok(())
     }
 }
@@ -443,6 +454,10 @@ const WATCH_STEPS: u32 = 12;
 /// A rotation is planned again when its start is further than this
 /// fraction of [`PredictiveTuning::replan_position`] from where it was planned.
 const ROT_REPLAN_FRACTION: f64 = 0.5;
+
+/// Model steps per tick charged for the guard of a running y-slide (its
+/// one-dimensional predictions cost about this much).
+const GUARD_STEPS: u32 = 12;
 
 /// Ticks between the mid-segment looks at the μ fit.
 const EARLY_FIT_EVERY: u64 = 50;
@@ -476,6 +491,17 @@ pub struct PredictiveController {
     watcher: Model,
     watch: Option<Rollout>,
     faded: u32,
+    guard: SlideGuard,
+    guard_ctx: GuardCtx,
+    /// y-slides are guarded (the tuning allows it and the object is thin).
+    guarded: bool,
+    /// The last guarded slide was braked short before its frames told μ,
+    /// or the last two were braked short: the next one is planned safe
+    /// open-loop across the band (it slides, and teaches μ), else the guard
+    /// would brake it the same way again.
+    unguard: bool,
+    /// Guarded slides braked short in a row.
+    shorts: u32,
     running: Option<Running>,
     mu: f64,
     band: f64,
@@ -532,7 +558,24 @@ impl PredictiveController {
             },
             mean_pressure,
         };
+        let guard_ctx = GuardCtx {
+            g: params.gravity,
+            dt: params.dt,
+            radius: params.object_radius,
+            plate: params.plate,
+            safe: checks.safe,
+            min_support: tuning.min_support,
+            speed: 0.9 * params.limits.theta.speed,
+            sigma: tuning.sigma_position,
+            sigmas: tuning.y_guard_sigmas,
+        };
+        let guarded = tuning.y_guard_sigmas > 0.0 && model.object.com_height == 0.0;
         let ctl = PredictiveController {
+            guard: SlideGuard::default(),
+            guard_ctx,
+            guarded,
+            unguard: false,
+            shorts: 0,
             observer: Observer::new(
                 planner.clone(),
                 tuning.observer_gain_position,
@@ -624,6 +667,11 @@ impl PredictiveController {
     /// estimate predicted lift-off or the centre leaving the safe region.
     pub fn faded_bursts(&self) -> u32 {
         self.faded
+    }
+
+    /// y-slides tilted back early by their in-flight guard so far.
+    pub fn guarded_brakes(&self) -> u32 {
+        self.guard.braked()
     }
 
     /// The reachable rectangle of goal centres (as
@@ -755,6 +803,7 @@ impl PredictiveController {
             self.stuck,
             self.per_count,
             self.tuning.tail_max_ticks,
+            self.guarded && !self.unguard,
         ));
     }
 
@@ -778,9 +827,12 @@ impl PredictiveController {
         self.per_count = job.per_count;
     }
 
-    /// Ends the μ fit of the segment that just ended.
-    fn fit_mu(&mut self, step: Step) {
+    /// Ends the μ fit of the segment that just ended; whether it (or its
+    /// mid-segment look) placed μ.
+    fn fit_mu(&mut self, step: Step) -> bool {
+        let mut placed = self.fitted_early;
         if let Some(fit) = self.mu_fit.finish(self.tuning.sigma_position) {
+            placed |= fit.confirmed;
             // the window's evidence narrows the band once; an x-slide's to
             // no less than X_FIT_BAND: it depends little on μ (which is why
             // it goes first), so its fit can be off by more than half the
@@ -796,6 +848,7 @@ impl PredictiveController {
             }
         }
         self.fitted_early = false;
+        placed
     }
 
     /// Mid-segment: when the frames so far already narrow the band to half
@@ -981,6 +1034,19 @@ impl PredictiveController {
         };
         self.mu_fit
             .start(self.observer.state, self.mu, FIT_SPAN * self.band, tick);
+        self.guard.stop();
+        if let Some(aim) = plan.guard_aim {
+            let b = self.band();
+            self.guard.start(
+                &plan.cycle,
+                (s.x, s.y, s.vy),
+                (b.low, b.high),
+                aim,
+                plan.sizing.dir,
+                tick,
+                self.params.dt,
+            );
+        }
         self.start_job(Some((plan.cycle, 0)));
         true
     }
@@ -1041,6 +1107,7 @@ impl PredictiveController {
         if let Some(o) = accepted {
             self.observer.correct(o, tick);
             self.mu_fit.add(o, tick);
+            self.guard.add(o, tick);
         }
         let sp = self.choose_setpoint(tick);
         self.last_sp = sp;
@@ -1053,16 +1120,51 @@ impl PredictiveController {
             self.observer.predict(&sp, self.params.dt);
         }
         self.mu_fit.step(&sp, self.params.dt, tick);
+        let plate = super::profile::AxisSample {
+            p: sp.theta,
+            v: sp.theta_dot,
+            a: sp.theta_ddot,
+        };
+        self.guard.step(plate, &self.guard_ctx, tick);
+    }
+
+    /// Before sample `k` of a guarded y-slide: its guard's verdict; a brake
+    /// replaces the running slide by its early tilt-back and plans the next
+    /// segment from that. Returns the steps charged.
+    fn guard_running(&mut self, r: Running, k: u64) -> u32 {
+        if !self.guard.active() {
+            return 0;
+        }
+        // over a slide the guard's fit is the better estimate of y
+        if let Some(e) = self.guard.estimate(&self.guard_ctx) {
+            self.observer.state.y = e.pos;
+            self.observer.state.vy = e.vel;
+        }
+        let v = self.guard.decide(&r.cycle, k, &self.guard_ctx);
+        if v != Verdict::Continue
+            && let Some(c) =
+                segments::brake_tilt(&r.cycle, k - 1, self.params.dt, self.guard_ctx.speed)
+        {
+            self.running = Some(Running { cycle: c, ..r });
+            // braked on aim, the object stops where the plan being made
+            // expects it (the start check drops the plan if not)
+            if v == Verdict::BrakeShort {
+                self.start_job(Some((c, k - 1)));
+            }
+        }
+        GUARD_STEPS
     }
 
     fn choose_setpoint(&mut self, tick: u64) -> SetPoint {
         if let Some(r) = self.running {
             let k = tick - r.start_tick + 1;
             if k < r.cycle.motion_ticks {
+                let guarded = self.guard_running(r, k);
+                let r = self.running.unwrap_or(r);
                 if k.is_multiple_of(EARLY_FIT_EVERY) && self.band > self.tuning.mu_band_min {
                     self.fit_mu_early(r, k);
                 }
-                let used = self.watch_running(r, k);
+                let used = self.watch_running(r, k) + guarded;
                 self.advance_job(self.tuning.steps_per_tick.saturating_sub(used));
                 // the next plan's replay of this burst from the estimate at
                 // its start already says it is unsafe
@@ -1077,8 +1179,14 @@ impl PredictiveController {
             }
             self.running = None;
             self.watch = None;
+            self.guard.stop();
             self.count_stall(&r);
-            self.fit_mu(r.cycle.step);
+            let placed = self.fit_mu(r.cycle.step);
+            if r.cycle.step == Step::TranslateY {
+                let short = self.guard.braked_now();
+                self.shorts = if short { self.shorts + 1 } else { 0 };
+                self.unguard = short && (!placed || self.shorts >= 2);
+            }
             self.mode = Mode::Hold;
         }
         if self.goal.is_none() {

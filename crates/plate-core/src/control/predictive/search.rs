@@ -38,6 +38,9 @@ pub(crate) struct Plan {
     pub from_prefix: bool,
     /// How it was sized.
     pub sizing: Sizing,
+    /// A y-slide timed in flight by the guard (module `guard`): the centre's
+    /// aim along y \[m\].
+    pub guard_aim: Option<f64>,
 }
 
 /// The choice and size of a segment: kind, direction, count, strength.
@@ -130,6 +133,9 @@ pub(crate) struct Job {
     from_prefix: bool,
     learning: bool,
     tight: bool,
+    /// y-slides are guarded in flight: their band's low end is the guard's
+    /// to keep (it brakes), not the plan's.
+    guarded: bool,
     /// The error that starts a segment of the chosen kind (\[m\] or \[rad\]).
     entry: f64,
     /// The running segment, replayed from the estimate, is predicted to
@@ -192,6 +198,7 @@ impl Job {
         stuck: u32,
         per_count: [f64; 3],
         tail: u64,
+        guarded: bool,
     ) -> Job {
         let (phase, rollout) = match prefix {
             Some((c, k)) => (
@@ -231,6 +238,7 @@ impl Job {
             from_prefix: prefix.is_some(),
             learning,
             tight,
+            guarded,
             entry: f64::INFINITY,
             prefix_unsafe: false,
             hint: None,
@@ -500,7 +508,7 @@ impl Job {
                 {
                     self.count = n;
                     self.best = Some((s, f, p));
-                    self.launch(ctx, s, Phase::BandLow);
+                    self.launch_band(ctx, s);
                     return;
                 }
                 if !pred.safe(min_support) {
@@ -579,7 +587,7 @@ impl Job {
                     self.iterations = 0;
                     self.bisect(ctx);
                 } else if f <= self.target + self.size_tolerance() {
-                    self.launch(ctx, s, Phase::BandLow);
+                    self.launch_band(ctx, s);
                 } else {
                     self.lo = (0.0, 0.0);
                     self.hi = (s, f);
@@ -599,7 +607,7 @@ impl Job {
                 let f = self.dir * self.change(&pred);
                 self.best = Some((s, f, pred));
                 if abs(f - self.target) <= self.size_tolerance() {
-                    self.launch(ctx, s, Phase::BandLow);
+                    self.launch_band(ctx, s);
                 } else if f > self.target {
                     self.lo = (0.0, 0.0);
                     self.hi = (s, f);
@@ -637,7 +645,7 @@ impl Job {
                     .unwrap_or(false);
                 if close || self.iterations >= MAX_ITERATIONS {
                     match self.best {
-                        Some((s, _, _)) => self.launch(ctx, s, Phase::BandLow),
+                        Some((s, _, _)) => self.launch_band(ctx, s),
                         None => self.restart(ctx, s),
                     }
                 } else {
@@ -711,12 +719,25 @@ impl Job {
                             count: self.count,
                             strength: s,
                         },
+                        guard_aim: (self.guarded && self.is_slide_y())
+                            .then_some(self.rest.y + self.dir * self.target),
                     }));
                 } else {
                     self.finish(Outcome::Stuck);
                 }
             }
             Phase::Done(_) => {}
+        }
+    }
+
+    /// The sized candidate `s` at the band's ends: the low end first, but a
+    /// guarded y-slide at the high end only (at the low end the guard
+    /// brakes it in flight).
+    fn launch_band(&mut self, ctx: &SegmentCtx, s: f64) {
+        if self.guarded && self.is_slide_y() {
+            self.launch(ctx, s, Phase::BandHigh);
+        } else {
+            self.launch(ctx, s, Phase::BandLow);
         }
     }
 
@@ -888,7 +909,7 @@ pub(crate) fn choose(
         let turn = abs(e[2]);
         let want = goal.x - rest.x;
         let off = ((ROT_DRIFT_PER_RAD * turn - want) / (ROT_DRIFT_PER_Y * turn))
-            .clamp(0.0, 0.5 * t.rot_spot_half_width);
+            .clamp(0.0, 0.4 * t.rot_spot_half_width);
         let y_spot = sign(e[2]) * off;
         // towards the slow side only a little: there the burst is weaker and
         // drifts far

@@ -257,6 +257,82 @@ pub(crate) fn creep_y(
     )
 }
 
+/// The y-slide `c` tilted back early: its Θ profile as planned up to
+/// sample `k`, then braked to rest at the slide's own |Θ̈| (so its pressure
+/// check holds) and brought back to level, at most at `speed`, in whole
+/// ticks and exactly to 0. None when `c` is not a tilt or is already
+/// tilting back at `k`.
+pub(crate) fn brake_tilt(c: &Cycle, k: u64, dt: f64, speed: f64) -> Option<Cycle> {
+    let (AxisProfile::Rest, AxisProfile::Bang(b)) = (c.x, c.theta) else {
+        return None;
+    };
+    let t = k as f64 * dt;
+    let now = b.eval(t);
+    if now.p * now.v < 0.0 {
+        return None;
+    }
+    let a = b.peak_accel();
+    if a <= 0.0 || speed <= 0.0 {
+        return None;
+    }
+    let mut out = b.truncated(t);
+    // stop the tilt, in whole ticks (a little below |Θ̈|)
+    let mut p = now.p;
+    if now.v != 0.0 {
+        let n = libm::ceil(abs(now.v) / (a * dt) - 1e-9).max(1.0);
+        out.push(n * dt, -now.v / (n * dt));
+        p += 0.5 * now.v * n * dt;
+    }
+    push_return(&mut out, -p, a, speed, dt);
+    let mut o = cycle(
+        c.step,
+        AxisProfile::Rest,
+        AxisProfile::Bang(out),
+        dt,
+        c.amplitude,
+    );
+    o.predicted = c.predicted;
+    Some(o)
+}
+
+/// Appends a rest-to-rest move of exactly `distance`: equal ramps of whole
+/// ticks at most `accel`, a whole-tick cruise at most `speed` (the peak
+/// speed lowered to make the area exact).
+fn push_return(b: &mut BangProfile, distance: f64, accel: f64, speed: f64, dt: f64) {
+    let d = abs(distance);
+    if d <= 0.0 {
+        return;
+    }
+    let s = if distance > 0.0 { 1.0 } else { -1.0 };
+    let tri = libm::sqrt(d * accel);
+    let (n, nc) = if tri <= speed {
+        (libm::ceil(tri / (accel * dt) - 1e-9).max(1.0), 0.0)
+    } else {
+        let n = libm::ceil(speed / (accel * dt) - 1e-9).max(1.0);
+        let rest = d - speed * n * dt;
+        (n, libm::ceil(rest / (speed * dt) - 1e-9).max(0.0))
+    };
+    // area of the trapezoid: w dt (n + nc)
+    let w = d / (dt * (n + nc));
+    b.push(n * dt, s * w / (n * dt));
+    if nc > 0.0 {
+        b.push(nc * dt, 0.0);
+    }
+    b.push(n * dt, -s * w / (n * dt));
+}
+
+/// The first sample at which the y-slide `c` tilts back (its Θ̇ turns
+/// towards level), or its motion's end.
+pub(crate) fn tilt_back_tick(c: &Cycle, dt: f64) -> u64 {
+    for k in 1..c.motion_ticks {
+        let th = c.theta.eval(k as f64 * dt);
+        if th.p * th.v < 0.0 {
+            return k;
+        }
+    }
+    c.motion_ticks
+}
+
 /// The rotation burst `c` ended early: its window starts ramping down at
 /// the sample after `k` (the window's value and slope are continuous there,
 /// as at a planned end). None when `c` is not a burst or is already ramping

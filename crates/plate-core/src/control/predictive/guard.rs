@@ -1,0 +1,538 @@
+//! The in-flight guard of a y-slide: the tilt-back is timed from the frames
+//! of the slide itself, not only from the plan.
+//!
+//! A y-slide moves the object along y only (X at rest), where the plant
+//! reduces to the one-dimensional Coulomb slide of [`Slide`] (docs/PHYSICS.md:
+//! a translating object's friction is μ times its normal force, whatever
+//! the pressure field). So the guard runs [`HYPOTHESES`] such slides from
+//! the segment's start, at μ spread over the band, under the commanded tilt,
+//! and scores each against the camera's y (least squares, with a constant
+//! offset fitted for the start's error). A hypothesis whose score is worse
+//! than the best by more than `sigmas²` camera variances is ruled out.
+//!
+//! Two rules decide, before each sample, whether to tilt back now:
+//!
+//! - **safety** (every [`CHECK_EVERY`] samples): the slide continued for
+//!   [`CHECK_EVERY`] more samples and then braked must stop the object
+//!   inside the safe region with its support kept, at the lowest μ not ruled
+//!   out (the one that slides furthest). If not, it brakes now; that brake
+//!   was the one the previous check passed, so every sample played keeps a
+//!   checked way to rest for every μ the frames allow.
+//! - **target**: once the frames place μ to within [`PLACED_WIDTH`], a brake
+//!   one sample later would carry the object past the slide's aim at the
+//!   best-fitting μ, and braking now lands closer: it brakes now.
+//!
+//! The planned tilt-back is the latest brake: the guard only ever shortens
+//! a slide. So a slide may be planned for the goal at the nominal μ even
+//! where, played open-loop, it would overshoot at the band's low end.
+
+use super::observer::HISTORY;
+use super::segments::brake_tilt;
+use crate::PlateGeometry;
+use crate::control::Observation;
+use crate::control::predict::{Slide, pressure_margin};
+use crate::control::primitives::Cycle;
+use crate::control::profile::AxisSample;
+use crate::control::util::{abs, cos};
+
+/// μ hypotheses across the band.
+pub(crate) const HYPOTHESES: usize = 17;
+/// Samples between the safety checks.
+pub(crate) const CHECK_EVERY: u64 = 4;
+/// The target rule acts once the μ not ruled out span at most this
+/// fraction of the best fit (a slide's stop depends steeply on μ).
+pub(crate) const PLACED_WIDTH: f64 = 0.08;
+/// Frames before any hypothesis is ruled out.
+const MIN_FRAMES: u32 = 10;
+/// Longest coast a prediction follows after the plate is level \[samples\].
+const MAX_COAST: u64 = 400;
+
+/// What the guard says before a sample.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Verdict {
+    /// Play the sample as planned.
+    Continue,
+    /// Tilt back from this sample on: the object stops near the slide's
+    /// aim, where the plan made from the unbraked slide expects it.
+    BrakeOnAim,
+    /// Tilt back from this sample on, short of the aim: the next segment
+    /// must be planned again.
+    BrakeShort,
+}
+
+/// What the predictions need from the controller.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct GuardCtx {
+    pub g: f64,
+    pub dt: f64,
+    /// Bounding radius of the object \[m\].
+    pub radius: f64,
+    pub plate: PlateGeometry,
+    /// The region the centre must stay in.
+    pub safe: PlateGeometry,
+    /// Least contact pressure relative to the mean.
+    pub min_support: f64,
+    /// Θ̇ of the brake's return \[rad/s\].
+    pub speed: f64,
+    /// Camera noise \[m\].
+    pub sigma: f64,
+    /// Standard deviations that rule a hypothesis out.
+    pub sigmas: f64,
+}
+
+/// A prediction's outcome.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Stop {
+    y: f64,
+    safe: bool,
+}
+
+/// One running y-slide's guard (see the module docs). Fixed-size: nothing
+/// allocates.
+#[derive(Debug, Clone)]
+pub(crate) struct SlideGuard {
+    mus: [f64; HYPOTHESES],
+    slides: [Slide; HYPOTHESES],
+    history: [[f64; HYPOTHESES]; HISTORY],
+    sum_r: [f64; HYPOTHESES],
+    sum_r2: [f64; HYPOTHESES],
+    frames: u32,
+    start_tick: u64,
+    active: bool,
+    x: f64,
+    aim: f64,
+    dir: f64,
+    back: u64,
+    last_stop: Option<f64>,
+    braked: u32,
+    braked_now: bool,
+}
+
+impl Default for SlideGuard {
+    fn default() -> Self {
+        SlideGuard {
+            mus: [0.0; HYPOTHESES],
+            slides: [Slide::default(); HYPOTHESES],
+            history: [[0.0; HYPOTHESES]; HISTORY],
+            sum_r: [0.0; HYPOTHESES],
+            sum_r2: [0.0; HYPOTHESES],
+            frames: 0,
+            start_tick: 0,
+            active: false,
+            x: 0.0,
+            aim: 0.0,
+            dir: 1.0,
+            back: 0,
+            last_stop: None,
+            braked: 0,
+            braked_now: false,
+        }
+    }
+}
+
+impl SlideGuard {
+    /// Starts guarding the slide `c` at `tick` from the centre (`x`, `y`)
+    /// moving at `vy` along y, for μ in [`mu_lo`, `mu_hi`], aiming the
+    /// centre at y = `aim` (`dir` +1 towards +y).
+    #[allow(clippy::too_many_arguments)]
+    pub fn start(
+        &mut self,
+        c: &Cycle,
+        (x, y, vy): (f64, f64, f64),
+        (mu_lo, mu_hi): (f64, f64),
+        aim: f64,
+        dir: f64,
+        tick: u64,
+        dt: f64,
+    ) {
+        for i in 0..HYPOTHESES {
+            let f = i as f64 / (HYPOTHESES - 1) as f64;
+            self.mus[i] = mu_lo + f * (mu_hi - mu_lo);
+            self.slides[i] = Slide { pos: y, vel: vy };
+        }
+        self.sum_r = [0.0; HYPOTHESES];
+        self.sum_r2 = [0.0; HYPOTHESES];
+        self.frames = 0;
+        self.start_tick = tick;
+        self.active = true;
+        self.x = x;
+        self.aim = aim;
+        self.dir = dir;
+        self.back = super::segments::tilt_back_tick(c, dt);
+        self.last_stop = None;
+        self.braked_now = false;
+    }
+
+    /// Stops guarding (the slide ended or tilts back).
+    pub fn stop(&mut self) {
+        self.active = false;
+    }
+
+    /// Whether a slide is being guarded.
+    pub fn active(&self) -> bool {
+        self.active
+    }
+
+    /// The guard tilted the current (or last) slide back short of its aim.
+    pub fn braked_now(&self) -> bool {
+        self.braked_now
+    }
+
+    /// Slides the guard tilted back early so far (on aim or short).
+    pub fn braked(&self) -> u32 {
+        self.braked
+    }
+
+    /// Records the hypotheses' y at the start of `tick`, then steps them
+    /// with the plate at `plate` (Θ, Θ̇, Θ̈) at its end.
+    pub fn step(&mut self, plate: AxisSample, ctx: &GuardCtx, tick: u64) {
+        if !self.active {
+            return;
+        }
+        let slot = &mut self.history[(tick % HISTORY as u64) as usize];
+        for (h, s) in slot.iter_mut().zip(&self.slides) {
+            *h = s.pos;
+        }
+        for i in 0..HYPOTHESES {
+            self.slides[i].step_y(plate, ctx.g, self.mus[i], ctx.radius, ctx.dt);
+        }
+    }
+
+    /// Adds one frame (its y against each hypothesis at its capture tick).
+    pub fn add(&mut self, obs: &Observation, now: u64) {
+        let c = obs.capture_tick;
+        if !self.active || c < self.start_tick || c > now || now - c >= HISTORY as u64 {
+            return;
+        }
+        let slot = &self.history[(c % HISTORY as u64) as usize];
+        for ((y, sr), sr2) in slot.iter().zip(&mut self.sum_r).zip(&mut self.sum_r2) {
+            let r = obs.y - y;
+            *sr += r;
+            *sr2 += r * r;
+        }
+        self.frames += 1;
+    }
+
+    /// Each hypothesis's misfit above the best one's, in camera variances
+    /// (a constant offset fitted out).
+    fn misfits(&self, sigma: f64) -> [f64; HYPOTHESES] {
+        let mut d = [0.0; HYPOTHESES];
+        if self.frames < MIN_FRAMES {
+            return d;
+        }
+        let n = f64::from(self.frames);
+        let s2 = sigma * sigma;
+        let mut best = f64::INFINITY;
+        for ((v, sr), sr2) in d.iter_mut().zip(&self.sum_r).zip(&self.sum_r2) {
+            *v = (sr2 - sr * sr / n).max(0.0) / s2;
+            best = best.min(*v);
+        }
+        for v in d.iter_mut() {
+            *v -= best;
+        }
+        d
+    }
+
+    /// The hypothesis at fractional index `f`: μ and the slide state (with
+    /// the fitted offset), interpolated between its neighbours.
+    fn at(&self, f: f64) -> (f64, Slide) {
+        let f = f.clamp(0.0, (HYPOTHESES - 1) as f64);
+        let i = (libm::floor(f) as usize).min(HYPOTHESES - 2);
+        let w = f - i as f64;
+        let lerp = |a: f64, b: f64| a + w * (b - a);
+        let n = f64::from(self.frames.max(1));
+        let off = if self.frames >= MIN_FRAMES {
+            lerp(self.sum_r[i], self.sum_r[i + 1]) / n
+        } else {
+            0.0
+        };
+        let (a, b) = (self.slides[i], self.slides[i + 1]);
+        (
+            lerp(self.mus[i], self.mus[i + 1]),
+            Slide {
+                pos: lerp(a.pos, b.pos) + off,
+                vel: lerp(a.vel, b.vel),
+            },
+        )
+    }
+
+    /// The fractional indices of the lowest and highest μ not ruled out, and
+    /// of the best fit.
+    fn bounds(&self, ctx: &GuardCtx) -> (f64, f64, f64) {
+        let d = self.misfits(ctx.sigma);
+        let t = ctx.sigmas * ctx.sigmas;
+        let n = HYPOTHESES;
+        let mut best = 0;
+        for i in 1..n {
+            if d[i] < d[best] {
+                best = i;
+            }
+        }
+        // the crossing of the threshold between two neighbours
+        let cross = |i: usize, j: usize| -> f64 {
+            let (di, dj) = (d[i], d[j]);
+            let w = if di > dj { (di - t) / (di - dj) } else { 0.0 };
+            i as f64 + w.clamp(0.0, 1.0) * (j as f64 - i as f64)
+        };
+        let mut lo = 0.0;
+        for i in 1..=best {
+            if d[i - 1] > t {
+                lo = cross(i - 1, i);
+            }
+        }
+        let mut hi = (n - 1) as f64;
+        for i in (best..n - 1).rev() {
+            if d[i + 1] > t {
+                hi = cross(i + 1, i);
+            }
+        }
+        // the best fit between grid points: the parabola through three
+        let fb = if best > 0 && best < n - 1 {
+            let (a, b, c) = (d[best - 1], d[best], d[best + 1]);
+            let curv = a + c - 2.0 * b;
+            if curv > 0.0 {
+                best as f64 + (0.5 * (a - c) / curv).clamp(-0.5, 0.5)
+            } else {
+                best as f64
+            }
+        } else {
+            best as f64
+        };
+        (lo, hi, fb)
+    }
+
+    /// The centre's y and its velocity along y now at the best-fitting μ,
+    /// once the frames place μ (see [`PLACED_WIDTH`]): over a slide, a
+    /// better estimate than the observer's, whose model runs at μ̂.
+    pub fn estimate(&self, ctx: &GuardCtx) -> Option<Slide> {
+        if !self.active || self.frames < MIN_FRAMES {
+            return None;
+        }
+        let (lo, hi, best) = self.bounds(ctx);
+        let (mu_best, s) = self.at(best);
+        let width = self.at(hi).0 - self.at(lo).0;
+        (width <= PLACED_WIDTH * mu_best).then_some(s)
+    }
+
+    /// Before sample `k` of the running slide `c` (samples 1..k played):
+    /// tilt back now, or play it as planned.
+    pub fn decide(&mut self, c: &Cycle, k: u64, ctx: &GuardCtx) -> Verdict {
+        if !self.active || k >= self.back || k == 0 {
+            self.active = false;
+            return Verdict::Continue;
+        }
+        let (lo, hi, best) = self.bounds(ctx);
+        if (k - 1).is_multiple_of(CHECK_EVERY) {
+            let (mu, s) = self.at(lo);
+            let later = k - 1 + CHECK_EVERY;
+            let plan = if later + 1 >= self.back {
+                Some(*c)
+            } else {
+                brake_tilt(c, later, ctx.dt, ctx.speed)
+            };
+            let safe = plan.is_some_and(|p| self.predict(&p, k, s, mu, ctx).safe);
+            if !safe {
+                return self.brake(Verdict::BrakeShort);
+            }
+        }
+        let (mu_best, _) = self.at(best);
+        let (mu_lo, _) = self.at(lo);
+        let (mu_hi, _) = self.at(hi);
+        if self.frames < MIN_FRAMES || mu_hi - mu_lo > PLACED_WIDTH * mu_best {
+            self.last_stop = None;
+            return Verdict::Continue;
+        }
+        let (mu, s) = self.at(best);
+        let Some(later) = brake_tilt(c, k, ctx.dt, ctx.speed) else {
+            return Verdict::Continue;
+        };
+        let stop = self.predict(&later, k, s, mu, ctx).y;
+        let past = self.dir * (stop - self.aim) > 0.0;
+        let now_closer = self
+            .last_stop
+            .is_none_or(|p| abs(p - self.aim) <= abs(stop - self.aim));
+        self.last_stop = Some(stop);
+        if past && now_closer {
+            return self.brake(Verdict::BrakeOnAim);
+        }
+        Verdict::Continue
+    }
+
+    fn brake(&mut self, v: Verdict) -> Verdict {
+        self.active = false;
+        self.braked += 1;
+        self.braked_now = v == Verdict::BrakeShort;
+        v
+    }
+
+    /// Plays `p` from sample `k` on from `s` at `mu` until the object rests
+    /// on the level plate: where it stops, and whether the centre stayed in
+    /// the safe region with the support kept.
+    fn predict(&self, p: &Cycle, k: u64, mut s: Slide, mu: f64, ctx: &GuardCtx) -> Stop {
+        let mut safe = true;
+        let (mut far, mut far_theta, mut far_accel) = (s.pos, 0.0, 0.0);
+        let mut j = k;
+        let end = p.motion_ticks + MAX_COAST;
+        while j < end {
+            let sp = p.sample(j, ctx.dt);
+            let plate = AxisSample {
+                p: sp.theta,
+                v: sp.theta_dot,
+                a: sp.theta_ddot,
+            };
+            let normal = s.step_y(plate, ctx.g, mu, ctx.radius, ctx.dt);
+            if normal < ctx.min_support * ctx.g * cos(sp.theta) {
+                safe = false;
+            }
+            if self.dir * (s.pos - far) > 0.0 {
+                far = s.pos;
+                far_theta = sp.theta;
+                far_accel = abs(sp.theta_ddot);
+            }
+            if !ctx.safe.contains(self.x, s.pos) {
+                safe = false;
+                break;
+            }
+            if j >= p.motion_ticks && s.vel == 0.0 {
+                break;
+            }
+            j += 1;
+        }
+        // short of the aim the object is where the plan's own check (on the
+        // full model) had it; beyond, the overhang at the furthest point
+        // steepens the pressure field
+        if safe && self.dir * (far - self.aim) > 0.0 {
+            let gc = ctx.g * cos(far_theta);
+            let m = pressure_margin(self.x, far, ctx.radius, &ctx.plate, gc, far_accel).min(
+                pressure_margin(self.x, far, ctx.radius, &ctx.plate, gc, -far_accel),
+            );
+            // at rest on the level plate an object needs only part of the
+            // moving margin (as in the plan's own checks)
+            let need = if far_accel == 0.0 && far_theta == 0.0 {
+                super::rollout::REST_SUPPORT * ctx.min_support
+            } else {
+                ctx.min_support
+            };
+            safe = m >= need;
+        }
+        Stop { y: s.pos, safe }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::segments::{SegmentCtx, brake_tilt, slide_y};
+    use super::*;
+    use crate::control::{ControllerParams, PredictiveTuning};
+    use crate::{Model, ModelParams, ObjectState};
+
+    fn slide(mu_plan: f64) -> (ControllerParams, Cycle) {
+        let mp = ModelParams::paper_disk();
+        let p = ControllerParams::for_model(&mp);
+        let t = PredictiveTuning::default();
+        let ctx = SegmentCtx::of(&p, &t);
+        let c = slide_y(&ctx, 1.0, 0.7, -0.02, 0.03, mu_plan, 0.8);
+        (p, c)
+    }
+
+    /// A braked slide is the plan up to the brake (bit for bit: no jump at
+    /// the actuator), then comes back exactly to level and rest inside the
+    /// slide's own |Θ̈| and the given speed, at every sample.
+    #[test]
+    fn a_brake_continues_the_plan_and_ends_level_inside_its_rates() {
+        let (p, c) = slide(0.6);
+        let dt = p.dt;
+        let peak = match c.theta {
+            crate::control::profile::AxisProfile::Bang(b) => b.peak_accel(),
+            _ => unreachable!("a y-slide tilts with a bang profile"),
+        };
+        let speed = 0.9 * p.limits.theta.speed;
+        let back = super::super::segments::tilt_back_tick(&c, dt);
+        assert!(back > 50 && back < c.motion_ticks, "tilt-back at {back}");
+        for k in [1, 20, 60, back / 2, back - 1] {
+            let b = brake_tilt(&c, k, dt, speed).expect("before the tilt-back");
+            for j in 1..=k {
+                assert_eq!(
+                    b.sample(j, dt),
+                    c.sample(j, dt),
+                    "sample {j} of a brake at {k}"
+                );
+            }
+            for j in k + 1..b.motion_ticks {
+                let s = b.sample(j, dt);
+                assert!(s.theta_ddot.abs() <= peak * (1.0 + 1e-9), "accel at {j}");
+                assert!(s.theta_dot.abs() <= speed * (1.0 + 1e-9), "speed at {j}");
+                assert!(s.theta.abs() <= p.limits.theta.stroke);
+            }
+            // the last moving sample is level to round-off (1e-12 rad)
+            let end = b.theta.eval(b.motion_ticks as f64 * dt);
+            assert!(end.p.abs() < 1e-12 && end.v.abs() < 1e-9, "end {end:?}");
+        }
+        assert!(brake_tilt(&c, back + 1, dt, speed).is_none());
+    }
+
+    /// The guard's one-dimensional slide is the plant for a translating
+    /// disk: a y-slide and its braked variants played on the full model and
+    /// on [`Slide`] stop within 0.1 mm of each other, at three μ across the
+    /// band (the patch model's friction on a pure translation is μ times
+    /// the normal force; measured: equal to 1e-6 mm, but 0.05 mm over the
+    /// 62 mm of the long unbraked slide, where the disk also turns by
+    /// 1e-5 rad).
+    #[test]
+    fn the_one_dimensional_slide_predicts_the_full_model_on_a_y_slide() {
+        let (p, c) = slide(0.6);
+        let dt = p.dt;
+        let speed = 0.9 * p.limits.theta.speed;
+        for (mu, brake) in [
+            (0.42, Some(60)),
+            (0.42, Some(100)),
+            (0.42, Some(130)),
+            (0.6, None),
+            (0.6, Some(150)),
+            (0.6, Some(200)),
+            (0.78, None),
+        ] {
+            {
+                let cy = match brake {
+                    Some(k) => brake_tilt(&c, k, dt, speed).unwrap(),
+                    None => c,
+                };
+                let mut mp = ModelParams::paper_disk();
+                mp.object.mu = mu;
+                let mut m = Model::new(mp).unwrap();
+                let mut s = ObjectState::at_rest(0.05, -0.02, 0.0);
+                let mut sl = Slide {
+                    pos: -0.02,
+                    vel: 0.0,
+                };
+                for k in 1..=cy.motion_ticks + 300 {
+                    let sp = cy.sample(k, dt);
+                    m.step(&mut s, &sp, dt).unwrap();
+                    let a = AxisSample {
+                        p: sp.theta,
+                        v: sp.theta_dot,
+                        a: sp.theta_ddot,
+                    };
+                    sl.step_y(a, p.gravity, mu, 0.034, dt);
+                }
+                std::println!(
+                    "mu {mu} brake {brake:?}: model {:.4} mm, slide {:.4} mm",
+                    s.y * 1e3,
+                    sl.pos * 1e3
+                );
+                assert!(
+                    (s.y - sl.pos).abs() < 1e-4,
+                    "mu {mu} brake {brake:?}: model {:.3} mm, slide {:.3} mm",
+                    s.y * 1e3,
+                    sl.pos * 1e3
+                );
+                assert!(
+                    (s.x - 0.05).abs() < 1e-6 && s.theta.abs() < 1e-4,
+                    "x {} theta {}",
+                    s.x,
+                    s.theta
+                );
+            }
+        }
+    }
+}
