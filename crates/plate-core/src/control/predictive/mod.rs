@@ -23,10 +23,21 @@
 //!   creeps (a tilt below the friction angle while X shakes) instead of
 //!   sliding. A turn with no safe burst where the object is gets prepared
 //!   at its spot to within 1.5 mm. Each candidate is sized at μ̂ and then
-//!   checked at both ends of the band. A y-slide that fails at the low end
-//!   is cut by bisection to the largest strength that passes there. A
-//!   slide that is safe but short, below a stronger one found unsafe, is
+//!   checked at both ends of the band. A y-slide is sized for its aim at
+//!   μ̂ and checked at the band's high end only: its low end is kept in
+//!   flight by its guard (below). Where the guard cannot keep it (it braked
+//!   a slide short before the frames told μ, or two in a row), the next
+//!   slide is planned safe open-loop across the band: one that fails at the
+//!   low end is cut by bisection to the largest strength that passes there,
+//!   and one that is safe but short, below a stronger one found unsafe, is
 //!   grown towards that one.
+//! - **y-slide guard** (module `guard`): over a y-slide the plant is a
+//!   one-dimensional Coulomb slide, so the guard plays 17 of them across
+//!   the band from the slide's start and rules μ out from the camera's y.
+//!   Before each sample it tilts back early when continuing would leave no
+//!   safe way to rest at the lowest μ not ruled out, or when braking later
+//!   would carry the object past the aim at the best-fitting μ. Its fit is
+//!   also the y estimate over the slide.
 //! - **μ** (module `mu`): every segment is also played at μ̂ (1 ± ε) from its
 //!   start, the copies spanning half the band while it is wide; the frames
 //!   pick the μ that explains them best. A fit confirms μ only when both

@@ -905,7 +905,9 @@ pub(crate) fn choose(
         // side of the bar axis for a counter-clockwise turn (the −y side for
         // a clockwise one), and there its drift along x moves from +x to −x
         // the further it is: the spot is centred on the offset whose drift
-        // carries the object towards the goal's x
+        // carries the object towards the goal's x, at most 0.4 of the spot's
+        // half-width out (a burst started 3.5 mm out drifted to 4.8 mm and
+        // lifted the disk there, where its plan kept 0.22 of the support)
         let turn = abs(e[2]);
         let want = goal.x - rest.x;
         let off = ((ROT_DRIFT_PER_RAD * turn - want) / (ROT_DRIFT_PER_Y * turn))
