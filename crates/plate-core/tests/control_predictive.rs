@@ -9,8 +9,8 @@
 use plate_core::control::sensor::Rng;
 use plate_core::control::{
     ActuatorLimits, AnyController, Axes, ControlError, Controller, ControllerParams, EventKind,
-    Goal, GoalController, Mode, PredictiveController, PredictiveTuning, RunOptions, RunResult,
-    Sensor, SensorParams, run_closed_loop,
+    Goal, GoalController, PredictiveController, PredictiveTuning, RunOptions, RunResult, Sensor,
+    SensorParams, run_closed_loop,
 };
 use plate_core::{Model, ModelParams, ObjectState};
 
@@ -420,6 +420,40 @@ fn a_goal_over_the_y_edge_is_reached_without_lifting_the_object() {
     );
 }
 
+/// The paper's y experiment (−30.1 → 20 mm) with the predictive controller
+/// at `tuning`, plant μ `mu`, camera `seed`: the run, when it settled \[s\],
+/// and how many tilts it made (the plate leaving level; a slide chained
+/// onto the one before without a pause counts on its own).
+fn y_experiment(
+    mp: &ModelParams,
+    cp: ControllerParams,
+    tuning: PredictiveTuning,
+    mu: f64,
+    seed: u64,
+    max_ticks: u64,
+) -> (RunResult, Option<f64>, usize) {
+    let mut c = cp;
+    c.tuning.fault_decel_fraction = 0.9;
+    let ctrl = AnyController::Predictive(PredictiveController::new(mp, c, tuning).unwrap());
+    let (r, _) = run(
+        ctrl,
+        mp,
+        mu,
+        (50.0, -30.1, 0.0),
+        (50.0, 20.0, 0.0),
+        seed,
+        max_ticks,
+    );
+    let t = r.settled_tick.map(|k| k as f64 * 1e-3);
+    let level = |th: f64| th.abs() < 1e-9;
+    let tilts = r
+        .records
+        .windows(2)
+        .filter(|w| level(w[0].setpoint.theta) && !level(w[1].setpoint.theta))
+        .count();
+    (r, t, tilts)
+}
+
 /// With μ known to ±6 % (a calibrated prior), the paper's y experiment
 /// (−30.1 → 20 mm, ±1 mm, the disk overhanging the −y edge by 14 mm at
 /// the start): the slide sized for the goal lands 14 mm too far at the
@@ -439,24 +473,7 @@ fn a_slide_cut_for_the_band_low_end_is_cut_no_further_than_it_needs() {
         ..PredictiveTuning::default()
     };
     for seed in [3, 4, 5] {
-        let mut c = cp;
-        c.tuning.fault_decel_fraction = 0.9;
-        let ctrl = AnyController::Predictive(PredictiveController::new(&mp, c, tuning).unwrap());
-        let (r, _) = run(
-            ctrl,
-            &mp,
-            0.6,
-            (50.0, -30.1, 0.0),
-            (50.0, 20.0, 0.0),
-            seed,
-            5000,
-        );
-        let t = r.settled_tick.map(|k| k as f64 * 1e-3);
-        let slides = r
-            .records
-            .windows(2)
-            .filter(|w| w[1].mode == Mode::TranslateY && w[0].mode != Mode::TranslateY)
-            .count();
+        let (r, t, slides) = y_experiment(&mp, cp, tuning, 0.6, seed, 5000);
         println!(
             "y -30.1 -> 20 mm, mu known to 6 %, camera seed {seed}: {t:?} s in {slides} y segments"
         );
@@ -475,7 +492,7 @@ fn a_slide_cut_for_the_band_low_end_is_cut_no_further_than_it_needs() {
 /// end would carry the disk too far. At the nominal μ that takes at most
 /// two y segments (measured: a 2 mm probe the guard brakes at the
 /// friction angle, then the whole way in one slide, 1.09 s; planned safe
-/// open-loop across the band instead, three slides and 1.52 s); at μ 0.42
+/// open-loop across the band instead, three slides and 1.51 s); at μ 0.42
 /// and 0.78 (near the band's ends) it reaches the goal without a fall or a
 /// lift-off, inside the limits.
 #[test]
@@ -493,25 +510,7 @@ fn a_y_slide_guarded_in_flight_reaches_the_goal_in_two_segments() {
             if i == 1 && mu != 0.6 {
                 continue;
             }
-            let mut c = cp;
-            c.tuning.fault_decel_fraction = 0.9;
-            let ctrl =
-                AnyController::Predictive(PredictiveController::new(&mp, c, tuning).unwrap());
-            let (r, _) = run(
-                ctrl,
-                &mp,
-                mu,
-                (50.0, -30.1, 0.0),
-                (50.0, 20.0, 0.0),
-                seed,
-                8000,
-            );
-            let t = r.settled_tick.map(|k| k as f64 * 1e-3);
-            let slides = r
-                .records
-                .windows(2)
-                .filter(|w| w[1].mode == Mode::TranslateY && w[0].mode != Mode::TranslateY)
-                .count();
+            let (r, t, slides) = y_experiment(&mp, cp, tuning, mu, seed, 8000);
             println!(
                 "guard {}: y -30.1 -> 20 mm at plant mu {mu}, camera seed {seed}: {t:?} s in {slides} y segments",
                 i == 0

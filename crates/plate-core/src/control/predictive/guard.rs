@@ -80,6 +80,16 @@ pub(crate) struct GuardCtx {
     pub sigmas: f64,
 }
 
+/// What the frames so far say of μ: the lowest μ not ruled out and the
+/// best fit, each with the slide's state there (see [`SlideGuard::fit`]).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Fit {
+    lowest: (f64, Slide),
+    best: (f64, Slide),
+    /// The μ not ruled out span at most [`PLACED_WIDTH`] of the best fit.
+    placed: bool,
+}
+
 /// A prediction's outcome.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Stop {
@@ -104,8 +114,7 @@ pub(crate) struct SlideGuard {
     dir: f64,
     back: u64,
     last_stop: Option<f64>,
-    braked: u32,
-    braked_now: bool,
+    braked_short: bool,
 }
 
 impl Default for SlideGuard {
@@ -124,8 +133,7 @@ impl Default for SlideGuard {
             dir: 1.0,
             back: 0,
             last_stop: None,
-            braked: 0,
-            braked_now: false,
+            braked_short: false,
         }
     }
 }
@@ -160,7 +168,7 @@ impl SlideGuard {
         self.dir = dir;
         self.back = super::segments::tilt_back_tick(c, dt);
         self.last_stop = None;
-        self.braked_now = false;
+        self.braked_short = false;
     }
 
     /// Stops guarding (the slide ended or tilts back).
@@ -174,13 +182,8 @@ impl SlideGuard {
     }
 
     /// The guard tilted the current (or last) slide back short of its aim.
-    pub fn braked_now(&self) -> bool {
-        self.braked_now
-    }
-
-    /// Slides the guard tilted back early so far (on aim or short).
-    pub fn braked(&self) -> u32 {
-        self.braked
+    pub fn braked_short(&self) -> bool {
+        self.braked_short
     }
 
     /// Records the hypotheses' y at the start of `tick`, then steps them
@@ -301,29 +304,36 @@ impl SlideGuard {
         (lo, hi, fb)
     }
 
+    /// What the frames so far say of μ (once a tick, for both
+    /// [`SlideGuard::estimate`] and [`SlideGuard::decide`]).
+    pub fn fit(&self, ctx: &GuardCtx) -> Fit {
+        let (lo, hi, best) = self.bounds(ctx);
+        let lowest = self.at(lo);
+        let best = self.at(best);
+        let mu_hi = self.at(hi).0;
+        Fit {
+            lowest,
+            best,
+            placed: self.frames >= MIN_FRAMES && mu_hi - lowest.0 <= PLACED_WIDTH * best.0,
+        }
+    }
+
     /// The centre's y and its velocity along y now at the best-fitting μ,
     /// once the frames place μ (see [`PLACED_WIDTH`]): over a slide, a
     /// better estimate than the observer's, whose model runs at μ̂.
-    pub fn estimate(&self, ctx: &GuardCtx) -> Option<Slide> {
-        if !self.active || self.frames < MIN_FRAMES {
-            return None;
-        }
-        let (lo, hi, best) = self.bounds(ctx);
-        let (mu_best, s) = self.at(best);
-        let width = self.at(hi).0 - self.at(lo).0;
-        (width <= PLACED_WIDTH * mu_best).then_some(s)
+    pub fn estimate(&self, fit: &Fit) -> Option<Slide> {
+        (self.active && fit.placed).then_some(fit.best.1)
     }
 
-    /// Before sample `k` of the running slide `c` (samples 1..k played):
-    /// tilt back now, or play it as planned.
-    pub fn decide(&mut self, c: &Cycle, k: u64, ctx: &GuardCtx) -> Verdict {
+    /// Before sample `k` of the running slide `c` (samples 1..k played),
+    /// with this tick's `fit`: tilt back now, or play it as planned.
+    pub fn decide(&mut self, c: &Cycle, k: u64, ctx: &GuardCtx, fit: &Fit) -> Verdict {
         if !self.active || k >= self.back || k == 0 {
             self.active = false;
             return Verdict::Continue;
         }
-        let (lo, hi, best) = self.bounds(ctx);
         if (k - 1).is_multiple_of(CHECK_EVERY) {
-            let (mu, s) = self.at(lo);
+            let (mu, s) = fit.lowest;
             let later = k - 1 + CHECK_EVERY;
             let plan = if later + 1 >= self.back {
                 Some(*c)
@@ -335,14 +345,11 @@ impl SlideGuard {
                 return self.brake(Verdict::BrakeShort);
             }
         }
-        let (mu_best, _) = self.at(best);
-        let (mu_lo, _) = self.at(lo);
-        let (mu_hi, _) = self.at(hi);
-        if self.frames < MIN_FRAMES || mu_hi - mu_lo > PLACED_WIDTH * mu_best {
+        if !fit.placed {
             self.last_stop = None;
             return Verdict::Continue;
         }
-        let (mu, s) = self.at(best);
+        let (mu, s) = fit.best;
         let Some(later) = brake_tilt(c, k, ctx.dt, ctx.speed) else {
             return Verdict::Continue;
         };
@@ -360,8 +367,7 @@ impl SlideGuard {
 
     fn brake(&mut self, v: Verdict) -> Verdict {
         self.active = false;
-        self.braked += 1;
-        self.braked_now = v == Verdict::BrakeShort;
+        self.braked_short = v == Verdict::BrakeShort;
         v
     }
 

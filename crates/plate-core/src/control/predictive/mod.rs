@@ -680,11 +680,6 @@ impl PredictiveController {
         self.faded
     }
 
-    /// y-slides tilted back early by their in-flight guard so far.
-    pub fn guarded_brakes(&self) -> u32 {
-        self.guard.braked()
-    }
-
     /// The reachable rectangle of goal centres (as
     /// [`crate::control::Controller::reachable_region`]).
     pub fn reachable_region(&self) -> (f64, f64, f64, f64) {
@@ -1147,11 +1142,12 @@ impl PredictiveController {
             return 0;
         }
         // over a slide the guard's fit is the better estimate of y
-        if let Some(e) = self.guard.estimate(&self.guard_ctx) {
+        let fit = self.guard.fit(&self.guard_ctx);
+        if let Some(e) = self.guard.estimate(&fit) {
             self.observer.state.y = e.pos;
             self.observer.state.vy = e.vel;
         }
-        let v = self.guard.decide(&r.cycle, k, &self.guard_ctx);
+        let v = self.guard.decide(&r.cycle, k, &self.guard_ctx, &fit);
         if v != Verdict::Continue
             && let Some(c) =
                 segments::brake_tilt(&r.cycle, k - 1, self.params.dt, self.guard_ctx.speed)
@@ -1194,7 +1190,7 @@ impl PredictiveController {
             self.count_stall(&r);
             let placed = self.fit_mu(r.cycle.step);
             if r.cycle.step == Step::TranslateY {
-                let short = self.guard.braked_now();
+                let short = self.guard.braked_short();
                 self.shorts = if short { self.shorts + 1 } else { 0 };
                 self.unguard = short && (!placed || self.shorts >= 2);
             }

@@ -297,7 +297,11 @@ pub(crate) fn brake_tilt(c: &Cycle, k: u64, dt: f64, speed: f64) -> Option<Cycle
 
 /// Appends a rest-to-rest move of exactly `distance`: equal ramps of whole
 /// ticks at most `accel`, a whole-tick cruise at most `speed` (the peak
-/// speed lowered to make the area exact).
+/// speed lowered to make the area exact). Not
+/// [`crate::control::primitives::push_move_ticks`]: that one rounds its
+/// cruise to a tick, so its area is off by up to half a tick's travel,
+/// which its callers cancel by going back the same move; a brake's return
+/// must itself end level.
 fn push_return(b: &mut BangProfile, distance: f64, accel: f64, speed: f64, dt: f64) {
     let d = abs(distance);
     if d <= 0.0 {
