@@ -108,7 +108,11 @@ pub(crate) struct SlideGuard {
     sum_r2: [f64; HYPOTHESES],
     frames: u32,
     start_tick: u64,
+    /// The slide runs: the hypotheses follow it and score its frames (to
+    /// its end: the tilt-back's frames still place μ and the pose).
     active: bool,
+    /// ... and the tilt-back may still be brought forward.
+    deciding: bool,
     x: f64,
     aim: f64,
     dir: f64,
@@ -128,6 +132,7 @@ impl Default for SlideGuard {
             frames: 0,
             start_tick: 0,
             active: false,
+            deciding: false,
             x: 0.0,
             aim: 0.0,
             dir: 1.0,
@@ -163,6 +168,7 @@ impl SlideGuard {
         self.frames = 0;
         self.start_tick = tick;
         self.active = true;
+        self.deciding = true;
         self.x = x;
         self.aim = aim;
         self.dir = dir;
@@ -171,12 +177,13 @@ impl SlideGuard {
         self.braked_short = false;
     }
 
-    /// Stops guarding (the slide ended or tilts back).
+    /// Stops guarding (the slide ended).
     pub fn stop(&mut self) {
         self.active = false;
+        self.deciding = false;
     }
 
-    /// Whether a slide is being guarded.
+    /// Whether a slide is being followed (to its end).
     pub fn active(&self) -> bool {
         self.active
     }
@@ -328,8 +335,8 @@ impl SlideGuard {
     /// Before sample `k` of the running slide `c` (samples 1..k played),
     /// with this tick's `fit`: tilt back now, or play it as planned.
     pub fn decide(&mut self, c: &Cycle, k: u64, ctx: &GuardCtx, fit: &Fit) -> Verdict {
-        if !self.active || k >= self.back || k == 0 {
-            self.active = false;
+        if !self.deciding || k >= self.back || k == 0 {
+            self.deciding = false;
             return Verdict::Continue;
         }
         if (k - 1).is_multiple_of(CHECK_EVERY) {
@@ -366,7 +373,7 @@ impl SlideGuard {
     }
 
     fn brake(&mut self, v: Verdict) -> Verdict {
-        self.active = false;
+        self.deciding = false;
         self.braked_short = v == Verdict::BrakeShort;
         v
     }

@@ -854,6 +854,10 @@ const ROT_DRIFT_PER_RAD: f64 = 1.9e-3;
 const ROT_DRIFT_PER_Y: f64 = 3.5;
 /// How far to the slow side of the spot's offset a rotation may start \[m\].
 const ROT_SLOW_SIDE_MAX: f64 = 0.002;
+/// How far to the fast side of the bar axis a large turn may start \[m\]:
+/// bursts started 3.3–3.6 mm out drifted to 5 mm and lifted the disk there,
+/// though their plans kept a fifth of the support.
+const ROT_FAST_SIDE_MAX: f64 = 0.003;
 
 /// Turns at most this large \[rad\] are made where the object is: a short,
 /// weak burst swings it little and needs little support, and the rollout's
@@ -923,6 +927,7 @@ pub(crate) fn choose(
                 turn > SMALL_TURN
                     && (rel > t.rot_spot_half_width
                         || rel < -ROT_SLOW_SIDE_MAX
+                        || sign(e[2]) * rest.y > ROT_FAST_SIDE_MAX
                         || abs(rest.y) > t.rot_spot_half_width)
             };
         // the x move first: it depends little on μ and teaches it
@@ -966,4 +971,46 @@ pub(crate) fn probe(
     let xc = 0.5 * (t.plate_x[0] + t.plate_x[1]);
     let d = if xc >= rest.x { 1.0 } else { -1.0 };
     Some((Step::TranslateX, d, 0.5 * t.x_fine_below))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn choice_at(y: f64) -> Option<(Step, f64, f64)> {
+        let t = PredictiveTuning {
+            plate_x: [0.0, 0.1],
+            ..PredictiveTuning::default()
+        };
+        let tol = Tolerance::default();
+        let c = Choice {
+            tol: &tol,
+            axes: Axes::ALL,
+            aim: [t.aim_fraction, t.reenter_fraction],
+            was_done: false,
+            learning: false,
+            tight: false,
+        };
+        // a large counter-clockwise turn whose goal lies far to −x: the spot
+        // is as far to the fast (+y) side as it may be
+        let rest = ObjectState::at_rest(0.05, y, 0.0);
+        let goal = Goal::from_mm_deg(27.0, 2.0, 145.0);
+        choose(&rest, &goal, &c, &t)
+    }
+
+    /// A large turn starts no further than 3 mm to the fast side of the bar
+    /// axis (there the burst's drift carries the disk to 5 mm, where it
+    /// lifts): from 3.5 mm the object is first slid back to the spot, 2.4 mm
+    /// out (0.4 of the spot's half-width); from 2.9 mm it turns.
+    #[test]
+    fn a_large_turn_is_not_started_far_to_the_fast_side() {
+        match choice_at(0.0035) {
+            Some((Step::TranslateY, dir, d)) => {
+                assert_eq!(dir, -1.0);
+                assert!((d - (0.0035 - 0.0024)).abs() < 1e-12, "move {d}");
+            }
+            other => panic!("from 3.5 mm: {other:?}"),
+        }
+        assert!(matches!(choice_at(0.0029), Some((Step::Rotate, 1.0, _))));
+    }
 }
