@@ -50,9 +50,10 @@
 //!   [`PredictiveTuning::min_support`] of its mean and the centre stays
 //!   inside the plate shrunk by [`crate::control::Tuning::goal_margin`];
 //!   every set-point is inside the actuator limits and brakeable by the
-//!   fault law. While a rotation burst runs, its remainder is replayed from
-//!   the latest estimate; a replay that predicts lift-off or the centre
-//!   leaving that region fades the burst out at once (its window ramps down
+//!   fault law. While a rotation burst runs, its next period is replayed
+//!   again and again from the latest estimate (and its whole remainder by
+//!   the next segment's plan); a replay that predicts lift-off or the
+//!   centre leaving that region fades the burst out at once (its window ramps down
 //!   from there, as at a planned end). When the estimate at a segment's end
 //!   is far from what the plan assumed, the plan is dropped and made again
 //!   from the estimate, starting from the dropped plan's size.
@@ -460,7 +461,13 @@ const X_FIT_BAND: f64 = 0.25;
 const STALLS_TO_RELAX: u32 = 2;
 
 /// Model steps per tick of the running burst's replay (out of the tick's budget).
-const WATCH_STEPS: u32 = 12;
+const WATCH_STEPS: u32 = 24;
+
+/// The running burst's replay looks this many periods ahead of the
+/// estimate (the whole remainder is replayed by the next segment's plan):
+/// the drift of a burst started off its spot grows fast, and a replay that
+/// looks ahead for short comes round again soon.
+const WATCH_PERIODS: u64 = 1;
 
 /// A rotation is planned again when its start is further than this
 /// fraction of [`PredictiveTuning::replan_position`] from where it was planned.
@@ -884,8 +891,10 @@ impl PredictiveController {
         }
     }
 
-    /// While a rotation burst runs, its remainder is played again and again
-    /// from the latest estimate (a share of the tick's budget). When a replay
+    /// While a rotation burst runs, its next [`WATCH_PERIODS`] are played
+    /// again and again from the latest estimate (a share of the tick's
+    /// budget; the whole remainder is played by the next segment's plan,
+    /// see [`search::Job::prefix_unsafe`]). When a replay
     /// predicts less than half the required support or a centre outside the
     /// safe region, the burst is
     /// faded out now (its window ramps down from here, as at a planned end)
@@ -900,13 +909,11 @@ impl PredictiveController {
             None => {
                 let _ = self.watcher.set_mu(self.mu);
                 self.watcher.reset();
-                self.watch.insert(Rollout::from_tick(
-                    r.cycle,
-                    self.observer.state,
-                    k - 1,
-                    0,
-                    true,
-                ))
+                let period = libm::round(1.0 / (self.tuning.rot_frequency * dt)) as u64;
+                self.watch.insert(
+                    Rollout::from_tick(r.cycle, self.observer.state, k - 1, 0, true)
+                        .ahead(WATCH_PERIODS * period.max(1)),
+                )
             }
         };
         let mut budget = WATCH_STEPS.min(self.tuning.steps_per_tick / 2);

@@ -37,6 +37,10 @@ pub(crate) struct Prediction {
     pub inside: bool,
     /// Every set-point was inside the limits and brakeable.
     pub feasible: bool,
+    /// The rollout was stopped at its first lift-off (a candidate only):
+    /// its poses are where it stopped, not where the segment leaves the
+    /// object.
+    pub cut: bool,
 }
 
 /// The fraction of the required least support that the object needs once
@@ -75,6 +79,11 @@ pub(crate) struct Rollout {
     tail_max: u64,
     /// Stop at the end of the motion (no tail): a prefix prediction.
     motion_only: bool,
+    /// Stop at the first lift-off (see [`Prediction::cut`]).
+    cut_on_lift: bool,
+    cut: bool,
+    /// Stop after this local tick (a look ahead, not the whole remainder).
+    end: u64,
 }
 
 impl Rollout {
@@ -101,6 +110,27 @@ impl Rollout {
             feasible: true,
             tail_max,
             motion_only,
+            cut_on_lift: false,
+            cut: false,
+            end: u64::MAX,
+        }
+    }
+
+    /// The same rollout, stopped `ticks` after where it starts.
+    pub fn ahead(self, ticks: u64) -> Rollout {
+        Rollout {
+            end: self.k.saturating_add(ticks),
+            ..self
+        }
+    }
+
+    /// The same rollout, stopped at its first lift-off: a candidate that
+    /// lifts is refused whatever else it does, so the rest of it is not
+    /// worth its steps.
+    pub fn cutting_on_lift(self) -> Rollout {
+        Rollout {
+            cut_on_lift: true,
+            ..self
         }
     }
 
@@ -127,7 +157,7 @@ impl Rollout {
                     return Some(self.prediction());
                 }
             }
-            if !self.inside || !self.feasible {
+            if !self.inside || !self.feasible || self.cut || self.k >= self.end {
                 return Some(self.prediction());
             }
             *budget -= 1;
@@ -155,6 +185,9 @@ impl Rollout {
                     if support < *least {
                         *least = support;
                     }
+                    if self.cut_on_lift && support < 0.0 {
+                        self.cut = true;
+                    }
                     if r.status == ContactStatus::Fell
                         || !checks.safe.contains(self.state.x, self.state.y)
                     {
@@ -181,6 +214,75 @@ impl Rollout {
             rest_support: self.rest_support,
             inside: self.inside,
             feasible: self.feasible,
+            cut: self.cut,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::control::ControllerParams;
+    use crate::control::PredictiveTuning;
+    use crate::control::predictive::segments::{SegmentCtx, rotation};
+    use crate::{ModelParams, PlateGeometry};
+
+    /// A rollout cut at its first lift-off stops there, reports it, and
+    /// agrees with the whole rollout up to it: the least support is the
+    /// first negative one, the steps fewer (by the 0.6 s of burst left
+    /// after it). The full-strength burst on
+    /// the paper disk 5 mm to the fast side of the bar axis lifts.
+    #[test]
+    fn a_rollout_cut_at_lift_off_stops_at_the_first_one() {
+        let mp = ModelParams::paper_disk();
+        let p = ControllerParams::for_model(&mp);
+        let t = PredictiveTuning::default();
+        let ctx = SegmentCtx::of(&p, &t);
+        let c = rotation(&ctx, 1.0, 1.0, 6, 0.6);
+        let mut model = Model::new(mp).unwrap();
+        let mass = model.mass_properties();
+        let checks = Checks {
+            limits: p.limits,
+            brake: [p.limits.x.accel, p.limits.theta.accel],
+            safe: PlateGeometry {
+                x_min: p.plate.x_min,
+                x_max: p.plate.x_max,
+                y_min: p.plate.y_min,
+                y_max: p.plate.y_max,
+            },
+            mean_pressure: mass.mass * p.gravity / mass.area,
+        };
+        let start = ObjectState::at_rest(0.05, 0.005, 0.0);
+        let run = |model: &mut Model, r: Rollout| {
+            let mut r = r;
+            model.reset();
+            let mut steps = 0u64;
+            loop {
+                let mut budget = 1000u32;
+                let done = r.advance(model, &mut budget, p.dt, &checks);
+                steps += u64::from(1000 - budget);
+                if let Some(pred) = done {
+                    return (pred, steps);
+                }
+            }
+        };
+        let (full, full_steps) = run(&mut model, Rollout::new(c, start, 300, false));
+        let (cut, cut_steps) = run(
+            &mut model,
+            Rollout::new(c, start, 300, false).cutting_on_lift(),
+        );
+        assert!(
+            full.min_support < 0.0,
+            "the burst lifts: {}",
+            full.min_support
+        );
+        assert!(!full.cut && cut.cut);
+        assert!(cut.min_support < 0.0 && !cut.safe(0.1));
+        assert!(cut.min_support >= full.min_support);
+        // measured: lifts at step 819 of 1404
+        assert!(
+            cut_steps + 100 < full_steps,
+            "{cut_steps} of {full_steps} steps"
+        );
     }
 }

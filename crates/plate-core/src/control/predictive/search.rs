@@ -8,8 +8,12 @@
 //!    the pose the next segment's effect is measured from, and the pose the
 //!    choice of segment is made at.
 //! 3. **Size**: the strongest candidate first; weaker ones by regula falsi
-//!    on the strength until the predicted change meets the remaining error.
-//!    An unsafe or infeasible candidate lowers the strongest allowed.
+//!    on the strength (Illinois-weighted, from zero strength too) until the
+//!    predicted change meets the remaining error. An unsafe or infeasible
+//!    candidate lowers the strongest allowed. A rotation that is safe but
+//!    short below a stronger one that failed by its support alone tries
+//!    the strength between them before more periods. A candidate's rollout
+//!    stops at its first lift-off: it is refused whatever else it does.
 //! 4. **Band**: the chosen candidate again at the two ends of the μ band;
 //!    unsafe at either end lowers the strongest allowed and sizes again.
 
@@ -83,6 +87,10 @@ enum Phase {
     BandSearch,
     /// The nominal rollout of the strength the band search settled on.
     Nominal,
+    /// A rotation safe but short below a stronger one of the same count
+    /// found unsafe only by its support: the strength the line between
+    /// them puts on the target, tried before more periods.
+    Between,
     Done(Outcome),
 }
 
@@ -115,6 +123,12 @@ pub(crate) struct Job {
     /// low end (2: none): a safe but short y-slide below it is grown
     /// towards it, never beyond.
     unsafe_above: f64,
+    /// The rotation last found unsafe by its support alone: \[count,
+    /// strength, change, least support\].
+    unsafe_rot: Option<(u32, f64, f64, f64)>,
+    /// A rotation's short, safe candidate a [`Phase::Between`] try started
+    /// from: \[strength, change, prediction\].
+    between_from: Option<(f64, f64, Prediction)>,
     /// Band search: the largest strength found safe at the band's low end
     /// (0: none yet) and the smallest found unsafe there.
     band_safe: f64,
@@ -152,6 +166,8 @@ pub(crate) struct Job {
     support0: f64,
     /// Model steps spent so far.
     pub steps: u64,
+    /// Bisection: how many times in a row the low and the high end were kept.
+    kept: [u32; 2],
     /// Learned effect of one count at full strength: \[rad per flat period,
     /// m per x stroke, m per y-creep count\].
     pub per_count: [f64; 3],
@@ -165,6 +181,9 @@ const MAX_ITERATIONS: u32 = 6;
 /// Halvings of a y-slide's band search once a safe strength is found
 /// (each one a rollout at the band's low end).
 const BAND_SEARCH_ITERATIONS: u32 = 2;
+/// A rotation's [`Phase::Between`] try is made only where the support
+/// interpolated between its ends keeps this multiple of the minimum.
+const BETWEEN_SUPPORT: f64 = 1.5;
 /// Below this strength a segment is not worth making.
 const MIN_STRENGTH: f64 = 0.02;
 const MAX_RESTARTS: u32 = 8;
@@ -226,6 +245,8 @@ impl Job {
             restarts: 0,
             best: None,
             unsafe_above: 2.0,
+            unsafe_rot: None,
+            between_from: None,
             band_safe: 0.0,
             band_unsafe: 1.0,
             short: None,
@@ -244,6 +265,7 @@ impl Job {
             hint: None,
             support0: 1.0,
             steps: 0,
+            kept: [0, 0],
             per_count,
         }
     }
@@ -357,12 +379,8 @@ impl Job {
     fn launch(&mut self, ctx: &SegmentCtx, s: f64, phase: Phase) {
         let c = self.candidate(ctx, s);
         self.phase = phase;
-        self.rollout = Some(Rollout::new(
-            c,
-            self.start,
-            ctx.tuning.tail_max_ticks,
-            false,
-        ));
+        self.rollout =
+            Some(Rollout::new(c, self.start, ctx.tuning.tail_max_ticks, false).cutting_on_lift());
     }
 
     fn finish(&mut self, o: Outcome) {
@@ -524,6 +542,10 @@ impl Job {
                         return;
                     }
                     self.unsafe_above = self.unsafe_above.min(s);
+                    if self.step == Step::Rotate && pred.inside && pred.feasible && !pred.cut {
+                        let f = self.dir * self.change(&pred);
+                        self.unsafe_rot = Some((self.count, s, f, pred.least_support()));
+                    }
                     self.restart(ctx, s);
                     return;
                 }
@@ -547,12 +569,26 @@ impl Job {
                 let room = (self.step == Step::Rotate || self.count > 0)
                     && self.count < max_count(self.step, t);
                 if f < 0.9 * self.target && room && self.restarts < MAX_RESTARTS && f > 0.0 {
-                    let per = f / (self.count as f64 + 1.0);
-                    let more = libm::ceil((self.target - f) / per.max(1e-6)).max(1.0) as u32;
-                    self.short = Some((self.count, s, f, pred));
-                    self.count = (self.count + more).min(max_count(self.step, t));
-                    self.restarts += 1;
-                    self.launch(ctx, s, Phase::Max);
+                    // a rotation: the strength between this one and a
+                    // stronger one whose support alone failed, if the line
+                    // between their supports keeps half again the minimum
+                    // there (each period more is a fifth of a second)
+                    if self.step == Step::Rotate
+                        && let Some((n, su, fu, supu)) = self.unsafe_rot
+                        && n == self.count
+                        && su > s
+                        && fu > self.target
+                    {
+                        let w = (self.target - f) / (fu - f);
+                        let sup = pred.least_support() + w * (supu - pred.least_support());
+                        if sup >= BETWEEN_SUPPORT * min_support {
+                            self.unsafe_rot = None;
+                            self.between_from = Some((s, f, pred));
+                            self.launch(ctx, s + w * (su - s), Phase::Between);
+                            return;
+                        }
+                    }
+                    self.more_periods(ctx, s, f, pred, t);
                     return;
                 }
                 // a burst that turns too far: fewer periods first (each is
@@ -582,25 +618,19 @@ impl Job {
                 {
                     // a stronger slide was unsafe, this one is short: the
                     // strength between them
-                    self.lo = (s, f);
-                    self.hi = (self.unsafe_above, f64::INFINITY);
-                    self.iterations = 0;
+                    self.bracket((s, f), (self.unsafe_above, f64::INFINITY));
                     self.bisect(ctx);
                 } else if f <= self.target + self.size_tolerance() {
                     self.launch_band(ctx, s);
                 } else {
-                    self.lo = (0.0, 0.0);
-                    self.hi = (s, f);
-                    self.iterations = 0;
+                    self.bracket((0.0, 0.0), (s, f));
                     self.bisect(ctx);
                 }
             }
             Phase::Hint => {
                 let s = cycle.amplitude;
-                self.iterations = 0;
                 if !pred.safe(min_support) {
-                    self.lo = (0.0, 0.0);
-                    self.hi = (s, f64::INFINITY);
+                    self.bracket((0.0, 0.0), (s, f64::INFINITY));
                     self.bisect(ctx);
                     return;
                 }
@@ -609,13 +639,11 @@ impl Job {
                 if abs(f - self.target) <= self.size_tolerance() {
                     self.launch_band(ctx, s);
                 } else if f > self.target {
-                    self.lo = (0.0, 0.0);
-                    self.hi = (s, f);
+                    self.bracket((0.0, 0.0), (s, f));
                     self.bisect(ctx);
                 } else {
                     // short: the strength between here and full
-                    self.lo = (s, f);
-                    self.hi = (1.0, f64::INFINITY);
+                    self.bracket((s, f), (1.0, f64::INFINITY));
                     self.bisect(ctx);
                 }
             }
@@ -624,6 +652,7 @@ impl Job {
                 self.iterations += 1;
                 if !pred.safe(min_support) {
                     self.hi = (s, f64::INFINITY);
+                    self.kept = [0, 0];
                 } else {
                     let f = self.dir * self.change(&pred);
                     let better = match self.best {
@@ -635,8 +664,10 @@ impl Job {
                     }
                     if f > self.target {
                         self.hi = (s, f);
+                        self.kept = [self.kept[0] + 1, 0];
                     } else {
                         self.lo = (s, f);
+                        self.kept = [0, self.kept[1] + 1];
                     }
                 }
                 let close = self
@@ -688,6 +719,25 @@ impl Job {
                     );
                 } else {
                     self.launch(ctx, self.band_safe, Phase::Nominal);
+                }
+            }
+            Phase::Between => {
+                let s = cycle.amplitude;
+                let Some((s0, f0, p0)) = self.between_from.take() else {
+                    self.restart(ctx, s);
+                    return;
+                };
+                let f = self.dir * self.change(&pred);
+                if !pred.safe(min_support) || f < self.target - self.size_tolerance() {
+                    // no better: more periods from the short one
+                    self.more_periods(ctx, s0, f0, p0, t);
+                } else if f <= self.target + self.size_tolerance() {
+                    self.best = Some((s, f, pred));
+                    self.launch_band(ctx, s);
+                } else {
+                    self.best = Some((s, f, pred));
+                    self.bracket((s0, f0), (s, f));
+                    self.bisect(ctx);
                 }
             }
             Phase::Nominal => {
@@ -753,20 +803,60 @@ impl Job {
         (SIZE_TOLERANCE * self.target).min(SIZE_LANDING * self.entry)
     }
 
+    /// A candidate safe but short (`s`, change `f`) even at the strength
+    /// allowed: the count raised to what its per-count change says meets
+    /// the target, at the same strength; it is kept as the fallback if the
+    /// longer one is unsafe.
+    fn more_periods(
+        &mut self,
+        ctx: &SegmentCtx,
+        s: f64,
+        f: f64,
+        pred: Prediction,
+        t: &PredictiveTuning,
+    ) {
+        let per = f / (self.count as f64 + 1.0);
+        let more = libm::ceil((self.target - f) / per.max(1e-6)).max(1.0) as u32;
+        self.short = Some((self.count, s, f, pred));
+        self.count = (self.count + more).min(max_count(self.step, t));
+        self.restarts += 1;
+        self.launch(ctx, s, Phase::Max);
+    }
+
+    /// Starts a bisection between `lo` and `hi` (strength, change).
+    fn bracket(&mut self, lo: (f64, f64), hi: (f64, f64)) {
+        self.lo = lo;
+        self.hi = hi;
+        self.iterations = 0;
+        self.kept = [0, 0];
+    }
+
     fn bisect(&mut self, ctx: &SegmentCtx) {
         let (s0, f0) = self.lo;
         let (s1, f1) = self.hi;
         let w = s1 - s0;
-        // where the lower end does nothing yet (below the friction
-        // threshold) the response is not a line through it: halve instead
-        let s = if f1.is_finite() && f1 > f0 && f0 > 0.0 {
-            s0 + (self.target - f0) * w / (f1 - f0)
+        // regula falsi, with an end kept twice or more in a row weighted
+        // down (Illinois: the convex response near the friction threshold
+        // would otherwise move only the other end); from no motion at
+        // zero strength too, but where a strength above zero does nothing
+        // yet (below the threshold) the response is not a line through it:
+        // halve instead
+        let g0 = (f0 - self.target) * illinois(self.kept[0]);
+        let g1 = (f1 - self.target) * illinois(self.kept[1]);
+        let s = if f1.is_finite() && f1 > f0 && (f0 > 0.0 || s0 == 0.0) && g1 > g0 {
+            s0 - g0 * w / (g1 - g0)
         } else {
             s0 + 0.5 * w
         };
         let s = s.clamp(s0 + 0.1 * w, s1 - 0.1 * w);
         self.launch(ctx, s, Phase::Bisect);
     }
+}
+
+/// Illinois weight of a bisection end kept `n` times in a row: halved
+/// for each keep after the first.
+fn illinois(n: u32) -> f64 {
+    libm::pow(0.5, n.saturating_sub(1).min(30) as f64)
 }
 
 /// The largest count of a segment of kind `step`: flat periods of a

@@ -111,7 +111,11 @@ pub(crate) fn slide_x(c: &SegmentCtx, dir: f64, s: f64, strokes: u32) -> Cycle {
             push_move_ticks(&mut b, -dir * travel, a, a, fast, c.dt);
         }
     }
-    push_move_ticks(&mut b, -dir * 0.5 * travel, a, a, fast, c.dt);
+    // back to the middle exactly: each rounded cruise above left up to
+    // half a tick's travel, and a plate left off its rest would first
+    // have to be brought there
+    let end = b.eval(b.duration()).p;
+    push_return(&mut b, -end, a, fast, c.dt);
     cycle(
         Step::TranslateX,
         AxisProfile::Bang(b),
@@ -435,5 +439,36 @@ mod tests {
         assert!(c_low / c_nom < 1.25, "creep ratio {}", c_low / c_nom);
         assert!(s_low / s_nom > 1.4, "slide ratio {}", s_low / s_nom);
         assert!((s_nom - c_nom).abs() < 0.5 * c_nom);
+    }
+
+    /// An x-slide ends with the plate back at its middle and at rest (to
+    /// 1e-12 mm and mm/s), at every strength and stroke count, inside the
+    /// limits at every sample: a slide left off by a rounded cruise would
+    /// hold the next segment back while the plate is brought to rest.
+    #[test]
+    fn an_x_slide_ends_exactly_at_rest_inside_the_limits() {
+        let mp = ModelParams::paper_disk();
+        let p = ControllerParams::for_model(&mp);
+        let t = PredictiveTuning::default();
+        let ctx = SegmentCtx::of(&p, &t);
+        let dt = p.dt;
+        for strokes in 1..=MAX_X_STROKES {
+            for i in 1..=20 {
+                let s = i as f64 / 20.0;
+                for dir in [-1.0, 1.0] {
+                    let c = slide_x(&ctx, dir, s, strokes);
+                    let last = c.sample(c.motion_ticks - 1, dt);
+                    assert!(
+                        last.x.abs() < 1e-15 && last.x_dot.abs() < 1e-12,
+                        "s {s} strokes {strokes}: ends at {} mm, {} mm/s",
+                        last.x * 1e3,
+                        last.x_dot * 1e3
+                    );
+                    for k in 1..c.motion_ticks {
+                        assert!(p.limits.contains(&c.sample(k, dt)), "sample {k}");
+                    }
+                }
+            }
+        }
     }
 }
