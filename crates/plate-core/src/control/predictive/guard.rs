@@ -119,6 +119,9 @@ pub(crate) struct SlideGuard {
     back: u64,
     last_stop: Option<f64>,
     braked_short: bool,
+    /// One-dimensional slide steps played by predictions since the last
+    /// [`SlideGuard::take_work`].
+    work: u32,
 }
 
 impl Default for SlideGuard {
@@ -139,6 +142,7 @@ impl Default for SlideGuard {
             back: 0,
             last_stop: None,
             braked_short: false,
+            work: 0,
         }
     }
 }
@@ -206,6 +210,7 @@ impl SlideGuard {
         for i in 0..HYPOTHESES {
             self.slides[i].step_y(plate, ctx.g, self.mus[i], ctx.radius, ctx.dt);
         }
+        self.work = self.work.saturating_add(HYPOTHESES as u32);
     }
 
     /// Adds one frame (its y against each hypothesis at its capture tick).
@@ -378,10 +383,17 @@ impl SlideGuard {
         v
     }
 
+    /// One-dimensional slide steps played since the last call (the
+    /// hypotheses' own steps included, [`HYPOTHESES`] a tick while active),
+    /// for charging them to the tick's budget.
+    pub fn take_work(&mut self) -> u32 {
+        core::mem::take(&mut self.work)
+    }
+
     /// Plays `p` from sample `k` on from `s` at `mu` until the object rests
     /// on the level plate: where it stops, and whether the centre stayed in
     /// the safe region with the support kept.
-    fn predict(&self, p: &Cycle, k: u64, mut s: Slide, mu: f64, ctx: &GuardCtx) -> Stop {
+    fn predict(&mut self, p: &Cycle, k: u64, mut s: Slide, mu: f64, ctx: &GuardCtx) -> Stop {
         let mut safe = true;
         let (mut far, mut far_theta, mut far_accel) = (s.pos, 0.0, 0.0);
         let mut j = k;
@@ -394,6 +406,7 @@ impl SlideGuard {
                 a: sp.theta_ddot,
             };
             let normal = s.step_y(plate, ctx.g, mu, ctx.radius, ctx.dt);
+            self.work = self.work.saturating_add(1);
             if normal < ctx.min_support * ctx.g * cos(sp.theta) {
                 safe = false;
             }

@@ -473,9 +473,11 @@ const WATCH_PERIODS: u64 = 1;
 /// fraction of [`PredictiveTuning::replan_position`] from where it was planned.
 const ROT_REPLAN_FRACTION: f64 = 0.5;
 
-/// Model steps per tick charged for the guard of a running y-slide (its
-/// one-dimensional predictions cost about this much).
-const GUARD_STEPS: u32 = 12;
+/// One-dimensional slide steps of the guard charged as one model step of
+/// the tick's budget (measured on the paper's disk: a slide step 42–58 ns
+/// inside the guard's predictions, a model step 1.0–1.5 µs), plus one step
+/// a tick for its fit.
+const SLIDE_STEPS_PER_STEP: u32 = 20;
 
 /// Ticks between the mid-segment looks at the μ fit.
 const EARLY_FIT_EVERY: u64 = 50;
@@ -1143,9 +1145,11 @@ impl PredictiveController {
 
     /// Before sample `k` of a guarded y-slide: its guard's verdict; a brake
     /// replaces the running slide by its early tilt-back and plans the next
-    /// segment from that. Returns the steps charged.
+    /// segment from that. Returns the steps charged: the guard's fit and its
+    /// slide steps since the last charge (see [`SLIDE_STEPS_PER_STEP`]).
     fn guard_running(&mut self, r: Running, k: u64) -> u32 {
         if !self.guard.active() {
+            let _ = self.guard.take_work();
             return 0;
         }
         // over a slide the guard's fit is the better estimate of y
@@ -1166,7 +1170,7 @@ impl PredictiveController {
                 self.start_job(Some((c, k - 1)));
             }
         }
-        GUARD_STEPS
+        1 + self.guard.take_work().div_ceil(SLIDE_STEPS_PER_STEP)
     }
 
     fn choose_setpoint(&mut self, tick: u64) -> SetPoint {
