@@ -487,16 +487,18 @@ fn a_slide_cut_for_the_band_low_end_is_cut_no_further_than_it_needs() {
 }
 
 /// The in-flight guard of a y-slide, with μ unknown to ±35 %: the paper's y
-/// experiment (−30.1 → 20 mm, ±1 mm) is planned for the goal at μ̂, and
-/// the guard brakes the slide from its own frames where the band's low
-/// end would carry the disk too far. At the nominal μ that takes at most
-/// two y segments (measured: a 2 mm probe the guard brakes at the
-/// friction angle, then the whole way in one slide, 1.09 s; planned safe
-/// open-loop across the band instead, three slides and 1.51 s); at μ 0.42
-/// and 0.78 (near the band's ends) it reaches the goal without a fall or a
-/// lift-off, inside the limits.
+/// experiment (−30.1 → 20 mm, ±1 mm) is planned for the goal at μ̂, tilting
+/// slowly through the band's friction angles, and the guard brakes the
+/// slide from its own frames where the band's low end would carry the disk
+/// too far. At the nominal μ that is one slide within 0.9 s (measured:
+/// 0.743 and 0.755 s over two camera seeds; tilted fast, the guard braked
+/// a 2 mm probe at the friction angle before the frames could rule the
+/// band's low end out, and two slides took 1.08 s; planned safe open-loop
+/// across the band, three slides and 1.50 s); at μ 0.42 and 0.78 (near the
+/// band's ends) it reaches the goal without a fall or a lift-off, inside
+/// the limits.
 #[test]
-fn a_y_slide_guarded_in_flight_reaches_the_goal_in_two_segments() {
+fn a_y_slide_guarded_in_flight_reaches_the_goal_in_one_slide() {
     let mp = ModelParams::paper_disk();
     let cp = params(&mp, Axes::Y_ONLY, 1e-3, 2.0);
     let guarded = PredictiveTuning::default();
@@ -521,13 +523,13 @@ fn a_y_slide_guarded_in_flight_reaches_the_goal_in_two_segments() {
             if mu == 0.6 {
                 times[i] = times[i].max(t);
                 if i == 0 {
-                    assert!(slides <= 2, "{slides} y segments");
+                    assert_eq!(slides, 1, "y segments");
                 }
             }
         }
     }
-    // 1.2 s: the measured 1.09 s and a camera seed's spread; the guard
-    // saves at least 0.3 s of the 0.43 s measured
-    assert!(times[0] <= 1.2, "guarded: {} s", times[0]);
-    assert!(times[1] - times[0] >= 0.3, "{times:?}");
+    // the acceptance target; the guard saves at least 0.5 s of the 0.75 s
+    // measured
+    assert!(times[0] <= 0.9, "guarded: {} s", times[0]);
+    assert!(times[1] - times[0] >= 0.5, "{times:?}");
 }

@@ -313,7 +313,11 @@ impl SlideGuard {
         } else {
             best as f64
         };
-        (lo, hi, fb)
+        // never outside what the frames allow: where the misfit is sharper
+        // than a parabola (a slide that starts at its friction angle) the
+        // vertex lands beyond the crossings, and the state there is a
+        // neighbour's, millimetres away
+        (lo, hi, fb.clamp(lo, hi))
     }
 
     /// What the frames so far say of μ (once a tick, for both
@@ -457,7 +461,7 @@ mod tests {
         let p = ControllerParams::for_model(&mp);
         let t = PredictiveTuning::default();
         let ctx = SegmentCtx::of(&p, &t);
-        let c = slide_y(&ctx, 1.0, 0.7, -0.02, 0.03, mu_plan, 0.8);
+        let c = slide_y(&ctx, 1.0, 0.7, -0.02, 0.03, mu_plan, 0.8, None);
         (p, c)
     }
 
@@ -559,6 +563,66 @@ mod tests {
                     s.theta
                 );
             }
+        }
+    }
+
+    /// Over a slide that starts at its friction angle (a passage through
+    /// the band) the misfit across the hypotheses is sharper than a
+    /// parabola; the best fit stays inside the μ the frames allow, and the
+    /// estimate at the slide's end is the plant's y to 0.1 mm (with the
+    /// vertex taken unclamped it was 0.56 mm off, a neighbour's stop).
+    #[test]
+    fn the_estimate_after_a_passage_is_the_plants_stop() {
+        let mp = ModelParams::paper_disk();
+        let p = ControllerParams::for_model(&mp);
+        let t = PredictiveTuning::default();
+        let sctx = SegmentCtx::of(&p, &t);
+        let dt = p.dt;
+        let c = slide_y(&sctx, 1.0, 0.55, -0.03, 0.05, 0.6, 0.9, Some(0.39));
+        let ctx = GuardCtx {
+            g: p.gravity,
+            dt,
+            radius: p.object_radius,
+            plate: p.plate,
+            safe: p.plate,
+            min_support: 0.1,
+            speed: 0.9 * p.limits.theta.speed,
+            sigma: 2e-4,
+            sigmas: 5.0,
+        };
+        let mut m = Model::new(mp).unwrap();
+        let mut s = ObjectState::at_rest(0.05, -0.03, 0.0);
+        let mut g = SlideGuard::default();
+        g.start(&c, (0.05, -0.03, 0.0), (0.39, 0.81), 0.02, 1.0, 0, dt);
+        for k in 1..c.motion_ticks + 200 {
+            let sp = c.sample(k, dt);
+            g.add(
+                &Observation {
+                    x: s.x,
+                    y: s.y,
+                    theta: s.theta,
+                    capture_tick: k - 1,
+                },
+                k,
+            );
+            let fit = g.fit(&ctx);
+            let (lo, hi, best) = g.bounds(&ctx);
+            assert!(lo <= best && best <= hi, "tick {k}: {lo} {best} {hi}");
+            if k == c.motion_ticks + 199 {
+                let e = g.estimate(&fit).expect("placed");
+                std::println!("stop {:.3} mm, estimate {:.3} mm", s.y * 1e3, e.pos * 1e3);
+                assert!((e.pos - s.y).abs() < 1e-4);
+            }
+            g.step(
+                AxisSample {
+                    p: sp.theta,
+                    v: sp.theta_dot,
+                    a: sp.theta_ddot,
+                },
+                &ctx,
+                k,
+            );
+            m.step(&mut s, &sp, dt).unwrap();
         }
     }
 }

@@ -37,7 +37,10 @@
 //!   Before each sample it tilts back early when continuing would leave no
 //!   safe way to rest at the lowest μ not ruled out, or when braking later
 //!   would carry the object past the aim at the best-fitting μ. Its fit is
-//!   also the y estimate over the slide.
+//!   also the y estimate over the slide. Before μ has had a fit, a y-slide
+//!   tilts slowly through the band's friction angles: tilted fast, the
+//!   guard has to brake it before the frames can rule the band's low end
+//!   out.
 //! - **μ** (module `mu`): every segment is also played at μ̂ (1 ± ε) from its
 //!   start, the copies spanning half the band while it is wide; the frames
 //!   pick the μ that explains them best. A fit confirms μ only when both

@@ -145,6 +145,8 @@ pub(crate) struct Job {
     stuck: u32,
     fresh: bool,
     from_prefix: bool,
+    /// The kind of the running segment it is planned after.
+    after: Option<Step>,
     learning: bool,
     tight: bool,
     /// y-slides are guarded in flight: their band's low end is the guard's
@@ -257,6 +259,7 @@ impl Job {
             stuck,
             fresh: true,
             from_prefix: prefix.is_some(),
+            after: prefix.map(|(c, _)| c.step),
             learning,
             tight,
             guarded,
@@ -371,6 +374,7 @@ impl Job {
                     self.target,
                     self.mu.nominal,
                     margin,
+                    self.passage().then_some(self.mu.low),
                 )
             }
         }
@@ -789,6 +793,15 @@ impl Job {
         } else {
             self.launch(ctx, s, Phase::BandLow);
         }
+    }
+
+    /// A guarded y-slide tilts slowly through the band's friction angles
+    /// (see [`slide_y`]) while μ has had no fit: the band's low end is then
+    /// far below μ̂, and a fast tilt past its friction angle is braked short
+    /// by the guard before the frames can rule it out. Not after a running
+    /// x-slide, whose fit narrows the band before the slide starts.
+    fn passage(&self) -> bool {
+        self.guarded && self.learning && self.after != Some(Step::TranslateX)
     }
 
     /// A y-slide (not a creep) is being sized.

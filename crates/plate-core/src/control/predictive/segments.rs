@@ -12,7 +12,10 @@
 //!   number of strokes.
 //! - **y-slide**: a tilt beyond the friction angle, held, then back (paper
 //!   eq. 14); `s` up to ½ grows the tilt from just under the friction angle
-//!   to the largest, beyond ½ it lengthens the hold.
+//!   to the largest, beyond ½ it lengthens the hold. With a passage it tilts
+//!   fast to just under the band's lowest friction angle and on through
+//!   the band slowly, so that a brake stops it within a few degrees while
+//!   the frames rule the low end out.
 //! - **y-creep**: a tilt below the friction angle while X shakes along the
 //!   bar; `s` scales the tilt, the count is 1 + the flat periods of the X
 //!   burst. For short moves to a centre near a y edge, where a slide's
@@ -152,7 +155,8 @@ pub(crate) const MAX_X_STROKES: u32 = 4;
 /// paper eq. 3, must not lift the far edge), with friction `mu`; `margin`
 /// is the fraction of the mean pressure the Θ̈·y term may take away (the
 /// object's least support at rest less the required minimum: an object
-/// overhanging an edge has less to give).
+/// overhanging an edge has less to give); `passage`, the band's lowest μ,
+/// asks for the slow passage through the band's friction angles.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn slide_y(
     c: &SegmentCtx,
@@ -162,6 +166,7 @@ pub(crate) fn slide_y(
     distance: f64,
     mu: f64,
     margin: f64,
+    passage: Option<f64>,
 ) -> Cycle {
     let t = c.tuning;
     let l = &c.limits.theta;
@@ -175,11 +180,24 @@ pub(crate) fn slide_y(
     };
     let (accel, speed) = tilt_rates(c, dir, tilt, y0, distance, margin);
     let mut b = BangProfile::empty();
-    push_move_ticks(&mut b, -dir * tilt, accel, accel, speed, c.dt);
+    let from = passage.map_or(tilt, |m| (atan(m) - PASSAGE_BELOW).max(0.0));
+    let v_pass = libm::sqrt(2.0 * accel * PASSAGE_OVERSHOOT);
+    let passing = from < tilt - 1e-6 && v_pass < speed;
+    if passing {
+        tilt_passing(&mut b, -dir, from, tilt, accel, speed, v_pass, c.dt);
+    } else {
+        push_move_ticks(&mut b, -dir * tilt, accel, accel, speed, c.dt);
+    }
     if hold > 0.0 {
         b.push(libm::round(hold / c.dt) * c.dt, 0.0);
     }
-    push_move_ticks(&mut b, dir * tilt, accel, accel, speed, c.dt);
+    if passing {
+        // back exactly from wherever the passage stopped
+        let end = b.eval(b.duration()).p;
+        push_return(&mut b, -end, accel, speed, c.dt);
+    } else {
+        push_move_ticks(&mut b, dir * tilt, accel, accel, speed, c.dt);
+    }
     cycle(
         Step::TranslateY,
         AxisProfile::Rest,
@@ -187,6 +205,59 @@ pub(crate) fn slide_y(
         c.dt,
         s,
     )
+}
+
+/// A y-slide with a passage tilts through the band's friction angles from
+/// this far below the lowest one \[rad\] ...
+const PASSAGE_BELOW: f64 = 0.0175;
+/// ... at the Θ̇ that a brake at the slide's |Θ̈| stops within this angle
+/// \[rad\].
+const PASSAGE_OVERSHOOT: f64 = 0.035;
+
+/// Tilts from level towards `sgn` to `tilt`: fast to `from`, arriving at
+/// `v_pass`, then on at `v_pass`, stopping at `tilt`; at most `accel` and
+/// `speed`, in whole ticks (the angle reached may differ from `tilt` by a
+/// tick's travel: the return is made from wherever it is).
+#[allow(clippy::too_many_arguments)]
+fn tilt_passing(
+    b: &mut BangProfile,
+    sgn: f64,
+    from: f64,
+    tilt: f64,
+    accel: f64,
+    speed: f64,
+    v_pass: f64,
+    dt: f64,
+) {
+    let whole = |v: f64| libm::ceil(v / (accel * dt) - 1e-9).max(1.0);
+    // up to the peak speed and down to the passage's, covering `from`
+    let v_m = libm::sqrt(accel * from + 0.5 * v_pass * v_pass)
+        .min(speed)
+        .max(v_pass);
+    let n1 = whole(v_m);
+    let n2 = if v_m > v_pass {
+        whole(v_m - v_pass)
+    } else {
+        0.0
+    };
+    let ramps = 0.5 * v_m * n1 * dt + 0.5 * (v_m + v_pass) * n2 * dt;
+    b.push(n1 * dt, sgn * v_m / (n1 * dt));
+    let cruise = libm::round(((from - ramps) / v_m).max(0.0) / dt);
+    if cruise > 0.0 {
+        b.push(cruise * dt, 0.0);
+    }
+    if n2 > 0.0 {
+        b.push(n2 * dt, -sgn * (v_m - v_pass) / (n2 * dt));
+    }
+    // on at the passage's speed, then stopped at the tilt
+    let n3 = whole(v_pass);
+    let reached = abs(b.eval(b.duration()).p);
+    let stop = 0.5 * v_pass * n3 * dt;
+    let on = libm::round(((tilt - reached - stop) / v_pass).max(0.0) / dt);
+    if on > 0.0 {
+        b.push(on * dt, 0.0);
+    }
+    b.push(n3 * dt, -sgn * v_pass / (n3 * dt));
 }
 
 /// The Θ̈ and Θ̇ of a tilt to `tilt` and back for an object whose centre
@@ -419,7 +490,7 @@ mod tests {
         let c_low = travel(&creep, 0.564, 0.0);
         // the slide whose travel at μ = 0.6 is closest to the creep's
         let slide = (1..=80)
-            .map(|k| slide_y(&ctx, 1.0, k as f64 * 0.0125, 0.0, 0.01, 0.6, 0.9))
+            .map(|k| slide_y(&ctx, 1.0, k as f64 * 0.0125, 0.0, 0.01, 0.6, 0.9, None))
             .min_by(|a, b| {
                 let da = (travel(a, 0.6, 0.0) - c_nom).abs();
                 let db = (travel(b, 0.6, 0.0) - c_nom).abs();
@@ -468,6 +539,60 @@ mod tests {
                         assert!(p.limits.contains(&c.sample(k, dt)), "sample {k}");
                     }
                 }
+            }
+        }
+    }
+
+    /// A y-slide with a passage tilts fast to 1° below the band's lowest
+    /// friction angle, then through the band at the Θ̇ a brake at its |Θ̈|
+    /// stops within 2° (to 0.5 %: the brake's |Θ̈| is the profile's own,
+    /// a little under the cap in whole ticks), stops at its tilt (to within
+    /// a tick's travel), and comes back exactly level, inside the limits at
+    /// every sample.
+    #[test]
+    fn a_passage_tilts_slowly_through_the_band_and_ends_level() {
+        let mp = ModelParams::paper_disk();
+        let p = ControllerParams::for_model(&mp);
+        let t = PredictiveTuning::default();
+        let ctx = SegmentCtx::of(&p, &t);
+        let dt = p.dt;
+        for (s, y0, lo) in [(0.3, -0.03, 0.39), (0.55, -0.03, 0.39), (0.8, 0.0, 0.45)] {
+            for dir in [-1.0, 1.0] {
+                let c = slide_y(&ctx, dir, s, y0, 0.05, 0.6, 0.9, Some(lo));
+                let fast = slide_y(&ctx, dir, s, y0, 0.05, 0.6, 0.9, None);
+                let AxisProfile::Bang(b) = c.theta else {
+                    panic!("a tilt")
+                };
+                let accel = b.peak_accel();
+                let v_pass = libm::sqrt(2.0 * accel * PASSAGE_OVERSHOOT);
+                let from = atan(lo) - PASSAGE_BELOW;
+                let (mut peak, mut passed) = (0.0_f64, 0);
+                for k in 1..c.motion_ticks {
+                    let sp = c.sample(k, dt);
+                    assert!(p.limits.contains(&sp), "sample {k}");
+                    let up = sp.theta * sp.theta_dot > 0.0;
+                    if up && abs(sp.theta) >= atan(lo) {
+                        passed += 1;
+                        assert!(
+                            abs(sp.theta_dot) <= v_pass * 1.005,
+                            "s {s} dir {dir} sample {k}: {} at {} (from {from}, pass {v_pass})",
+                            sp.theta_dot,
+                            sp.theta
+                        );
+                    }
+                    peak = peak.max(abs(sp.theta));
+                }
+                let last = c.sample(c.motion_ticks - 1, dt);
+                assert!(abs(last.theta) < 1e-12 && abs(last.theta_dot) < 1e-9);
+                let tilt_fast = (1..fast.motion_ticks)
+                    .map(|k| abs(fast.sample(k, dt).theta))
+                    .fold(0.0, f64::max);
+                assert!(
+                    abs(peak - tilt_fast) <= v_pass * dt + 1e-9,
+                    "tilt {peak} against {tilt_fast}"
+                );
+                assert!(passed > 20, "{passed} samples through the band");
+                assert!(c.motion_ticks > fast.motion_ticks);
             }
         }
     }
