@@ -106,9 +106,11 @@ fn goal_set_single_axes_and_limits_next_to_the_paper_scheme() {
         pc.progress().mu_estimate
     );
     let tp = t(&pr).expect("the predictive controller never settled");
-    // measured 3.2 to 3.4 s on the model over camera seeds (the paper's
-    // scheme 7.2 s); 4.5 s leaves room for a seed whose rotation drifts badly
-    assert!(tp < 4.5, "settled at {tp} s");
+    // the target; measured 2.994 s here, 2.90 to 3.01 s (median 2.99 s)
+    // over twelve camera seeds with `compare_controllers --task` (the
+    // paper's scheme 7.2 s): a segment's plan depends on where the last one
+    // left the object, so a camera seed may cost a few tens of ms
+    assert!(tp <= 3.05, "settled at {tp} s");
     assert!(!pr.has(EventKind::Fell) && !pr.has(EventKind::LiftOff));
     assert_within_limits(&pr, &cp.limits);
 
@@ -139,10 +141,9 @@ fn goal_set_single_axes_and_limits_next_to_the_paper_scheme() {
     );
     // x: the sawtooth moves about 20 mm per 0.4 s; 1.2 s is the target
     assert!(t(&xr).expect("x never settled") <= 1.2);
-    // y: tilt slides, sized inside the μ band (wide until the first slide
-    // has placed μ; a slide unsafe at its low end is cut only as far as
-    // that needs); measured 1.51 s
-    assert!(t(&yr).expect("y never settled") <= 2.5);
+    // y: one slide through the band's friction angles, guarded in flight;
+    // measured 0.743 s; 0.9 s is the target
+    assert!(t(&yr).expect("y never settled") <= 0.9);
     assert_within_limits(&xr, &cx.limits);
     assert_within_limits(&yr, &cy.limits);
 }

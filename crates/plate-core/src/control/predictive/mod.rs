@@ -464,7 +464,7 @@ const X_FIT_BAND: f64 = 0.25;
 const STALLS_TO_RELAX: u32 = 2;
 
 /// Model steps per tick of the running burst's replay (out of the tick's budget).
-const WATCH_STEPS: u32 = 24;
+const WATCH_STEPS: u32 = 12;
 
 /// The running burst's replay looks this many periods ahead of the
 /// estimate (the whole remainder is replayed by the next segment's plan):
