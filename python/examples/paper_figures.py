@@ -76,7 +76,7 @@ def main() -> None:
     r19p = hp.run(model, goal, (0.030, -0.020, 0.0), tolerance=tol, duration=12.0, controller="predictive")
     print(f"Fig. 19, predictive: {r19p}; mu estimate {r19p.mu_estimate:.3f}")
     save(plot.fig19(r19p, goal=(goal.x, goal.y, goal.theta),
-                    title=f"predictive controller: goal set reached at {r19p.settled_time:.2f} s"),
+                    title=f"predictive controller: goal set reached at {r19p.settled_time:.3f} s"),
          "fig19_goal_set_predictive.png")
     save(plot.top_view(r19p, model.object.shape, model.plate, count=6, goal=(goal.x, goal.y, goal.theta),
                        title="predictive goal-set run seen from above"), "fig18_top_view_predictive.png")

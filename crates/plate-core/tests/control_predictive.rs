@@ -106,8 +106,8 @@ fn goal_set_single_axes_and_limits_next_to_the_paper_scheme() {
         pc.progress().mu_estimate
     );
     let tp = t(&pr).expect("the predictive controller never settled");
-    // the target; measured 2.994 s here, 2.90 to 3.01 s (median 2.99 s)
-    // over twelve camera seeds with `compare_controllers --task` (the
+    // the target; measured 2.994 s here, 2.90 to 3.02 s (median 2.99 s)
+    // over sixteen camera seeds with `compare_controllers --task` (the
     // paper's scheme 7.2 s): a segment's plan depends on where the last one
     // left the object, so a camera seed may cost a few tens of ms
     assert!(tp <= 3.05, "settled at {tp} s");
