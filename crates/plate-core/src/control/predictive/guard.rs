@@ -451,15 +451,13 @@ impl SlideGuard {
 
 #[cfg(test)]
 mod tests {
-    use super::super::segments::{SegmentCtx, brake_tilt, slide_y};
+    use super::super::segments::{SegmentCtx, brake_tilt, paper_setup, slide_y};
     use super::*;
-    use crate::control::{ControllerParams, PredictiveTuning};
+    use crate::control::ControllerParams;
     use crate::{Model, ModelParams, ObjectState};
 
     fn slide(mu_plan: f64) -> (ControllerParams, Cycle) {
-        let mp = ModelParams::paper_disk();
-        let p = ControllerParams::for_model(&mp);
-        let t = PredictiveTuning::default();
+        let (_, p, t) = paper_setup();
         let ctx = SegmentCtx::of(&p, &t);
         let c = slide_y(&ctx, 1.0, 0.7, -0.02, 0.03, mu_plan, 0.8, None);
         (p, c)
@@ -573,9 +571,7 @@ mod tests {
     /// vertex taken unclamped it was 0.56 mm off, a neighbour's stop).
     #[test]
     fn the_estimate_after_a_passage_is_the_plants_stop() {
-        let mp = ModelParams::paper_disk();
-        let p = ControllerParams::for_model(&mp);
-        let t = PredictiveTuning::default();
+        let (mp, p, t) = paper_setup();
         let sctx = SegmentCtx::of(&p, &t);
         let dt = p.dt;
         let c = slide_y(&sctx, 1.0, 0.55, -0.03, 0.05, 0.6, 0.9, Some(0.39));

@@ -222,10 +222,8 @@ impl Rollout {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::control::ControllerParams;
-    use crate::control::PredictiveTuning;
-    use crate::control::predictive::segments::{SegmentCtx, rotation};
-    use crate::{ModelParams, PlateGeometry};
+    use crate::PlateGeometry;
+    use crate::control::predictive::segments::{SegmentCtx, paper_setup, rotation};
 
     /// A rollout cut at its first lift-off stops there, reports it, and
     /// agrees with the whole rollout up to it: the least support is the
@@ -234,9 +232,7 @@ mod tests {
     /// the paper disk 5 mm to the fast side of the bar axis lifts.
     #[test]
     fn a_rollout_cut_at_lift_off_stops_at_the_first_one() {
-        let mp = ModelParams::paper_disk();
-        let p = ControllerParams::for_model(&mp);
-        let t = PredictiveTuning::default();
+        let (mp, p, t) = paper_setup();
         let ctx = SegmentCtx::of(&p, &t);
         let c = rotation(&ctx, 1.0, 1.0, 6, 0.6);
         let mut model = Model::new(mp).unwrap();

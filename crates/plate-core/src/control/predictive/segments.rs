@@ -440,10 +440,22 @@ pub(crate) fn fade_out(c: &Cycle, k: u64, dt: f64) -> Option<Cycle> {
     Some(out)
 }
 
+/// The paper's disk, controller parameters for it and the default tuning:
+/// what the predictive module's unit tests plan with.
+#[cfg(test)]
+pub(crate) fn paper_setup() -> (
+    crate::ModelParams,
+    crate::control::ControllerParams,
+    PredictiveTuning,
+) {
+    let mp = crate::ModelParams::paper_disk();
+    let p = crate::control::ControllerParams::for_model(&mp);
+    (mp, p, PredictiveTuning::default())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::control::ControllerParams;
     use crate::{ContactStatus, Model, ModelParams, ObjectState};
 
     /// Plays `c` on the paper disk at plant friction `mu` from rest at
@@ -471,9 +483,7 @@ mod tests {
     /// edge creeps: 6 % less μ (the band's floor) must not carry it over.
     #[test]
     fn the_creep_depends_on_mu_far_less_than_a_slide_of_the_same_length() {
-        let mp = ModelParams::paper_disk();
-        let p = ControllerParams::for_model(&mp);
-        let t = PredictiveTuning::default();
+        let (_, p, t) = paper_setup();
         let ctx = SegmentCtx::of(&p, &t);
         // tilt: monotonic, from nothing
         let mut last = 0.0;
@@ -518,9 +528,7 @@ mod tests {
     /// hold the next segment back while the plate is brought to rest.
     #[test]
     fn an_x_slide_ends_exactly_at_rest_inside_the_limits() {
-        let mp = ModelParams::paper_disk();
-        let p = ControllerParams::for_model(&mp);
-        let t = PredictiveTuning::default();
+        let (_, p, t) = paper_setup();
         let ctx = SegmentCtx::of(&p, &t);
         let dt = p.dt;
         for strokes in 1..=MAX_X_STROKES {
@@ -551,9 +559,7 @@ mod tests {
     /// every sample.
     #[test]
     fn a_passage_tilts_slowly_through_the_band_and_ends_level() {
-        let mp = ModelParams::paper_disk();
-        let p = ControllerParams::for_model(&mp);
-        let t = PredictiveTuning::default();
+        let (_, p, t) = paper_setup();
         let ctx = SegmentCtx::of(&p, &t);
         let dt = p.dt;
         for (s, y0, lo) in [(0.3, -0.03, 0.39), (0.55, -0.03, 0.39), (0.8, 0.0, 0.45)] {
