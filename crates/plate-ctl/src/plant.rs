@@ -180,6 +180,13 @@ impl Plant for BuiltinPlant {
     }
 }
 
+/// Resets sent, 100 ms apart, before a plant is called silent: 2.5 s, more
+/// than a plate-sim plant's takeover (1 s). Such a plant serves one
+/// controller at a time and takes the next one once the last has been
+/// silent that long, so a run started right after another one is answered
+/// after about a second.
+const RESET_TRIES: u64 = 25;
+
 /// An external plant over UDP (plate-wire protocol). Binds an ephemeral
 /// port on the loopback interface unless the plant's address is elsewhere.
 ///
@@ -353,8 +360,9 @@ impl UdpPlant {
 
 impl Plant for UdpPlant {
     fn reset(&mut self, start: [f64; 3]) -> Result<Measurement, PlantError> {
-        // Up to 10 tries, 100 ms apart: the plant may still be starting.
-        for _ in 0..10 {
+        // Tries 100 ms apart: the plant may still be starting, or still
+        // owned by the controller before us (see RESET_TRIES).
+        for _ in 0..RESET_TRIES {
             self.seq += 1;
             let seq = self.seq;
             self.send(&Command::Reset {
@@ -394,7 +402,7 @@ impl Plant for UdpPlant {
         };
         Err(PlantError::NoAnswer {
             addr: self.addr.to_string(),
-            waited_ms: 1000,
+            waited_ms: RESET_TRIES * 100,
             hint,
         })
     }

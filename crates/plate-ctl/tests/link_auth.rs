@@ -255,7 +255,8 @@ fn a_wrong_key_is_a_clear_error() {
         err.contains("did not answer Reset") && err.contains("same key file"),
         "{err}"
     );
-    assert_eq!(st.gate.auth_failed, 10, "{st:?}");
+    // every Reset the loop sent (2.5 s of them, 100 ms apart) was refused
+    assert_eq!(st.gate.auth_failed, 25, "{st:?}");
     assert_eq!(st.gate.admitted, 0);
 }
 

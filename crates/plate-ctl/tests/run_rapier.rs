@@ -83,3 +83,36 @@ fn rapier_plant_reaches_the_goal() {
     assert!(counters.malformed() == 0, "{counters:?}");
     eprintln!("rapier goal set: {out}");
 }
+
+/// A run started right after another against the same plant process is
+/// served: the plant takes a new controller once the last has been silent
+/// for its takeover (1 s), and the loop keeps sending its Reset for 2.5 s.
+/// (With 1 s of Resets, every second run failed: "did not answer Reset".)
+#[test]
+fn back_to_back_runs_share_one_plant() {
+    let plant = RapierPlant::start();
+    let plant_arg = plant.url();
+    let cfg = paper_config();
+    for i in 0..2 {
+        let t0 = std::time::Instant::now();
+        let o = run(&[
+            "run",
+            "--config",
+            s(&cfg),
+            "--fast",
+            "--quiet",
+            "--plant",
+            &plant_arg,
+            "--duration-s",
+            "0.05",
+        ]);
+        let (out, err) = texts(&o);
+        assert!(
+            !err.contains("did not answer Reset"),
+            "run {i}: {out}\n{err}"
+        );
+        assert!(out.contains("50 ticks"), "run {i}: {out}\n{err}");
+        eprintln!("run {i}: {:.2} s wall", t0.elapsed().as_secs_f64());
+    }
+    assert_eq!(plant.finish().resets, 2);
+}

@@ -276,7 +276,7 @@ fn no_plant_at_all_is_a_clear_error() {
     ]);
     let (_, err) = texts(&o);
     assert_eq!(o.status.code(), Some(3), "{err}");
-    assert!(err.contains("did not answer Reset within 1000 ms"), "{err}");
+    assert!(err.contains("did not answer Reset within 2500 ms"), "{err}");
 }
 
 #[test]
