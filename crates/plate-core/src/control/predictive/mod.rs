@@ -77,7 +77,7 @@ use super::error::{ControlError, check_range};
 use super::limits::rest_setpoint;
 use super::monitor::InputMonitor;
 use super::planner::Step;
-use super::primitives::Cycle;
+use super::primitives::{Cycle, ticks_for};
 use super::util::{abs, wrap_angle};
 use super::{ControllerParams, FaultReason, Goal, Mode, Observation, Progress, SetPoint};
 use crate::{Model, ModelParams, ObjectState, PlateGeometry, PlateState};
@@ -914,10 +914,10 @@ impl PredictiveController {
             None => {
                 let _ = self.watcher.set_mu(self.mu);
                 self.watcher.reset();
-                let period = libm::round(1.0 / (self.tuning.rot_frequency * dt)) as u64;
+                let period = ticks_for(1.0 / self.tuning.rot_frequency, dt);
                 self.watch.insert(
                     Rollout::from_tick(r.cycle, self.observer.state, k - 1, 0, true)
-                        .ahead(WATCH_PERIODS * period.max(1)),
+                        .ahead(WATCH_PERIODS * period),
                 )
             }
         };

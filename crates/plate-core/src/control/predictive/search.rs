@@ -144,8 +144,8 @@ pub(crate) struct Job {
     was_done: bool,
     stuck: u32,
     fresh: bool,
-    from_prefix: bool,
-    /// The kind of the running segment it is planned after.
+    /// The kind of the running segment it is planned after (None: planned
+    /// from the estimate at rest).
     after: Option<Step>,
     learning: bool,
     tight: bool,
@@ -258,7 +258,6 @@ impl Job {
             was_done,
             stuck,
             fresh: true,
-            from_prefix: prefix.is_some(),
             after: prefix.map(|(c, _)| c.step),
             learning,
             tight,
@@ -766,7 +765,7 @@ impl Job {
                         cycle: c,
                         start: self.start,
                         prediction: nominal,
-                        from_prefix: self.from_prefix,
+                        from_prefix: self.after.is_some(),
                         sizing: Sizing {
                             step: self.step,
                             dir: self.dir,
