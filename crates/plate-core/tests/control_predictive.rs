@@ -9,8 +9,8 @@
 use plate_core::control::sensor::Rng;
 use plate_core::control::{
     ActuatorLimits, AnyController, Axes, ControlError, Controller, ControllerParams, EventKind,
-    Goal, GoalController, PredictiveController, PredictiveTuning, RunOptions, RunResult, Sensor,
-    SensorParams, run_closed_loop,
+    Goal, GoalController, Mode, PredictiveController, PredictiveTuning, RunOptions, RunResult,
+    Sensor, SensorParams, run_closed_loop,
 };
 use plate_core::{Model, ModelParams, ObjectState};
 
@@ -533,4 +533,44 @@ fn a_y_slide_guarded_in_flight_reaches_the_goal_in_one_slide() {
     // measured
     assert!(times[0] <= 0.9, "guarded: {} s", times[0]);
     assert!(times[1] - times[0] >= 0.5, "{times:?}");
+}
+
+/// A turn on a plant that turns faster than the controller's μ says (plant
+/// μ 0.5, the controller sure of 0.6 to ±6 %: 50 → 50 mm, 0 → 100°) is
+/// faded out near its aim by the burst's replay, which plays the fade from
+/// the estimate to rest and stops the burst once that passes the goal. The
+/// check comes round every 30 ticks or so, 3–4° of this turn, so the first
+/// burst ends within 4° past the goal (measured 3.0°; played to its
+/// planned end it went 5.7° past). The plate never leaves its limits, and
+/// nothing lifts.
+#[test]
+fn a_burst_turning_faster_than_planned_is_faded_out_near_its_aim() {
+    let mp = ModelParams::paper_disk();
+    let mut cp = params(&mp, Axes::ALL, 1e-3, 2.0);
+    cp.tuning.fault_decel_fraction = 0.9;
+    let tuning = PredictiveTuning::default().with_mu_band_initial(0.06);
+    let ctrl = AnyController::Predictive(PredictiveController::new(&mp, cp, tuning).unwrap());
+    let (r, ctrl) = run(
+        ctrl,
+        &mp,
+        0.5,
+        (50.0, 0.0, 0.0),
+        (50.0, 0.0, 100.0),
+        1,
+        6000,
+    );
+    assert!(!r.has(EventKind::Fell) && !r.has(EventKind::LiftOff));
+    assert_within_limits(&r, &cp.limits);
+    let AnyController::Predictive(p) = &ctrl else {
+        unreachable!()
+    };
+    assert!(p.faded_bursts() >= 1, "no burst faded");
+    let first_end = r
+        .records
+        .windows(2)
+        .find(|w| w[0].mode == Mode::Rotate && w[1].mode != Mode::Rotate)
+        .expect("a turn");
+    let past = first_end[1].object.theta.to_degrees() - 100.0;
+    println!("first turn ends {past:+.2} deg past the goal");
+    assert!(past <= 4.0, "{past} deg past the goal");
 }

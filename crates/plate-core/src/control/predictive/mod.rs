@@ -513,6 +513,9 @@ pub struct PredictiveController {
     job: Option<Job>,
     watcher: Model,
     watch: Option<Rollout>,
+    /// The running replay is of the burst faded out from where it started
+    /// (the aim check), not of its next period (the support check).
+    watch_aim: bool,
     faded: u32,
     guard: SlideGuard,
     guard_ctx: GuardCtx,
@@ -607,6 +610,7 @@ impl PredictiveController {
             mu_fit: MuFit::new(&planner, tuning.mu_fit_spread, params.object_radius),
             watcher: planner.clone(),
             watch: None,
+            watch_aim: false,
             faded: 0,
             planner,
             region: reachable(&params),
@@ -784,6 +788,7 @@ impl PredictiveController {
         self.running = None;
         self.job = None;
         self.watch = None;
+        self.watch_aim = false;
         self.mode = Mode::Fault(self.fault.unwrap_or(why));
     }
 
@@ -896,14 +901,22 @@ impl PredictiveController {
         }
     }
 
-    /// While a rotation burst runs, its next [`WATCH_PERIODS`] are played
-    /// again and again from the latest estimate (a share of the tick's
-    /// budget; the whole remainder is played by the next segment's plan,
-    /// see [`search::Job::prefix_unsafe`]). When a replay
-    /// predicts less than half the required support or a centre outside the
-    /// safe region, the burst is
-    /// faded out now (its window ramps down from here, as at a planned end)
-    /// and the next segment is planned from there. Returns the steps spent.
+    /// While a rotation burst runs, two replays from the latest estimate
+    /// take turns (a share of the tick's budget; the whole remainder is
+    /// played by the next segment's plan, see [`search::Job::prefix_unsafe`]):
+    ///
+    /// - **support**: its next [`WATCH_PERIODS`]. When this predicts less
+    ///   than half the required support or a centre outside the safe region,
+    ///   the burst is faded out now (its window ramps down from here, as at a
+    ///   planned end).
+    /// - **aim**: the burst faded out from where the replay starts, played
+    ///   to rest. When this already turns the object past the goal's
+    ///   heading, the burst is faded out now: a plant that turns faster than
+    ///   the plan's μ said (as rapier's does) is stopped on the aim instead
+    ///   of turned back.
+    ///
+    /// After a fade the next segment is planned from there. Returns the
+    /// steps spent.
     fn watch_running(&mut self, r: Running, k: u64) -> u32 {
         if r.cycle.step != Step::Rotate {
             return 0;
@@ -927,8 +940,31 @@ impl PredictiveController {
         let used = before - budget;
         if let Some(pred) = done {
             self.watch = None;
-            if pred.min_support < search::FADE_SUPPORT * self.tuning.min_support || !pred.inside {
+            if self.watch_aim {
+                self.watch_aim = false;
+                // faded out from where the replay started, the burst already
+                // turns the object past the goal: fade out now
+                if let Some(goal) = self.goal {
+                    let past = r.expected * wrap_angle(goal.theta - pred.at_rest.theta) <= 0.0;
+                    if past && pred.inside {
+                        self.fade(r, k);
+                    }
+                }
+            } else if pred.min_support < search::FADE_SUPPORT * self.tuning.min_support
+                || !pred.inside
+            {
                 self.fade(r, k);
+            } else if let Some(c) = segments::fade_out(&r.cycle, k - 1, dt) {
+                let _ = self.watcher.set_mu(self.mu);
+                self.watcher.reset();
+                self.watch = Some(Rollout::from_tick(
+                    c,
+                    self.observer.state,
+                    k - 1,
+                    self.tuning.tail_max_ticks,
+                    false,
+                ));
+                self.watch_aim = true;
             }
         }
         used
@@ -1200,6 +1236,7 @@ impl PredictiveController {
             }
             self.running = None;
             self.watch = None;
+            self.watch_aim = false;
             self.guard.stop();
             self.count_stall(&r);
             let placed = self.fit_mu(r.cycle.step);
