@@ -24,11 +24,19 @@ fn params(mp: &ModelParams, axes: Axes, pos: f64, ang_deg: f64) -> ControllerPar
 }
 
 fn predictive(mp: &ModelParams, cp: ControllerParams) -> AnyController {
+    predictive_tuned(mp, cp, PredictiveTuning::default())
+}
+
+/// The predictive controller with `tuning`, braking its faults at 0.9 of
+/// the limits (as `plate-ctl` runs it).
+fn predictive_tuned(
+    mp: &ModelParams,
+    cp: ControllerParams,
+    tuning: PredictiveTuning,
+) -> AnyController {
     let mut cp = cp;
     cp.tuning.fault_decel_fraction = 0.9;
-    AnyController::Predictive(
-        PredictiveController::new(mp, cp, PredictiveTuning::default()).unwrap(),
-    )
+    AnyController::Predictive(PredictiveController::new(mp, cp, tuning).unwrap())
 }
 
 /// One closed-loop run of `ctrl` on the plant `mp` with its μ replaced.
@@ -433,9 +441,7 @@ fn y_experiment(
     seed: u64,
     max_ticks: u64,
 ) -> (RunResult, Option<f64>, usize) {
-    let mut c = cp;
-    c.tuning.fault_decel_fraction = 0.9;
-    let ctrl = AnyController::Predictive(PredictiveController::new(mp, c, tuning).unwrap());
+    let ctrl = predictive_tuned(mp, cp, tuning);
     let (r, _) = run(
         ctrl,
         mp,
@@ -546,10 +552,9 @@ fn a_y_slide_guarded_in_flight_reaches_the_goal_in_one_slide() {
 #[test]
 fn a_burst_turning_faster_than_planned_is_faded_out_near_its_aim() {
     let mp = ModelParams::paper_disk();
-    let mut cp = params(&mp, Axes::ALL, 1e-3, 2.0);
-    cp.tuning.fault_decel_fraction = 0.9;
+    let cp = params(&mp, Axes::ALL, 1e-3, 2.0);
     let tuning = PredictiveTuning::default().with_mu_band_initial(0.06);
-    let ctrl = AnyController::Predictive(PredictiveController::new(&mp, cp, tuning).unwrap());
+    let ctrl = predictive_tuned(&mp, cp, tuning);
     let (r, ctrl) = run(
         ctrl,
         &mp,

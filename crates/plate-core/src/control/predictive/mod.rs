@@ -485,6 +485,16 @@ const SLIDE_STEPS_PER_STEP: u32 = 20;
 /// Ticks between the mid-segment looks at the μ fit.
 const EARLY_FIT_EVERY: u64 = 50;
 
+/// The checks the running burst is replayed for (see
+/// [`PredictiveController::watch_running`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Replay {
+    /// Its next periods: support and the safe region.
+    Support,
+    /// It faded out from here, to rest: the heading against the goal's.
+    Aim,
+}
+
 /// The running segment.
 #[derive(Debug, Clone, Copy)]
 struct Running {
@@ -512,10 +522,8 @@ pub struct PredictiveController {
     planner: Model,
     job: Option<Job>,
     watcher: Model,
-    watch: Option<Rollout>,
-    /// The running replay is of the burst faded out from where it started
-    /// (the aim check), not of its next period (the support check).
-    watch_aim: bool,
+    /// The running burst's replay, and which check it is for.
+    watch: Option<(Replay, Rollout)>,
     faded: u32,
     guard: SlideGuard,
     guard_ctx: GuardCtx,
@@ -610,7 +618,6 @@ impl PredictiveController {
             mu_fit: MuFit::new(&planner, tuning.mu_fit_spread, params.object_radius),
             watcher: planner.clone(),
             watch: None,
-            watch_aim: false,
             faded: 0,
             planner,
             region: reachable(&params),
@@ -788,7 +795,6 @@ impl PredictiveController {
         self.running = None;
         self.job = None;
         self.watch = None;
-        self.watch_aim = false;
         self.mode = Mode::Fault(self.fault.unwrap_or(why));
     }
 
@@ -922,52 +928,62 @@ impl PredictiveController {
             return 0;
         }
         let dt = self.params.dt;
-        let w = match self.watch.as_mut() {
-            Some(w) => w,
-            None => {
-                let _ = self.watcher.set_mu(self.mu);
-                self.watcher.reset();
-                let period = ticks_for(1.0 / self.tuning.rot_frequency, dt);
-                self.watch.insert(
-                    Rollout::from_tick(r.cycle, self.observer.state, k - 1, 0, true)
-                        .ahead(WATCH_PERIODS * period),
-                )
-            }
+        if self.watch.is_none() {
+            let period = ticks_for(1.0 / self.tuning.rot_frequency, dt);
+            self.replay(
+                Replay::Support,
+                Rollout::from_tick(r.cycle, self.observer.state, k - 1, 0, true)
+                    .ahead(WATCH_PERIODS * period),
+            );
+        }
+        let Some((check, w)) = self.watch.as_mut() else {
+            return 0;
         };
+        let check = *check;
         let mut budget = WATCH_STEPS.min(self.tuning.steps_per_tick / 2);
         let before = budget;
         let done = w.advance(&mut self.watcher, &mut budget, dt, &self.checks);
         let used = before - budget;
         if let Some(pred) = done {
             self.watch = None;
-            if self.watch_aim {
-                self.watch_aim = false;
-                // faded out from where the replay started, the burst already
-                // turns the object past the goal: fade out now
-                if let Some(goal) = self.goal {
-                    let past = r.expected * wrap_angle(goal.theta - pred.at_rest.theta) <= 0.0;
-                    if past && pred.inside {
-                        self.fade(r, k);
+            match check {
+                Replay::Aim => {
+                    // faded out from where the replay started, the burst
+                    // already turns the object past the goal: fade out now
+                    if let Some(goal) = self.goal {
+                        let past = r.expected * wrap_angle(goal.theta - pred.at_rest.theta) <= 0.0;
+                        if past && pred.inside {
+                            self.fade(r, k);
+                        }
                     }
                 }
-            } else if pred.min_support < search::FADE_SUPPORT * self.tuning.min_support
-                || !pred.inside
-            {
-                self.fade(r, k);
-            } else if let Some(c) = segments::fade_out(&r.cycle, k - 1, dt) {
-                let _ = self.watcher.set_mu(self.mu);
-                self.watcher.reset();
-                self.watch = Some(Rollout::from_tick(
-                    c,
-                    self.observer.state,
-                    k - 1,
-                    self.tuning.tail_max_ticks,
-                    false,
-                ));
-                self.watch_aim = true;
+                Replay::Support
+                    if pred.min_support < search::FADE_SUPPORT * self.tuning.min_support
+                        || !pred.inside =>
+                {
+                    self.fade(r, k);
+                }
+                Replay::Support => {
+                    if let Some(c) = segments::fade_out(&r.cycle, k - 1, dt) {
+                        let tail = self.tuning.tail_max_ticks;
+                        let start = self.observer.state;
+                        self.replay(
+                            Replay::Aim,
+                            Rollout::from_tick(c, start, k - 1, tail, false),
+                        );
+                    }
+                }
             }
         }
         used
+    }
+
+    /// Starts the running burst's replay `rollout` for `check`, on the
+    /// watcher at μ̂.
+    fn replay(&mut self, check: Replay, rollout: Rollout) {
+        let _ = self.watcher.set_mu(self.mu);
+        self.watcher.reset();
+        self.watch = Some((check, rollout));
     }
 
     /// Fades out the running burst from sample `k` on (see
@@ -1236,7 +1252,6 @@ impl PredictiveController {
             }
             self.running = None;
             self.watch = None;
-            self.watch_aim = false;
             self.guard.stop();
             self.count_stall(&r);
             let placed = self.fit_mu(r.cycle.step);
