@@ -62,7 +62,10 @@ struct Outcome {
     lifted: bool,
     res: RunResult,
     mu: f64,
+    /// Per tick: the update (the set-point) alone.
     compute_ns: Vec<u64>,
+    /// Per tick: the update and the planning it left (`think`).
+    period_ns: Vec<u64>,
 }
 
 fn run(
@@ -84,6 +87,7 @@ fn run(
     let mut sensor = Sensor::new(s.sensor).map_err(|e| e.to_string())?;
     let init = ObjectState::at_rest(start.0 * 1e-3, start.1 * 1e-3, start.2.to_radians());
     let mut compute_ns = Vec::new();
+    let mut period_ns = Vec::new();
     let res = if timed {
         // tick by tick, timing the controller alone
         let mut object = init;
@@ -93,6 +97,8 @@ fn run(
             let t0 = Instant::now();
             let sp = ctrl.update(obs.as_ref(), &measured, tick);
             compute_ns.push(t0.elapsed().as_nanos() as u64);
+            ctrl.think();
+            period_ns.push(t0.elapsed().as_nanos() as u64);
             model
                 .step(&mut object, &sp, 1e-3)
                 .map_err(|e| format!("plant step: {e}"))?;
@@ -135,6 +141,7 @@ fn run(
         mu: ctrl.progress().mu_estimate,
         res,
         compute_ns,
+        period_ns,
     })
 }
 
@@ -329,16 +336,20 @@ fn compare(args: &Args) -> Result<(), String> {
             12_000,
             true,
         )?;
-        let mut c: Vec<f64> = o.compute_ns.iter().map(|&n| n as f64 * 1e-3).collect();
-        let (p50, p99, p999, mx) = (
-            quantile(&mut c, 0.5),
-            quantile(&mut c, 0.99),
-            quantile(&mut c, 0.999),
-            quantile(&mut c, 1.0),
-        );
+        let us = |v: &[u64]| -> String {
+            let mut c: Vec<f64> = v.iter().map(|&n| n as f64 * 1e-3).collect();
+            format!(
+                "p50 {:.1} p99 {:.1} p99.9 {:.1} max {:.1}",
+                quantile(&mut c, 0.5),
+                quantile(&mut c, 0.99),
+                quantile(&mut c, 0.999),
+                quantile(&mut c, 1.0)
+            )
+        };
+        let (tick_us, period_us) = (us(&o.compute_ns), us(&o.period_ns));
         let f = o.res.final_object;
         println!(
-            "{name:>10} goal set (30,-20,0)->(70,20,120) +-2mm +-3deg: settled {}, fell {}, lift-off {}, final ({:.2}, {:.2}, {:.2}), mu {:.3}; tick us p50 {p50:.1} p99 {p99:.1} p99.9 {p999:.1} max {mx:.1}",
+            "{name:>10} goal set (30,-20,0)->(70,20,120) +-2mm +-3deg: settled {}, fell {}, lift-off {}, final ({:.2}, {:.2}, {:.2}), mu {:.3}; tick us (update) {tick_us}; with its planning {period_us}",
             secs(o.settled),
             o.fell,
             o.lifted,
@@ -456,7 +467,10 @@ fn compare(args: &Args) -> Result<(), String> {
                     .iter()
                     .find(|e| e.kind == EventKind::LiftOff)
                     .map(|e| e.tick);
-                println!("  {name} lift-off #{k} at tick {t:?}: {s:?} -> {g:?} plant mu {mu:.3}");
+                println!(
+                    "  {name} lift-off #{k} at tick {t:?}: {s:?} -> {g:?} plant mu {mu} (camera seed {})",
+                    1000 + k
+                );
             }
             mu_err.push((o.mu / mu - 1.0).abs());
             match o.settled {
@@ -466,7 +480,8 @@ fn compare(args: &Args) -> Result<(), String> {
                     if failed <= 40 {
                         let f = o.res.final_object;
                         println!(
-                            "  {name} fail #{k}: {s:?} -> {g:?} mu {mu:.3}: final ({:.1}, {:.1}, {:.1}) fell {} est mu {:.3}",
+                            "  {name} fail #{k}: {s:?} -> {g:?} mu {mu} (camera seed {}): final ({:.1}, {:.1}, {:.1}) fell {} est mu {:.3}",
+                            1000 + k,
                             f.x * 1e3,
                             f.y * 1e3,
                             f.theta.to_degrees(),

@@ -181,6 +181,56 @@ fn reruns_are_bit_identical() {
     }
 }
 
+/// The real-time loop runs the planning an update leaves (`think`) once the
+/// set-point is out; other callers leave it to the next update. Both must
+/// give the same bits, a goal changed mid-run included (it runs what is left
+/// first), and the run must have planned and moved (else both are trivially
+/// equal).
+#[test]
+fn planning_after_the_setpoint_gives_the_bits_of_planning_in_the_next_update() {
+    let mp = ModelParams::paper_disk();
+    let cp = params(&mp, Axes::ALL, 2e-3, 3.0);
+    let go = |explicit: bool| {
+        let mut ctrl = predictive(&mp, cp);
+        ctrl.set_goal(Goal::from_mm_deg(70.0, 20.0, 120.0)).unwrap();
+        let mut model = Model::new(mp.clone()).unwrap();
+        let mut sensor = Sensor::new(SensorParams {
+            seed: 5,
+            ..SensorParams::default()
+        })
+        .unwrap();
+        let mut object = ObjectState::at_rest(30e-3, -20e-3, 0.0);
+        let mut measured = plate_core::PlateState::default();
+        let mut out = Vec::new();
+        for tick in 0..2500 {
+            if tick == 1200 {
+                ctrl.set_goal(Goal::from_mm_deg(50.0, 0.0, 60.0)).unwrap();
+            }
+            let obs = sensor.sample(tick, &object);
+            let sp = ctrl.update(obs.as_ref(), &measured, tick);
+            if explicit {
+                ctrl.think();
+            }
+            model.step(&mut object, &sp, 1e-3).unwrap();
+            measured = sp;
+            out.push([sp.x.to_bits(), sp.theta.to_bits(), object.y.to_bits()]);
+        }
+        let AnyController::Predictive(p) = &ctrl else {
+            unreachable!()
+        };
+        (out, p.planning_steps(), object)
+    };
+    let (a, steps_a, end) = go(true);
+    let (b, steps_b, _) = go(false);
+    assert_eq!(a, b);
+    // the lazy run has one tick's planning still pending
+    assert!(
+        steps_a >= steps_b && steps_b > 10_000,
+        "{steps_a} {steps_b}"
+    );
+    assert!((end.x - 30e-3).abs() > 10e-3, "the object moved: {end:?}");
+}
+
 /// A task: start and goal (x mm, y mm, θ deg) and the plant's μ.
 type Task = ((f64, f64, f64), (f64, f64, f64), f64);
 

@@ -465,7 +465,8 @@ pub fn format_summary(s: &SummaryMsg) -> String {
          final error: x {:+.2} mm, y {:+.2} mm, theta {:+.2} deg\n\
          deadline misses (> 0.5 ms late): {} ({:.3} %), overruns: {}, skipped deadlines: {}\n\
          wake-up jitter: p50 {}, p99 {}, p99.9 {}, max {}\n\
-         tick compute: p50 {}, p99 {}, max {}\n\
+         tick compute: p50 {}, p99 {}, p99.9 {}, max {}\n\
+         planning after the set-point: p50 {}, p99 {}, p99.9 {}, max {}\n\
          log queue drops: {}; plant missed replies: {}; limiter clamps: {}",
         s.end_reason,
         s.sim_time_s,
@@ -483,7 +484,12 @@ pub fn format_summary(s: &SummaryMsg) -> String {
         us(s.jitter_max_ns),
         us(s.compute_p50_ns),
         us(s.compute_p99_ns),
+        us(s.compute_p999_ns),
         us(s.compute_max_ns),
+        us(s.plan_p50_ns),
+        us(s.plan_p99_ns),
+        us(s.plan_p999_ns),
+        us(s.plan_max_ns),
         s.dropped,
         s.plant_missed_replies,
         s.clamped_ticks,
@@ -575,7 +581,8 @@ pub fn bench_report(out: &RunOutcome) -> String {
     let o = &out.result.sleep_overshoot;
     format!(
         "bench-rt: {ticks} ticks in {:.3} s wall ({}; spin {} µs); quantiles at 1 µs resolution (upper bin edge)\n\
-         tick compute:   p50 {}  p99 {}  max {}  (mean {})\n\
+         tick compute:   p50 {}  p99 {}  p99.9 {}  max {}  (mean {})\n\
+         planning after the set-point: p50 {}  p99 {}  p99.9 {}  max {}\n\
          wake-up jitter: p50 {}  p99 {}  p99.9 {}  max {}  (mean {})\n\
          misses (> 0.5 ms late): {} = {:.3} % of ticks; overruns: {}; skipped deadlines: {}\n\
          log queue drops: {}{}\n\
@@ -585,8 +592,13 @@ pub fn bench_report(out: &RunOutcome) -> String {
         out.spin_us,
         us(s.compute_p50_ns),
         us(s.compute_p99_ns),
+        us(s.compute_p999_ns),
         us(s.compute_max_ns),
         us(out.result.compute.mean() as u64),
+        us(s.plan_p50_ns),
+        us(s.plan_p99_ns),
+        us(s.plan_p999_ns),
+        us(s.plan_max_ns),
         us(s.jitter_p50_ns),
         us(s.jitter_p99_ns),
         us(s.jitter_p999_ns),

@@ -25,6 +25,10 @@ pub trait ControlLaw {
     /// The set-point for the end of `tick`, from the latest observation
     /// (`None` between frames or on a dropout) and the measured plate.
     fn update(&mut self, obs: Option<&Observation>, plate: &PlateState, tick: u64) -> PlateState;
+    /// The work the last update left for after its set-point is out (the
+    /// predictive controller's planning): the loop calls it once the plant
+    /// has the set-point, inside the same period.
+    fn think(&mut self);
     /// The current status.
     fn status(&self) -> Status;
 }
@@ -34,6 +38,10 @@ pub trait ControlLaw {
 impl<C: GoalController> ControlLaw for C {
     fn update(&mut self, obs: Option<&Observation>, plate: &PlateState, tick: u64) -> PlateState {
         GoalController::update(self, obs, plate, tick)
+    }
+
+    fn think(&mut self) {
+        GoalController::think(self)
     }
 
     fn status(&self) -> Status {

@@ -157,6 +157,7 @@ impl State {
                     slot: r.slot,
                     wake_late_ns: r.wake_late_ns,
                     compute_ns: r.compute_ns,
+                    plan_ns: r.plan_ns,
                     missed: (r.wake_late_ns > crate::runner::MISS_NS) as u64,
                     skipped_slots: r.skipped,
                     dropped_total: r.dropped_total,

@@ -15,7 +15,10 @@
 //! 4. the limiter clamps the set-point into the actuator limits;
 //! 5. the plant steps and answers (external plants: within `reply_wait`,
 //!    else the last measurement is held and the silence counted);
-//! 6. the tick's record goes to the writer with `try_send`; a full queue
+//! 6. the controller runs the planning its update left (`think`: the
+//!    predictive controller's model rollouts), after the set-point is out
+//!    and inside the same period; it is timed apart from the tick's compute;
+//! 7. the tick's record goes to the writer with `try_send`; a full queue
 //!    drops it and counts the drop (in `--fast` there is no deadline, so the
 //!    loop waits for room instead and the log is always complete).
 //!
@@ -180,8 +183,10 @@ pub struct TickRecord {
     pub slot: u64,
     /// Wake-up lateness \[ns\].
     pub wake_late_ns: u64,
-    /// Compute time \[ns\].
+    /// Compute time \[ns\]: the clock sample to the plant's reply.
     pub compute_ns: u64,
+    /// The controller's planning after that \[ns\].
+    pub plan_ns: u64,
     /// Deadlines skipped just before this tick.
     pub skipped: u64,
     /// Records dropped so far.
@@ -263,6 +268,8 @@ pub struct LoopResult {
     pub jitter: Histogram,
     /// The compute-time histogram.
     pub compute: Histogram,
+    /// The planning-time histogram (after the set-point).
+    pub plan: Histogram,
     /// How late `clock_nanosleep` returned after its target (deadline −
     /// spin): the wake-up jitter the loop would have without the spin.
     pub sleep_overshoot: Histogram,
@@ -319,6 +326,7 @@ pub fn run_loop(
     };
     let mut jitter = Histogram::new();
     let mut compute = Histogram::new();
+    let mut plan = Histogram::new();
     let mut sleep_overshoot = Histogram::new();
     let mut meas: Measurement = plant.reset(start)?;
     let mut meas_stale = false;
@@ -496,14 +504,23 @@ pub fn run_loop(
         {
             std::thread::sleep(Duration::from_nanos(s.ns));
         }
-        let compute_ns = rt::now_ns().saturating_sub(wake);
+        let done_ns = rt::now_ns();
+        let compute_ns = done_ns.saturating_sub(wake);
         compute.record(compute_ns);
+        // the set-point is out: now the planning it left, before the next
+        // deadline (same bits as running it inside the next update)
+        if !safe {
+            ctl.think();
+        }
+        let plan_ns = rt::now_ns().saturating_sub(done_ns);
+        plan.record(plan_ns);
 
         out.send(LogRecord::Tick(TickRecord {
             tick,
             slot,
             wake_late_ns: late,
             compute_ns,
+            plan_ns,
             skipped,
             dropped_total: out.dropped,
             plant_missed_total: missed_replies,
@@ -559,7 +576,12 @@ pub fn run_loop(
         jitter_max_ns: jitter.max(),
         compute_p50_ns: compute.quantile(0.5),
         compute_p99_ns: compute.quantile(0.99),
+        compute_p999_ns: compute.quantile(0.999),
         compute_max_ns: compute.max(),
+        plan_p50_ns: plan.quantile(0.5),
+        plan_p99_ns: plan.quantile(0.99),
+        plan_p999_ns: plan.quantile(0.999),
+        plan_max_ns: plan.max(),
         dropped: out.dropped,
         plant_missed_replies: missed_replies,
         clamped_ticks,
@@ -569,6 +591,7 @@ pub fn run_loop(
         summary,
         jitter,
         compute,
+        plan,
         sleep_overshoot,
     })
 }

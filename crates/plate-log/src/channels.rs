@@ -549,7 +549,8 @@ json_message! {
         tick: U64, "-", "controller tick index";
         slot: U64, "-", "index of the 1 ms deadline this tick ran in (slot − tick = deadlines skipped so far)";
         wake_late_ns: U64, "ns", "how late the tick started after its absolute deadline (0 in --fast)";
-        compute_ns: U64, "ns", "time from the tick's clock sample to the set-point being handed to the plant";
+        compute_ns: U64, "ns", "time from the tick's clock sample to the set-point being handed to the plant (and the plant's reply)";
+        plan_ns: U64, "ns", "time of the planning the controller left for after the set-point (same period, after compute_ns)";
         missed: U64, "-", "1 when the tick started more than 0.5 ms late";
         skipped_slots: U64, "-", "deadlines skipped just before this tick after an overrun (no catch-up burst)";
         dropped_total: U64, "-", "log records dropped so far because the log queue was full";
@@ -582,7 +583,12 @@ json_message! {
         jitter_max_ns: U64, "ns", "wake-up lateness, maximum";
         compute_p50_ns: U64, "ns", "tick compute time, median";
         compute_p99_ns: U64, "ns", "tick compute time, 99th percentile";
+        compute_p999_ns: U64, "ns", "tick compute time, 99.9th percentile";
         compute_max_ns: U64, "ns", "tick compute time, maximum";
+        plan_p50_ns: U64, "ns", "planning time after the set-point, median";
+        plan_p99_ns: U64, "ns", "planning time after the set-point, 99th percentile";
+        plan_p999_ns: U64, "ns", "planning time after the set-point, 99.9th percentile";
+        plan_max_ns: U64, "ns", "planning time after the set-point, maximum";
         dropped: U64, "-", "log records dropped (queue full), all kinds";
         plant_missed_replies: U64, "-", "ticks without a fresh plant reply";
         clamped_ticks: U64, "-", "ticks in which the limiter clamped the set-point";

@@ -13,6 +13,12 @@ pub trait GoalController {
     /// The set-point for the end of `tick`, from the latest observation
     /// (`None` between frames or on a dropout) and the measured plate state.
     fn update(&mut self, obs: Option<&Observation>, plate: &PlateState, tick: u64) -> SetPoint;
+    /// The work the last `update` left for after its set-point is out (the
+    /// predictive controller's planning); nothing for the paper's scheme.
+    /// Calling it is optional: the controller runs what is left before it
+    /// next needs it, between the same two updates, so the bits are the
+    /// same either way.
+    fn think(&mut self) {}
     /// The fixed parameters (limits, plate, tolerance, axes, tick length).
     fn params(&self) -> &ControllerParams;
     /// Sets the goal, refusing one the controller cannot reach.
@@ -28,7 +34,7 @@ pub trait GoalController {
 /// Both controllers keep the contract with inherent methods of the same
 /// names; the trait forwards to them.
 macro_rules! forward_goal_controller {
-    ($t:ty) => {
+    ($t:ty $(, $think:ident)?) => {
         impl GoalController for $t {
             fn update(
                 &mut self,
@@ -38,6 +44,9 @@ macro_rules! forward_goal_controller {
             ) -> SetPoint {
                 <$t>::update(self, obs, plate, tick)
             }
+            $(fn think(&mut self) {
+                <$t>::$think(self)
+            })?
             fn params(&self) -> &ControllerParams {
                 <$t>::params(self)
             }
@@ -58,7 +67,7 @@ macro_rules! forward_goal_controller {
 }
 
 forward_goal_controller!(Controller);
-forward_goal_controller!(PredictiveController);
+forward_goal_controller!(PredictiveController, think);
 
 /// Either controller, chosen at run time (configs, bindings).
 #[derive(Debug, Clone)]
@@ -88,6 +97,9 @@ impl AnyController {
 impl GoalController for AnyController {
     fn update(&mut self, obs: Option<&Observation>, plate: &PlateState, tick: u64) -> SetPoint {
         self.inner_mut().update(obs, plate, tick)
+    }
+    fn think(&mut self) {
+        self.inner_mut().think()
     }
     fn params(&self) -> &ControllerParams {
         self.inner().params()

@@ -15,6 +15,11 @@
 //!   (module `segments`), each sized by one strength and a count. Planning is
 //!   budgeted in model steps per tick ([`PredictiveTuning::steps_per_tick`]),
 //!   never by a clock, so real time, `--fast` and reruns give the same bits.
+//!   An update chooses the set-point from the plans as they stand and
+//!   leaves the tick's planning (and the running burst's replays) to
+//!   [`PredictiveController::think`], which a real-time loop runs once the
+//!   set-point is out and which otherwise runs first thing in the next
+//!   update: the command never waits for the planner.
 //!   While μ is unconfirmed, x-slides (whose effect depends little on μ) go
 //!   before y-slides and teach it. A rotation is prepared on the side of the
 //!   bar axis where the burst turns fastest, at the offset whose drift along
@@ -84,7 +89,7 @@ use crate::{Model, ModelParams, ObjectState, PlateGeometry, PlateState};
 use guard::{GuardCtx, SlideGuard, Verdict};
 use mu::MuFit;
 use observer::Observer;
-use rollout::{Checks, Rollout};
+use rollout::{Checks, Prediction, Rollout};
 use search::{Job, MuBand, Outcome, Plan};
 use segments::SegmentCtx;
 
@@ -93,7 +98,9 @@ use segments::SegmentCtx;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PredictiveTuning {
     /// Model steps of planning per tick (default 48, range 1..=1000): the
-    /// tick's compute budget (about 1 µs a step for the paper's disk).
+    /// budget of the planning each update leaves for
+    /// [`PredictiveController::think`] (about 1 µs a step for the paper's
+    /// disk).
     pub steps_per_tick: u32,
     /// Rotation: frequency of the X and Θ sinusoids \[Hz\] (default 5, range (0, 20]).
     pub rot_frequency: f64,
@@ -524,6 +531,12 @@ pub struct PredictiveController {
     watcher: Model,
     /// The running burst's replay, and which check it is for.
     watch: Option<(Replay, Rollout)>,
+    /// A replay [`PredictiveController::think`] finished, for the next
+    /// update to act on.
+    watched: Option<(Replay, Prediction)>,
+    /// The last update left the running burst's replay a share of the
+    /// planning.
+    pending_watch: bool,
     faded: u32,
     guard: SlideGuard,
     guard_ctx: GuardCtx,
@@ -552,6 +565,8 @@ pub struct PredictiveController {
     done: bool,
     goal_since: u64,
     plan_steps: u64,
+    /// Planning steps the last update left for [`PredictiveController::think`].
+    pending_steps: u32,
 }
 
 impl PredictiveController {
@@ -618,6 +633,8 @@ impl PredictiveController {
             mu_fit: MuFit::new(&planner, tuning.mu_fit_spread, params.object_radius),
             watcher: planner.clone(),
             watch: None,
+            watched: None,
+            pending_watch: false,
             faded: 0,
             planner,
             region: reachable(&params),
@@ -644,6 +661,7 @@ impl PredictiveController {
             done: false,
             goal_since: 0,
             plan_steps: 0,
+            pending_steps: 0,
         };
         // the rotation burst must fit the limits and be brakeable at all
         if params.axes.theta {
@@ -718,6 +736,7 @@ impl PredictiveController {
     /// running segment finishes; planning restarts from the estimate.
     pub fn set_goal(&mut self, goal: Goal) -> Result<(), ControlError> {
         self.check_goal(&goal)?;
+        self.think();
         self.goal = Some(goal);
         self.job = None;
         self.done = false;
@@ -732,6 +751,7 @@ impl PredictiveController {
 
     /// Drops the goal: the plate is held level at rest (after a running segment).
     pub fn clear_goal(&mut self) {
+        self.think();
         self.goal = None;
         self.job = None;
     }
@@ -743,6 +763,7 @@ impl PredictiveController {
 
     /// Clears a latched fault; the estimate starts again from fresh frames.
     pub fn clear_fault(&mut self) {
+        self.think();
         if self.fault.take().is_some() {
             self.monitor.last_obs = None;
             self.observer.initialised = false;
@@ -795,6 +816,7 @@ impl PredictiveController {
         self.running = None;
         self.job = None;
         self.watch = None;
+        self.watched = None;
         self.mode = Mode::Fault(self.fault.unwrap_or(why));
     }
 
@@ -921,31 +943,15 @@ impl PredictiveController {
     ///   the plan's μ said (as rapier's does) is stopped on the aim instead
     ///   of turned back.
     ///
-    /// After a fade the next segment is planned from there. Returns the
-    /// steps spent.
-    fn watch_running(&mut self, r: Running, k: u64) -> u32 {
+    /// The replays advance in [`PredictiveController::think`] (a share of
+    /// its budget); the update after a replay ends acts on it. After a fade
+    /// the next segment is planned from there.
+    fn watch_running(&mut self, r: Running, k: u64) {
         if r.cycle.step != Step::Rotate {
-            return 0;
+            return;
         }
         let dt = self.params.dt;
-        if self.watch.is_none() {
-            let period = ticks_for(1.0 / self.tuning.rot_frequency, dt);
-            self.replay(
-                Replay::Support,
-                Rollout::from_tick(r.cycle, self.observer.state, k - 1, 0, true)
-                    .ahead(WATCH_PERIODS * period),
-            );
-        }
-        let Some((check, w)) = self.watch.as_mut() else {
-            return 0;
-        };
-        let check = *check;
-        let mut budget = WATCH_STEPS.min(self.tuning.steps_per_tick / 2);
-        let before = budget;
-        let done = w.advance(&mut self.watcher, &mut budget, dt, &self.checks);
-        let used = before - budget;
-        if let Some(pred) = done {
-            self.watch = None;
+        if let Some((check, pred)) = self.watched.take() {
             match check {
                 Replay::Aim => {
                     // faded out from where the replay started, the burst
@@ -975,7 +981,15 @@ impl PredictiveController {
                 }
             }
         }
-        used
+        if self.watch.is_none() {
+            let period = ticks_for(1.0 / self.tuning.rot_frequency, dt);
+            self.replay(
+                Replay::Support,
+                Rollout::from_tick(r.cycle, self.observer.state, k - 1, 0, true)
+                    .ahead(WATCH_PERIODS * period),
+            );
+        }
+        self.pending_watch = true;
     }
 
     /// Starts the running burst's replay `rollout` for `check`, on the
@@ -1121,8 +1135,38 @@ impl PredictiveController {
         true
     }
 
+    /// The planning the last [`PredictiveController::update`] left: its
+    /// budget of model steps on the job being planned. A real-time loop
+    /// calls it once the set-point is out, so the tick's command does not
+    /// wait for it; otherwise the next call that needs it (`update`,
+    /// `set_goal`, `clear_goal`, `clear_fault`) runs it first. Either way
+    /// it runs between the same two updates, on the same state, so the
+    /// results are the same bits.
+    pub fn think(&mut self) {
+        let mut budget = std::mem::take(&mut self.pending_steps);
+        if std::mem::take(&mut self.pending_watch)
+            && let Some((check, w)) = self.watch.as_mut()
+        {
+            let mut share = WATCH_STEPS.min(self.tuning.steps_per_tick / 2);
+            let before = share;
+            let done = w.advance(&mut self.watcher, &mut share, self.params.dt, &self.checks);
+            budget = budget.saturating_sub(before - share);
+            if let Some(pred) = done {
+                self.watched = Some((*check, pred));
+                self.watch = None;
+            }
+        }
+        if budget > 0 {
+            self.advance_job(budget);
+        }
+    }
+
     /// One tick (the contract of [`crate::control::Controller::update`]).
+    /// The set-point is chosen from the plans as the last
+    /// [`PredictiveController::think`] left them; this tick's planning is
+    /// left for the next one.
     pub fn update(&mut self, obs: Option<&Observation>, plate: &PlateState, tick: u64) -> SetPoint {
+        self.think();
         if let Some(f) = self
             .monitor
             .check(obs, plate, tick, &self.last_sp, &self.params)
@@ -1237,10 +1281,11 @@ impl PredictiveController {
                 if k.is_multiple_of(EARLY_FIT_EVERY) && self.band > self.tuning.mu_band_min {
                     self.fit_mu_early(r, k);
                 }
-                let used = self.watch_running(r, k) + guarded;
-                self.advance_job(self.tuning.steps_per_tick.saturating_sub(used));
+                self.watch_running(r, k);
+                self.pending_steps = self.tuning.steps_per_tick.saturating_sub(guarded);
                 // the next plan's replay of this burst from the estimate at
-                // its start already says it is unsafe
+                // its start already says it is unsafe (as the last think
+                // left it)
                 if r.cycle.step == Step::Rotate
                     && self.running.is_some_and(|q| q.cycle == r.cycle)
                     && self.job.is_some_and(|j| j.prefix_unsafe)
@@ -1252,6 +1297,7 @@ impl PredictiveController {
             }
             self.running = None;
             self.watch = None;
+            self.watched = None;
             self.guard.stop();
             self.count_stall(&r);
             let placed = self.fit_mu(r.cycle.step);
@@ -1274,7 +1320,7 @@ impl PredictiveController {
         if self.job.is_none() {
             self.start_job(None);
         }
-        self.advance_job(self.tuning.steps_per_tick);
+        self.pending_steps = self.tuning.steps_per_tick;
         match self.job.and_then(|j| j.outcome()) {
             Some(Outcome::Move(plan)) => {
                 self.job = None;
