@@ -1143,8 +1143,8 @@ impl PredictiveController {
     /// it runs between the same two updates, on the same state, so the
     /// results are the same bits.
     pub fn think(&mut self) {
-        let mut budget = std::mem::take(&mut self.pending_steps);
-        if std::mem::take(&mut self.pending_watch)
+        let mut budget = core::mem::take(&mut self.pending_steps);
+        if core::mem::take(&mut self.pending_watch)
             && let Some((check, w)) = self.watch.as_mut()
         {
             let mut share = WATCH_STEPS.min(self.tuning.steps_per_tick / 2);
