@@ -71,7 +71,7 @@ fn by_time(path: &std::path::Path, topic: &str) -> BTreeMap<u64, Vec<u8>> {
 /// The wall-clock fields: they differ between any two runs, `--fast` or
 /// not, with `--live` or without (they time the loop itself).
 const CLOCK_FIELDS: [(&str, &[&str]); 2] = [
-    ("/timing", &["compute_ns", "wake_late_ns"]),
+    ("/timing", &["compute_ns", "plan_ns", "wake_late_ns"]),
     (
         "/summary",
         &[
@@ -82,7 +82,12 @@ const CLOCK_FIELDS: [(&str, &[&str]); 2] = [
             "jitter_max_ns",
             "compute_p50_ns",
             "compute_p99_ns",
+            "compute_p999_ns",
             "compute_max_ns",
+            "plan_p50_ns",
+            "plan_p99_ns",
+            "plan_p999_ns",
+            "plan_max_ns",
         ],
     ),
 ];
