@@ -981,6 +981,8 @@ impl PredictiveController {
                 }
             }
         }
+        // after a fade, the next replay is of the burst as it now runs
+        let r = self.running.unwrap_or(r);
         if self.watch.is_none() {
             let period = ticks_for(1.0 / self.tuning.rot_frequency, dt);
             self.replay(
