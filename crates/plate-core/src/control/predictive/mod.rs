@@ -502,6 +502,19 @@ enum Replay {
     Aim,
 }
 
+/// The running burst's replay: being played by
+/// [`PredictiveController::think`], or played and waiting for the next
+/// update to act on it.
+/// (Unboxed: the tick allocates nothing, and the field holds one or the other.)
+#[derive(Debug, Clone, Copy)]
+#[allow(clippy::large_enum_variant)]
+enum Watch {
+    /// Playing, for the check.
+    Playing(Replay, Rollout),
+    /// Played: what it predicts.
+    Played(Replay, Prediction),
+}
+
 /// The running segment.
 #[derive(Debug, Clone, Copy)]
 struct Running {
@@ -530,10 +543,7 @@ pub struct PredictiveController {
     job: Option<Job>,
     watcher: Model,
     /// The running burst's replay, and which check it is for.
-    watch: Option<(Replay, Rollout)>,
-    /// A replay [`PredictiveController::think`] finished, for the next
-    /// update to act on.
-    watched: Option<(Replay, Prediction)>,
+    watch: Option<Watch>,
     /// The last update left the running burst's replay a share of the
     /// planning.
     pending_watch: bool,
@@ -633,7 +643,6 @@ impl PredictiveController {
             mu_fit: MuFit::new(&planner, tuning.mu_fit_spread, params.object_radius),
             watcher: planner.clone(),
             watch: None,
-            watched: None,
             pending_watch: false,
             faded: 0,
             planner,
@@ -816,7 +825,6 @@ impl PredictiveController {
         self.running = None;
         self.job = None;
         self.watch = None;
-        self.watched = None;
         self.mode = Mode::Fault(self.fault.unwrap_or(why));
     }
 
@@ -951,7 +959,8 @@ impl PredictiveController {
             return;
         }
         let dt = self.params.dt;
-        if let Some((check, pred)) = self.watched.take() {
+        if let Some(Watch::Played(check, pred)) = self.watch {
+            self.watch = None;
             match check {
                 Replay::Aim => {
                     // faded out from where the replay started, the burst
@@ -999,7 +1008,7 @@ impl PredictiveController {
     fn replay(&mut self, check: Replay, rollout: Rollout) {
         let _ = self.watcher.set_mu(self.mu);
         self.watcher.reset();
-        self.watch = Some((check, rollout));
+        self.watch = Some(Watch::Playing(check, rollout));
     }
 
     /// Fades out the running burst from sample `k` on (see
@@ -1147,15 +1156,14 @@ impl PredictiveController {
     pub fn think(&mut self) {
         let mut budget = core::mem::take(&mut self.pending_steps);
         if core::mem::take(&mut self.pending_watch)
-            && let Some((check, w)) = self.watch.as_mut()
+            && let Some(Watch::Playing(check, w)) = self.watch.as_mut()
         {
             let mut share = WATCH_STEPS.min(self.tuning.steps_per_tick / 2);
             let before = share;
             let done = w.advance(&mut self.watcher, &mut share, self.params.dt, &self.checks);
             budget = budget.saturating_sub(before - share);
             if let Some(pred) = done {
-                self.watched = Some((*check, pred));
-                self.watch = None;
+                self.watch = Some(Watch::Played(*check, pred));
             }
         }
         if budget > 0 {
@@ -1299,7 +1307,6 @@ impl PredictiveController {
             }
             self.running = None;
             self.watch = None;
-            self.watched = None;
             self.guard.stop();
             self.count_stall(&r);
             let placed = self.fit_mu(r.cycle.step);
