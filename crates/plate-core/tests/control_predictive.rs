@@ -629,3 +629,33 @@ fn a_burst_turning_faster_than_planned_is_faded_out_near_its_aim() {
     println!("first turn ends {past:+.2} deg past the goal");
     assert!(past <= 4.0, "{past} deg past the goal");
 }
+
+/// A y-slide that ends with the disk over the plate's −y edge (goal centre
+/// 31.1 mm from the middle, 15 mm of its radius beyond the edge), on a
+/// plant whose μ (0.736) is above the controller's start (0.6): the object
+/// slides slower than planned, so the tilt-back comes with it elsewhere
+/// than the plan's own check had it, and the tilt-back's roll steepens the
+/// pressure field of the overhanging disk. The guard checks each brake for
+/// the overhang under the steepest roll played while the object overhangs,
+/// half a grid cell further out than it gets (checked only past the aim,
+/// at the roll there, this task lifted the disk for 30 ms). Nothing lifts,
+/// the goal is reached, and the plate keeps its limits.
+#[test]
+fn a_slide_braked_over_an_edge_keeps_its_support_at_a_higher_mu() {
+    let mp = ModelParams::paper_disk();
+    let cp = params(&mp, Axes::ALL, 2e-3, 3.0);
+    let (r, _) = run(
+        predictive(&mp, cp),
+        &mp,
+        0.7364486950880103,
+        (78.53526015659479, 23.360790137802194, 15.660214465141877),
+        (42.38528627188017, -31.081608528583466, 105.22099344941654),
+        1625,
+        15_000,
+    );
+    let lifted = r.events.iter().find(|e| e.kind == EventKind::LiftOff);
+    assert!(lifted.is_none(), "lift-off: {lifted:?}");
+    assert!(!r.has(EventKind::Fell));
+    assert!(r.settled_tick.is_some(), "never settled");
+    assert_within_limits(&r, &cp.limits);
+}

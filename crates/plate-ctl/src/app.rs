@@ -454,10 +454,13 @@ pub fn format_summary(s: &SummaryMsg) -> String {
     } else {
         "goal NOT reached".to_string()
     };
-    let first = if s.reached_time_s >= 0.0 {
-        format!(" (first within tolerance at t = {:.3} s)", s.reached_time_s)
-    } else {
-        String::new()
+    let first = match (s.reached_time_s >= 0.0, s.settled_time_s >= 0.0) {
+        (true, true) => format!(
+            " (first within tolerance at t = {:.3} s, inside it from t = {:.3} s on)",
+            s.reached_time_s, s.settled_time_s
+        ),
+        (true, false) => format!(" (first within tolerance at t = {:.3} s)", s.reached_time_s),
+        _ => String::new(),
     };
     format!(
         "result: {reached}{first}; run ended: {}\n\

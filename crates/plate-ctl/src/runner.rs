@@ -337,6 +337,8 @@ pub fn run_loop(
     let mut safe = false;
     let mut done_run = 0u64;
     let mut reached_tick: Option<u64> = None;
+    // the first tick of the run's last stretch inside the tolerance
+    let mut inside_since: Option<u64> = None;
     let mut fault_seen = false;
     let mut last_obs: Option<Observation> = None;
     let mut last_sp = PlateState::default();
@@ -461,6 +463,11 @@ pub fn run_loop(
             reached_tick = Some(tick);
             out.send(LogRecord::Event(tick, Event::GoalReached));
         }
+        inside_since = if reached {
+            inside_since.or(Some(tick))
+        } else {
+            None
+        };
 
         // Plant.
         // --fast waits for a lockstep plant up to the whole timeout; once the
@@ -564,6 +571,9 @@ pub fn run_loop(
         sim_time_s: tick as f64 / 1000.0,
         wall_time_s: wall as f64 * 1e-9,
         reached_time_s: reached_tick.map_or(-1.0, |t| t as f64 / 1000.0),
+        settled_time_s: inside_since
+            .filter(|_| reached)
+            .map_or(-1.0, |t| t as f64 / 1000.0),
         final_err_x_m: e[0],
         final_err_y_m: e[1],
         final_err_theta_rad: e[2],

@@ -268,6 +268,13 @@ fn both_controllers_reach_the_goal_and_log_their_mu_estimate() {
         );
         let sums: Vec<SummaryMsg> = read_messages(&log_path).unwrap();
         assert_eq!(sums[0].reached, 1, "{kind}");
+        // a run that ends inside the tolerance settled there no sooner than
+        // it first entered it, and no later than its last tick
+        let (first, settled) = (sums[0].reached_time_s, sums[0].settled_time_s);
+        assert!(
+            first >= 0.0 && settled >= first && settled <= sums[0].sim_time_s,
+            "{kind}: first {first}, settled {settled}"
+        );
         reached.push((kind, sums[0].reached_time_s));
     }
     println!("goal reached at: {reached:?}");

@@ -571,6 +571,7 @@ json_message! {
         sim_time_s: F64, "s", "simulated time run (ticks × 1 ms)";
         wall_time_s: F64, "s", "wall-clock time of the loop";
         reached_time_s: F64, "s", "simulated time at which the goal was first reached (−1 if never)";
+        settled_time_s: F64, "s", "simulated time from which the pose stayed within the goal tolerance to the end of the run (−1 if it ended outside)";
         final_err_x_m: F64, "m", "final goal x − object x (true pose if known, else observed)";
         final_err_y_m: F64, "m", "final goal y − object y";
         final_err_theta_rad: F64, "rad", "final goal θ − object θ, wrapped";

@@ -15,9 +15,12 @@
 //! - **safety** (every [`CHECK_EVERY`] samples): the slide continued for
 //!   [`CHECK_EVERY`] more samples and then braked must stop the object
 //!   inside the safe region with its support kept, at the lowest μ not ruled
-//!   out (the one that slides furthest). If not, it brakes now; that brake
-//!   was the one the previous check passed, so every sample played keeps a
-//!   checked way to rest for every μ the frames allow.
+//!   out (the one that slides furthest; the support is checked where the
+//!   object gets furthest, under the steepest roll played while it
+//!   overhangs an edge, which covers every μ above). If not, it brakes
+//!   now; that brake was the one the previous check passed, so every
+//!   sample played keeps a checked way to rest for every μ the frames
+//!   allow.
 //! - **target**: once the frames place μ to within [`PLACED_WIDTH`], a brake
 //!   one sample later would carry the object past the slide's aim at the
 //!   best-fitting μ, and braking now lands closer: it brakes now.
@@ -30,7 +33,7 @@ use super::observer::HISTORY;
 use super::segments::brake_tilt;
 use crate::PlateGeometry;
 use crate::control::Observation;
-use crate::control::predict::{Slide, pressure_margin};
+use crate::control::predict::{Slide, pressure_margin_n};
 use crate::control::primitives::Cycle;
 use crate::control::profile::AxisSample;
 use crate::control::util::{abs, cos};
@@ -46,6 +49,13 @@ pub(crate) const PLACED_WIDTH: f64 = 0.08;
 const MIN_FRAMES: u32 = 10;
 /// Longest coast a prediction follows after the plate is level \[samples\].
 const MAX_COAST: u64 = 400;
+/// Cells across the bounding disk in the overhang's pressure check. The
+/// grid's margin moves in steps as cell centres cross the edge: at any
+/// point it is the true margin of a point within half a cell. So the check
+/// is made half a cell further out than the object gets, where the grid's
+/// margin is at most the true one at the object's furthest point (for a
+/// margin that falls as the overhang grows).
+const OVERHANG_CELLS: usize = 32;
 
 /// What the guard says before a sample.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -356,7 +366,7 @@ impl SlideGuard {
             } else {
                 brake_tilt(c, later, ctx.dt, ctx.speed)
             };
-            let safe = plan.is_some_and(|p| self.predict(&p, k, s, mu, ctx).safe);
+            let safe = plan.is_some_and(|p| self.predict(&p, k, s, mu, ctx, true).safe);
             if !safe {
                 return self.brake(Verdict::BrakeShort);
             }
@@ -369,7 +379,7 @@ impl SlideGuard {
         let Some(later) = brake_tilt(c, k, ctx.dt, ctx.speed) else {
             return Verdict::Continue;
         };
-        let stop = self.predict(&later, k, s, mu, ctx).y;
+        let stop = self.predict(&later, k, s, mu, ctx, false).y;
         let past = self.dir * (stop - self.aim) > 0.0;
         let now_closer = self
             .last_stop
@@ -396,10 +406,21 @@ impl SlideGuard {
 
     /// Plays `p` from sample `k` on from `s` at `mu` until the object rests
     /// on the level plate: where it stops, and whether the centre stayed in
-    /// the safe region with the support kept.
-    fn predict(&mut self, p: &Cycle, k: u64, mut s: Slide, mu: f64, ctx: &GuardCtx) -> Stop {
+    /// the safe region with the support kept (the support's pressure check
+    /// only if `check_support`).
+    fn predict(
+        &mut self,
+        p: &Cycle,
+        k: u64,
+        mut s: Slide,
+        mu: f64,
+        ctx: &GuardCtx,
+        check_support: bool,
+    ) -> Stop {
         let mut safe = true;
         let (mut far, mut far_theta, mut far_accel) = (s.pos, 0.0, 0.0);
+        // the steepest roll and tilt while the object overhangs an edge
+        let (mut over_accel, mut over_cos) = (0.0f64, 1.0f64);
         let mut j = k;
         let end = p.motion_ticks + MAX_COAST;
         while j < end {
@@ -419,6 +440,10 @@ impl SlideGuard {
                 far_theta = sp.theta;
                 far_accel = abs(sp.theta_ddot);
             }
+            if overhangs(self.x, s.pos, ctx.radius, &ctx.plate) {
+                over_accel = over_accel.max(abs(sp.theta_ddot));
+                over_cos = over_cos.min(cos(sp.theta));
+            }
             if !ctx.safe.contains(self.x, s.pos) {
                 safe = false;
                 break;
@@ -428,17 +453,22 @@ impl SlideGuard {
             }
             j += 1;
         }
-        // short of the aim the object is where the plan's own check (on the
-        // full model) had it; beyond, the overhang at the furthest point
-        // steepens the pressure field
-        if safe && self.dir * (far - self.aim) > 0.0 {
-            let gc = ctx.g * cos(far_theta);
-            let m = pressure_margin(self.x, far, ctx.radius, &ctx.plate, gc, far_accel).min(
-                pressure_margin(self.x, far, ctx.radius, &ctx.plate, gc, -far_accel),
-            );
+        // The overhang at the furthest point steepens the pressure field
+        // most; it is checked under the steepest roll and tilt played while
+        // the object overhung at all, half a grid cell further out. At a μ
+        // other than the plan's the brake comes with the object elsewhere
+        // than the plan's own check (on the full model) had it, short of
+        // the aim too.
+        if safe && check_support {
+            let accel = far_accel.max(over_accel);
+            let gc = ctx.g * cos(far_theta).min(over_cos);
+            let out = far + self.dir * ctx.radius / OVERHANG_CELLS as f64;
+            let margin =
+                |a| pressure_margin_n(self.x, out, ctx.radius, &ctx.plate, gc, a, OVERHANG_CELLS);
+            let m = margin(accel).min(margin(-accel));
             // at rest on the level plate an object needs only part of the
             // moving margin (as in the plan's own checks)
-            let need = if far_accel == 0.0 && far_theta == 0.0 {
+            let need = if accel == 0.0 && far_theta == 0.0 && over_cos == 1.0 {
                 super::rollout::REST_SUPPORT * ctx.min_support
             } else {
                 ctx.min_support
@@ -447,6 +477,14 @@ impl SlideGuard {
         }
         Stop { y: s.pos, safe }
     }
+}
+
+/// Whether the bounding disk of `radius` at (x, y) reaches past an edge.
+fn overhangs(x: f64, y: f64, radius: f64, plate: &PlateGeometry) -> bool {
+    x - radius < plate.x_min
+        || x + radius > plate.x_max
+        || y - radius < plate.y_min
+        || y + radius > plate.y_max
 }
 
 #[cfg(test)]

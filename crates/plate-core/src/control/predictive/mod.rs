@@ -188,8 +188,9 @@ pub struct PredictiveTuning {
     /// Longest coast after a segment's motion that a prediction waits for
     /// the object to stop \[ticks\] (default 300, range 1..=5000).
     pub tail_max_ticks: u64,
-    /// A segment starts when the error exceeds this fraction of the
-    /// tolerance (default 0.5, range (0, 1]).
+    /// A translation starts when its error exceeds this fraction of the
+    /// tolerance (default 0.5, range (0, 1]); a turn only beyond
+    /// `reenter_fraction`.
     pub aim_fraction: f64,
     /// Once at the goal, only an error beyond this fraction restarts (default
     /// 0.8, range [aim_fraction, 1]).

@@ -938,12 +938,15 @@ impl Choice<'_> {
     }
 }
 
-/// Whether the heading at `rest` is outside what `c` aims for. A heading
+/// Whether the heading at `rest` needs a turn: its error exceeds the
+/// re-entry fraction of the tolerance, before the goal is reached as after.
+/// A turn swings the object along x, so a heading that would be accepted
+/// once done is left as it is (x and y start at the aim fraction). A heading
 /// inside the tolerance is not worth the trip to the close spot that a turn
 /// where the object is could not do without.
 fn needs_turn(rest: &ObjectState, goal: &Goal, c: &Choice) -> bool {
     let e = abs(wrap_angle(goal.theta - rest.theta));
-    c.axes.theta && e > c.entry_fraction() * c.tol.angle && !(c.tight && e <= c.tol.angle)
+    c.axes.theta && e > c.aim[1] * c.tol.angle && !(c.tight && e <= c.tol.angle)
 }
 
 /// A rotation burst's drift along x (towards +x) per radian turned, with
