@@ -659,3 +659,28 @@ fn a_slide_braked_over_an_edge_keeps_its_support_at_a_higher_mu() {
     assert!(r.settled_tick.is_some(), "never settled");
     assert_within_limits(&r, &cp.limits);
 }
+
+/// x 28 → 81 mm, y 11 → −8 mm, 150° → 136°: at the goal the disk hangs
+/// 15 mm over the plate's far x edge. Moved there first, its y-slides found
+/// no safe strength and its creeps stalled: not settled in 10 s. The y move
+/// now goes first, with the object still on the plate; measured 1.61 s
+/// (3 s allows for a camera seed's tens of ms and then some).
+#[test]
+fn a_goal_over_an_x_edge_gets_its_y_move_first() {
+    let mp = ModelParams::paper_disk();
+    let cp = params(&mp, Axes::ALL, 2e-3, 3.0);
+    let (r, _) = run(
+        predictive(&mp, cp),
+        &mp,
+        0.6,
+        (28.303455170396635, 11.487824976405776, 149.96836315532062),
+        (81.11636944303086, -8.207767190005974, 135.9911784970181),
+        1161,
+        10_000,
+    );
+    let t = r.settled_tick.map(|k| k as f64 * 1e-3);
+    println!("goal 15 mm over the far edge: settled at {t:?} s");
+    assert!(t.is_some_and(|t| t <= 3.0), "settled at {t:?} s");
+    assert!(!r.has(EventKind::Fell) && !r.has(EventKind::LiftOff));
+    assert_within_limits(&r, &cp.limits);
+}

@@ -21,7 +21,9 @@
 //!   set-point is out and which otherwise runs first thing in the next
 //!   update: the command never waits for the planner.
 //!   While μ is unconfirmed, x-slides (whose effect depends little on μ) go
-//!   before y-slides and teach it. A rotation is prepared on the side of the
+//!   before y-slides and teach it; a y move goes first where the goal's x
+//!   would leave the object hanging further over an x edge (there
+//!   y-slides lose the support their roll needs). A rotation is prepared on the side of the
 //!   bar axis where the burst turns fastest, at the offset whose drift along
 //!   x carries the object towards the goal's x; small turns are made where
 //!   the object is. A short y move to a centre near the plate's y edge
@@ -1105,6 +1107,7 @@ impl PredictiveController {
                 was_done: self.done,
                 learning: !self.confirmed,
                 tight: self.tight_spot,
+                radius: self.params.object_radius,
             };
             match search::choose(s, &goal, &c, t) {
                 Some((step, _, _)) if step == plan.cycle.step => {}

@@ -441,6 +441,7 @@ impl Job {
                     was_done: self.was_done,
                     learning: self.learning,
                     tight: self.tight,
+                    radius: ctx.radius,
                 };
                 let choice = choose(&self.rest, &self.goal, &c, t);
                 // after a job found nothing safe: the move to a rotation's
@@ -925,6 +926,8 @@ pub(crate) struct Choice<'a> {
     /// A rotation found no safe burst where the object was: any turn is
     /// prepared at its spot to within [`TIGHT_SPOT`], small turns too.
     pub tight: bool,
+    /// The object's bounding radius \[m\].
+    pub radius: f64,
 }
 
 impl Choice<'_> {
@@ -1047,10 +1050,18 @@ pub(crate) fn choose(
         return Some((Step::Rotate, sign(e[2]), abs(e[2])));
     }
     // the larger translation first (in units of what a segment does per
-    // second); while μ is unconfirmed, x first
+    // second); while μ is unconfirmed, x first. But y first where the
+    // goal's x leaves the object further over an x edge than it is now, by
+    // more than [`Y_FIRST_OVERHANG`] of its radius: an overhang cuts the
+    // support a y-slide's roll may take away, and there the slides may find
+    // no safe strength at all. Not once segments stall (the aim is then
+    // relaxed to the tolerance): a y move that does not go here goes after x
     let wx = abs(e[0]) / t.x_speed_estimate;
     let wy = abs(e[1]) / t.y_speed_estimate;
-    if need[1] && (!need[0] || (wy >= wx && !c.learning)) {
+    let overhang = |x: f64| (t.plate_x[0] - (x - c.radius)).max(x + c.radius - t.plate_x[1]);
+    let y_first = c.aim[0] < 1.0
+        && overhang(goal.x) > overhang(rest.x).max(0.0) + Y_FIRST_OVERHANG * c.radius;
+    if need[1] && (!need[0] || y_first || (wy >= wx && !c.learning)) {
         return Some((Step::TranslateY, sign(e[1]), abs(e[1])));
     }
     if need[0] {
@@ -1058,6 +1069,13 @@ pub(crate) fn choose(
     }
     None
 }
+
+/// A y move goes before an x move that would leave the object further over
+/// an x edge by more than this fraction of its radius. Measured on the
+/// paper's disk: at 15 mm over the edge (0.44 of the radius) y-slides
+/// found no safe strength and their creeps stalled for seconds; 4 mm (the
+/// paper's goal set) costs a y-slide nothing.
+const Y_FIRST_OVERHANG: f64 = 0.25;
 
 /// After a job found no safe segment (the μ band is still wide and every
 /// candidate is unsafe at one of its ends): a fine x step, which is safe
@@ -1095,12 +1113,52 @@ mod tests {
             was_done: false,
             learning: false,
             tight: false,
+            radius: 0.034,
         };
         // a large counter-clockwise turn whose goal lies far to −x: the spot
         // is as far to the fast (+y) side as it may be
         let rest = ObjectState::at_rest(0.05, y, 0.0);
         let goal = Goal::from_mm_deg(27.0, 2.0, 145.0);
         choose(&rest, &goal, &c, &t)
+    }
+
+    /// x 52 → 81 mm and y 10 → −8 mm, heading done: the paper's disk would
+    /// end 15 mm over the plate's far edge, where y-slides find no safe
+    /// strength, so y goes first (x first by the speeds: 29 mm at 0.08 m/s
+    /// against 18 mm at 0.1 m/s). To x = 70 mm it would hang 4 mm over,
+    /// below the threshold, and x goes first as the speeds say.
+    #[test]
+    fn y_goes_first_where_the_goal_hangs_over_an_x_edge() {
+        let t = PredictiveTuning {
+            plate_x: [0.0, 0.1],
+            ..PredictiveTuning::default()
+        };
+        let tol = Tolerance::default();
+        let c = Choice {
+            tol: &tol,
+            axes: Axes::ALL,
+            aim: [t.aim_fraction, t.reenter_fraction],
+            was_done: false,
+            learning: false,
+            tight: false,
+            radius: 0.034,
+        };
+        let rest = ObjectState::at_rest(0.052, 0.010, 2.0);
+        let far = Goal {
+            x: 0.081,
+            y: -0.008,
+            theta: 2.0,
+        };
+        assert!(matches!(
+            choose(&rest, &far, &c, &t),
+            Some((Step::TranslateY, d, _)) if d == -1.0
+        ));
+        let near = Goal { x: 0.070, ..far };
+        let rest = ObjectState::at_rest(0.041, 0.010, 2.0);
+        assert!(matches!(
+            choose(&rest, &near, &c, &t),
+            Some((Step::TranslateX, d, _)) if d == 1.0
+        ));
     }
 
     /// A large turn starts no further than 3 mm to the fast side of the bar
