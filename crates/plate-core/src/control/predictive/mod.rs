@@ -22,11 +22,11 @@
 //!   update: the command never waits for the planner.
 //!   While μ is unconfirmed, x-slides (whose effect depends little on μ) go
 //!   before y-slides and teach it; a y move goes first where the goal's x
-//!   would leave the object hanging further over an x edge (there
-//!   y-slides lose the support their roll needs). A rotation is prepared on the side of the
-//!   bar axis where the burst turns fastest, at the offset whose drift along
-//!   x carries the object towards the goal's x; small turns are made where
-//!   the object is. A short y move to a centre near the plate's y edge
+//!   would leave the object hanging further over an x edge (there y-slides
+//!   lose the support their roll needs). A rotation is prepared on the side
+//!   of the bar axis where the burst turns fastest, at the offset whose
+//!   drift along x carries the object towards the goal's x; small turns are
+//!   made where the object is. A short y move to a centre near the plate's y edge
 //!   creeps (a tilt below the friction angle while X shakes) instead of
 //!   sliding. A turn with no safe burst where the object is gets prepared
 //!   at its spot to within 1.5 mm. Each candidate is sized at μ̂ and then

@@ -1100,7 +1100,9 @@ pub(crate) fn probe(
 mod tests {
     use super::*;
 
-    fn choice_at(y: f64) -> Option<(Step, f64, f64)> {
+    /// The choice for the paper's disk on the default 100 mm plate, from
+    /// `rest` to `goal`, not at the goal yet and with μ confirmed.
+    fn choose_for(rest: &ObjectState, goal: &Goal) -> Option<(Step, f64, f64)> {
         let t = PredictiveTuning {
             plate_x: [0.0, 0.1],
             ..PredictiveTuning::default()
@@ -1115,11 +1117,14 @@ mod tests {
             tight: false,
             radius: 0.034,
         };
+        choose(rest, goal, &c, &t)
+    }
+
+    fn choice_at(y: f64) -> Option<(Step, f64, f64)> {
         // a large counter-clockwise turn whose goal lies far to −x: the spot
         // is as far to the fast (+y) side as it may be
         let rest = ObjectState::at_rest(0.05, y, 0.0);
-        let goal = Goal::from_mm_deg(27.0, 2.0, 145.0);
-        choose(&rest, &goal, &c, &t)
+        choose_for(&rest, &Goal::from_mm_deg(27.0, 2.0, 145.0))
     }
 
     /// x 52 → 81 mm and y 10 → −8 mm, heading done: the paper's disk would
@@ -1129,20 +1134,6 @@ mod tests {
     /// below the threshold, and x goes first as the speeds say.
     #[test]
     fn y_goes_first_where_the_goal_hangs_over_an_x_edge() {
-        let t = PredictiveTuning {
-            plate_x: [0.0, 0.1],
-            ..PredictiveTuning::default()
-        };
-        let tol = Tolerance::default();
-        let c = Choice {
-            tol: &tol,
-            axes: Axes::ALL,
-            aim: [t.aim_fraction, t.reenter_fraction],
-            was_done: false,
-            learning: false,
-            tight: false,
-            radius: 0.034,
-        };
         let rest = ObjectState::at_rest(0.052, 0.010, 2.0);
         let far = Goal {
             x: 0.081,
@@ -1150,13 +1141,13 @@ mod tests {
             theta: 2.0,
         };
         assert!(matches!(
-            choose(&rest, &far, &c, &t),
+            choose_for(&rest, &far),
             Some((Step::TranslateY, d, _)) if d == -1.0
         ));
         let near = Goal { x: 0.070, ..far };
         let rest = ObjectState::at_rest(0.041, 0.010, 2.0);
         assert!(matches!(
-            choose(&rest, &near, &c, &t),
+            choose_for(&rest, &near),
             Some((Step::TranslateX, d, _)) if d == 1.0
         ));
     }
