@@ -163,6 +163,26 @@ impl core::fmt::Debug for Scene {
     }
 }
 
+/// A reset's object pose, relative velocity and plate state are finite and sane.
+fn check_state(object: [f64; 3], velocity: [f64; 3], plate: &PlateState) -> Result<(), SimError> {
+    for (name, v) in [
+        ("velocity.vx", velocity[0]),
+        ("velocity.vy", velocity[1]),
+        ("velocity.omega", velocity[2]),
+    ] {
+        check(name, v, v.abs() < 1e3, "finite, |value| < 1000")?;
+    }
+    check_plate(plate)?;
+    for (name, v) in [
+        ("object.x", object[0]),
+        ("object.y", object[1]),
+        ("object.theta", object[2]),
+    ] {
+        check(name, v, v.abs() < 1e3, "finite, |value| < 1000")?;
+    }
+    Ok(())
+}
+
 fn plate_pose(x: f64, theta: f64) -> Pose {
     Pose::from_parts(Vector::new(x, 0.0, 0.0), Rotation::from_rotation_x(theta))
 }
@@ -287,6 +307,15 @@ impl Scene {
         plate: PlateState,
     ) -> Result<Scene, SimError> {
         params.validate()?;
+        check_state(object, [0.0; 3], &plate)?;
+        let mut scene = Scene::build(params, plate);
+        scene.place(object, [0.0; 3], plate);
+        Ok(scene)
+    }
+
+    /// A fresh world for validated `params`, the plate at `plate` and the
+    /// object not yet placed.
+    fn build(params: SceneParams, plate: PlateState) -> Scene {
         let mut world = PhysicsWorld::new();
         world.gravity = Vector::new(0.0, 0.0, -params.gravity);
         let ip = &mut world.integration_parameters;
@@ -358,7 +387,7 @@ impl Scene {
                     .insert_with_parent(c, object_body, &mut world.bodies),
             );
         }
-        let mut scene = Scene {
+        Scene {
             params,
             world,
             plate_body,
@@ -369,9 +398,7 @@ impl Scene {
             theta_unwrapped: 0.0,
             steps: 0,
             fell: false,
-        };
-        scene.reset(object, plate)?;
-        Ok(scene)
+        }
     }
 
     /// The parameters the scene was built from.
@@ -380,7 +407,9 @@ impl Scene {
     }
 
     /// Puts the object at `object` = (x, y, θ) in Σm at rest relative to the
-    /// plate, and the plate at `plate`; the step count restarts at 0.
+    /// plate, and the plate at `plate`; the step count restarts at 0. The
+    /// world is built afresh (no contact or warm-start state carries over),
+    /// so a run after a reset is the same bits as one on a new scene.
     ///
     /// # Errors
     /// [`SimError::InvalidParameter`] for a non-finite pose or plate state.
@@ -400,21 +429,14 @@ impl Scene {
         velocity: [f64; 3],
         plate: PlateState,
     ) -> Result<(), SimError> {
-        for (name, v) in [
-            ("velocity.vx", velocity[0]),
-            ("velocity.vy", velocity[1]),
-            ("velocity.omega", velocity[2]),
-        ] {
-            check(name, v, v.abs() < 1e3, "finite, |value| < 1000")?;
-        }
-        check_plate(&plate)?;
-        for (name, v) in [
-            ("object.x", object[0]),
-            ("object.y", object[1]),
-            ("object.theta", object[2]),
-        ] {
-            check(name, v, v.abs() < 1e3, "finite, |value| < 1000")?;
-        }
+        check_state(object, velocity, &plate)?;
+        *self = Scene::build(self.params.clone(), plate);
+        self.place(object, velocity, plate);
+        Ok(())
+    }
+
+    /// Places the object (checked by [`check_state`]) on the plate.
+    fn place(&mut self, object: [f64; 3], velocity: [f64; 3], plate: PlateState) {
         let pp = plate_pose(plate.x, plate.theta);
         self.world.bodies[self.plate_body].set_position(pp, true);
         let pos = Pose::from_parts(
@@ -440,7 +462,6 @@ impl Scene {
         self.theta_unwrapped = object[2];
         self.steps = 0;
         self.fell = false;
-        Ok(())
     }
 
     /// The plate's state now.

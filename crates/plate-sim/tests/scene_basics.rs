@@ -35,6 +35,34 @@ fn reruns_are_bit_identical() {
 }
 
 #[test]
+fn a_run_after_a_reset_is_the_same_bits_as_on_a_new_scene() {
+    // The UDP plant serves run after run on one scene: what a run did must
+    // not leak into the next (contacts, warm starts), or reruns of the
+    // same task differ.
+    let traj = paper_rotation();
+    let start = [0.05, 0.0, 0.0];
+    let run = |s: &mut Scene| {
+        let mut out = Vec::new();
+        for k in 0..60 {
+            let m = s.step_exact(&traj, k as f64 * 1e-3, 1e-3).unwrap();
+            out.extend([m.x, m.y, m.theta, m.vx, m.vy, m.omega].map(f64::to_bits));
+        }
+        out
+    };
+    let new_scene = || {
+        Case::paper_disk(start)
+            .scene(&Representation::default(), traj.state_at(0.0))
+            .unwrap()
+    };
+    let mut used = new_scene();
+    for k in 0..300 {
+        used.step_exact(&traj, k as f64 * 1e-3, 1e-3).unwrap();
+    }
+    used.reset(start, traj.state_at(0.0)).unwrap();
+    assert_eq!(run(&mut used), run(&mut new_scene()));
+}
+
+#[test]
 fn bad_inputs_are_rejected_with_what_is_allowed() {
     let mut p = params();
     p.mu = 0.0;
