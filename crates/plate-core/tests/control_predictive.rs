@@ -660,6 +660,44 @@ fn a_slide_braked_over_an_edge_keeps_its_support_at_a_higher_mu() {
     assert_within_limits(&r, &cp.limits);
 }
 
+/// A half turn from near the bar axis (x 43 → 22 mm, y 2 → −21 mm,
+/// 179° → 0°), planning 96 steps a tick. The first burst, started 0.8 mm
+/// off where it was planned, is faded out on a replay's warning; begun at
+/// the wrong phase of the tilt swing, the fade's ramp added its slope to
+/// the swing, tilted at 265 rad/s² where the burst's own peak was 190, and
+/// lifted the disk's edge for 13 ms. A fade now waits for a phase where it
+/// tilts no harder than the burst: nothing lifts, the goal is reached.
+#[test]
+fn a_faded_burst_tilts_no_harder_than_it_was_planned() {
+    let mp = ModelParams::paper_disk();
+    let cp = params(&mp, Axes::ALL, 2e-3, 3.0);
+    let tuning = PredictiveTuning {
+        steps_per_tick: 96,
+        ..PredictiveTuning::default()
+    };
+    let (r, ctrl) = run(
+        predictive_tuned(&mp, cp, tuning),
+        &mp,
+        0.6,
+        (43.43217804837221, 2.2545513068666923, 179.3405769016855),
+        (21.87415997524171, -20.72744657838759, -0.1700842321849052),
+        1258,
+        10_000,
+    );
+    let AnyController::Predictive(p) = &ctrl else {
+        unreachable!()
+    };
+    assert!(
+        p.faded_bursts() >= 1,
+        "no burst was faded: the case is not tested"
+    );
+    let lifted = r.events.iter().find(|e| e.kind == EventKind::LiftOff);
+    assert!(lifted.is_none(), "lift-off: {lifted:?}");
+    assert!(!r.has(EventKind::Fell));
+    assert!(r.settled_tick.is_some(), "never settled");
+    assert_within_limits(&r, &cp.limits);
+}
+
 /// x 28 → 81 mm, y 11 → −8 mm, 150° → 136°: at the goal the disk hangs
 /// 15 mm over the plate's far x edge. Moved there first, its y-slides found
 /// no safe strength and its creeps stalled: not settled in 10 s. The y move

@@ -1080,29 +1080,29 @@ mod tests {
     #[test]
     fn the_mu_prior_is_the_controllers_unless_given_and_predictive_only() {
         let d = plate_core::control::PredictiveTuning::default();
-        let c = with("steps_per_tick = 48 ", "steps_per_tick = 48 ").unwrap();
+        let c = with("steps_per_tick = 96 ", "steps_per_tick = 96 ").unwrap();
         assert_eq!(
             c.controller,
             ControllerKind::Predictive {
-                steps_per_tick: 48,
+                steps_per_tick: 96,
                 mu_band_initial: d.mu_band_initial
             }
         );
         let c = with(
-            "steps_per_tick = 48 ",
-            "steps_per_tick = 48\nmu_band_initial = 0.06 ",
+            "steps_per_tick = 96 ",
+            "steps_per_tick = 96\nmu_band_initial = 0.06 ",
         )
         .unwrap();
         assert_eq!(
             c.controller,
             ControllerKind::Predictive {
-                steps_per_tick: 48,
+                steps_per_tick: 96,
                 mu_band_initial: 0.06
             }
         );
         let paper = PAPER
             .replacen("kind = \"predictive\"", "kind = \"paper\"", 1)
-            .replacen("steps_per_tick = 48 ", "mu_band_initial = 0.06 ", 1);
+            .replacen("steps_per_tick = 96 ", "mu_band_initial = 0.06 ", 1);
         let e = Config::parse(&paper, "t.toml")
             .unwrap()
             .to_run()

@@ -82,7 +82,7 @@ fn bad_configs_exit_2_with_the_right_message() {
             &["controller.kind", "\"mpc\"", "\"predictive\" or \"paper\""],
         ),
         (
-            "steps_per_tick = 48",
+            "steps_per_tick = 96",
             "steps_per_tick = 0",
             &["controller.steps_per_tick", "0", "between 1 and 1000"],
         ),
@@ -95,8 +95,8 @@ fn bad_configs_exit_2_with_the_right_message() {
             ],
         ),
         (
-            "steps_per_tick = 48",
-            "steps_per_tick = 48\nmu_band_initial = 0.95",
+            "steps_per_tick = 96",
+            "steps_per_tick = 96\nmu_band_initial = 0.95",
             &["controller.mu_band_initial", "0.95", "below 0.9"],
         ),
         // The controller cannot make the object slide along x with |X''| <= 3 m/s^2 < mu g.

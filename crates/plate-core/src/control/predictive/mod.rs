@@ -99,7 +99,7 @@ use segments::SegmentCtx;
 /// closed-loop tests on the paper's disk were run with.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PredictiveTuning {
-    /// Model steps of planning per tick (default 48, range 1..=1000): the
+    /// Model steps of planning per tick (default 96, range 1..=1000): the
     /// budget of the planning each update leaves for
     /// [`PredictiveController::think`] (about 1 µs a step for the paper's
     /// disk).
@@ -214,7 +214,7 @@ pub struct PredictiveTuning {
 impl Default for PredictiveTuning {
     fn default() -> Self {
         PredictiveTuning {
-            steps_per_tick: 48,
+            steps_per_tick: 96,
             rot_frequency: 5.0,
             rot_x_amplitude: 0.0145,
             rot_theta_max: 14.0_f64.to_radians(),
@@ -470,6 +470,29 @@ const FIT_SPAN: f64 = 0.5;
 /// The narrowest band a fit over an x-slide leaves (relative half-width).
 const X_FIT_BAND: f64 = 0.25;
 
+/// How much harder than the burst's own peak a fade may tilt: 10 % more
+/// Θ̈ takes about 7 % of g from the disk's far edge at the paper's burst,
+/// inside the 10 % least support a plan keeps.
+const FADE_TILT_SLACK: f64 = 1.1;
+
+/// The largest |Θ̈| of a burst's flat part (|A| (2πf)²) and of its
+/// ramp-down, sampled; unbounded for a cycle that is not a burst.
+fn peak_tilt_accel(c: &Cycle, dt: f64) -> f64 {
+    let crate::control::profile::AxisProfile::Burst(th) = c.theta else {
+        return f64::INFINITY;
+    };
+    let w = 2.0 * core::f64::consts::PI * th.frequency;
+    let flat = if th.flat > 0.0 {
+        abs(th.amplitude) * w * w
+    } else {
+        0.0
+    };
+    let from = libm::floor((th.ramp + th.flat) / dt) as u64;
+    (from..=c.motion_ticks)
+        .map(|j| abs(c.sample(j, dt).theta_ddot))
+        .fold(flat, f64::max)
+}
+
 /// Stalled segments in a row after which an error inside the tolerance is accepted.
 const STALLS_TO_RELAX: u32 = 2;
 
@@ -527,6 +550,9 @@ struct Running {
     start: ObjectState,
     /// The change of the driven coordinate the plan predicted.
     expected: f64,
+    /// The largest |Θ̈| of the planned motion's flat part and ramp-down
+    /// (what the plan's rollouts showed safe) \[rad/s²\].
+    peak_tilt_accel: f64,
 }
 
 /// The model-predictive goal-set controller (see the module docs). Same
@@ -550,6 +576,9 @@ pub struct PredictiveController {
     /// The last update left the running burst's replay a share of the
     /// planning.
     pending_watch: bool,
+    /// A fade of the running burst waits for a gentle phase (see
+    /// [`PredictiveController::fade`]); it is tried again each tick.
+    fade_wanted: bool,
     faded: u32,
     guard: SlideGuard,
     guard_ctx: GuardCtx,
@@ -648,6 +677,7 @@ impl PredictiveController {
             watch: None,
             pending_watch: false,
             faded: 0,
+            fade_wanted: false,
             planner,
             region: reachable(&params),
             params,
@@ -1025,9 +1055,17 @@ impl PredictiveController {
         let ch = &self.checks;
         let feasible =
             (k..=c.motion_ticks).all(|j| ch.limits.brakeable(&c.sample(j, dt), ch.brake));
-        if !feasible {
+        // a ramp-down started at the wrong phase of the tilt swing adds its
+        // window's slope to the swing: up to half again the Θ̈ the plan
+        // checked, enough to lift a disk whose edge it had kept supported.
+        // Such a fade waits for a phase where it tilts no harder.
+        let gentle = (k..=c.motion_ticks)
+            .all(|j| abs(c.sample(j, dt).theta_ddot) <= FADE_TILT_SLACK * r.peak_tilt_accel);
+        if !feasible || !gentle {
+            self.fade_wanted = feasible;
             return;
         }
+        self.fade_wanted = false;
         self.faded += 1;
         self.running = Some(Running { cycle: c, ..r });
         self.start_job(Some((c, k - 1)));
@@ -1121,6 +1159,7 @@ impl PredictiveController {
             start_tick: tick,
             start: *s,
             expected,
+            peak_tilt_accel: peak_tilt_accel(&plan.cycle, self.params.dt),
         });
         self.segments += 1;
         if plan.cycle.step == Step::Rotate {
@@ -1302,7 +1341,7 @@ impl PredictiveController {
                 // left it)
                 if r.cycle.step == Step::Rotate
                     && self.running.is_some_and(|q| q.cycle == r.cycle)
-                    && self.job.is_some_and(|j| j.prefix_unsafe)
+                    && (self.fade_wanted || self.job.is_some_and(|j| j.prefix_unsafe))
                 {
                     self.fade(r, k);
                 }
@@ -1311,6 +1350,7 @@ impl PredictiveController {
             }
             self.running = None;
             self.watch = None;
+            self.fade_wanted = false;
             self.guard.stop();
             self.count_stall(&r);
             let placed = self.fit_mu(r.cycle.step);
