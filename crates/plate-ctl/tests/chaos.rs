@@ -72,14 +72,11 @@ fn chaos_run(dir: &Path, faults: Faults, plant_timeout_ms: f64) -> Outcome {
     let text = std::fs::read_to_string(&cfg).unwrap();
     let timeout = format!("plant_timeout_ms = {PLANT_TIMEOUT_MS:.1}");
     assert!(text.contains(&timeout), "paper.toml has no `{timeout}`");
-    let text = text
-        .replacen("kind = \"predictive\"", "kind = \"paper\"", 1)
-        .replacen("steps_per_tick = 48", "", 1)
-        .replacen(
-            &timeout,
-            &format!("plant_timeout_ms = {plant_timeout_ms:.1}"),
-            1,
-        );
+    let text = as_paper_scheme(&text).replacen(
+        &timeout,
+        &format!("plant_timeout_ms = {plant_timeout_ms:.1}"),
+        1,
+    );
     std::fs::write(&cfg, text).unwrap();
     let log_path = dir.join("chaos.mcap");
     let url = format!("udp://127.0.0.1:{}", proxy.port);

@@ -37,10 +37,11 @@ fn key(hex: &str) -> Key {
 fn keyed_config(dir: &Path, hex: Option<&str>) -> PathBuf {
     // The paper's scheme, as in the chaos tests: these are link tests, and its
     // lighter ticks leave the 2-core machine's other core to the plant.
-    let mut text = paper_text()
-        .replacen("reply_wait_us = 600.0", "reply_wait_us = 900.0", 1)
-        .replacen("kind = \"predictive\"", "kind = \"paper\"", 1)
-        .replacen("steps_per_tick = 48", "", 1);
+    let mut text = as_paper_scheme(&paper_text()).replacen(
+        "reply_wait_us = 600.0",
+        "reply_wait_us = 900.0",
+        1,
+    );
     if let Some(h) = hex {
         std::fs::write(dir.join("plant.key"), format!("{h}\n")).unwrap();
         text.push_str("\n[link]\nkey_file = \"plant.key\"\n");

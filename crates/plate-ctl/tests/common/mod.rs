@@ -18,6 +18,20 @@ pub fn paper_text() -> String {
     std::fs::read_to_string(paper_config()).unwrap()
 }
 
+/// A config text switched to the paper's scheme: `kind = "paper"`, and the
+/// predictive controller's planning budget (which the scheme refuses) dropped.
+pub fn as_paper_scheme(text: &str) -> String {
+    assert!(
+        text.contains("kind = \"predictive\""),
+        "no predictive kind to switch"
+    );
+    text.lines()
+        .filter(|l| !l.starts_with("steps_per_tick"))
+        .map(|l| format!("{l}\n"))
+        .collect::<String>()
+        .replacen("kind = \"predictive\"", "kind = \"paper\"", 1)
+}
+
 /// Writes a config (the paper's with `from` replaced by `to`) into `dir`.
 pub fn config_with(dir: &Path, name: &str, from: &str, to: &str) -> PathBuf {
     let text = paper_text();
