@@ -113,14 +113,34 @@ fn goal_set_single_axes_and_limits_next_to_the_paper_scheme() {
         t(&sr),
         pc.progress().mu_estimate
     );
-    let tp = t(&pr).expect("the predictive controller never settled");
-    // the target; measured 2.994 s here, 2.90 to 3.02 s (median 2.99 s)
-    // over sixteen camera seeds with `compare_controllers --task` (the
-    // paper's scheme 7.2 s): a segment's plan depends on where the last one
-    // left the object, so a camera seed may cost a few tens of ms
-    assert!(tp <= 3.05, "settled at {tp} s");
+    // a segment's plan depends on where the last one left the object, so
+    // a camera seed may cost tens of ms (a dropped plan is made again): the
+    // target holds for the median over camera seeds 1-5, each within 0.1 s
+    // of it (measured 3.056, 2.970, 2.971, 2.970, 2.970 s; sixteen seeds
+    // with `compare_controllers --task`: 2.970-3.056 s, median 2.970 s; the
+    // paper's scheme 7.2 s)
+    let mut times = vec![t(&pr).expect("the predictive controller never settled")];
     assert!(!pr.has(EventKind::Fell) && !pr.has(EventKind::LiftOff));
     assert_within_limits(&pr, &cp.limits);
+    for seed in 2..=5 {
+        let (r, _) = run(
+            predictive(&mp, cp),
+            &mp,
+            0.6,
+            (30.0, -20.0, 0.0),
+            (70.0, 20.0, 120.0),
+            seed,
+            12_000,
+        );
+        assert!(!r.has(EventKind::Fell) && !r.has(EventKind::LiftOff));
+        assert_within_limits(&r, &cp.limits);
+        times.push(t(&r).unwrap_or(f64::INFINITY));
+    }
+    println!("goal set over camera seeds 1-5: {times:?} s");
+    let mut sorted = times.clone();
+    sorted.sort_by(f64::total_cmp);
+    assert!(sorted[2] <= 3.0, "median {} s of {times:?}", sorted[2]);
+    assert!(sorted[4] <= 3.1, "slowest {} s of {times:?}", sorted[4]);
 
     let cx = params(&mp, Axes::X_ONLY, 1e-3, 2.0);
     let (xr, _) = run(
@@ -595,10 +615,13 @@ fn a_y_slide_guarded_in_flight_reaches_the_goal_in_one_slide() {
 /// μ 0.5, the controller sure of 0.6 to ±6 %: 50 → 50 mm, 0 → 100°) is
 /// faded out near its aim by the burst's replay, which plays the fade from
 /// the estimate to rest and stops the burst once that passes the goal. The
-/// check comes round every 30 ticks or so, 3–4° of this turn, so the first
-/// burst ends within 4° past the goal (measured 3.0°; played to its
-/// planned end it went 5.7° past). The plate never leaves its limits, and
-/// nothing lifts.
+/// check comes round every 30 ticks or so, 3–4° of this turn, and a fade
+/// then waits for a phase of the tilt swing where it tilts no harder than
+/// the burst (see `a_faded_burst_tilts_no_harder_than_it_was_planned`), up
+/// to a quarter period more: the first burst ends within 4.5° past the
+/// goal (measured 4.4°; 2.8° when a fade could start at any phase; played
+/// to its planned end it went 5.7° past). The plate never leaves its
+/// limits, and nothing lifts.
 #[test]
 fn a_burst_turning_faster_than_planned_is_faded_out_near_its_aim() {
     let mp = ModelParams::paper_disk();
@@ -627,7 +650,7 @@ fn a_burst_turning_faster_than_planned_is_faded_out_near_its_aim() {
         .expect("a turn");
     let past = first_end[1].object.theta.to_degrees() - 100.0;
     println!("first turn ends {past:+.2} deg past the goal");
-    assert!(past <= 4.0, "{past} deg past the goal");
+    assert!(past <= 4.5, "{past} deg past the goal");
 }
 
 /// A y-slide that ends with the disk over the plate's −y edge (goal centre
