@@ -51,7 +51,7 @@ def test_plant_mu_never_reaches_the_feasibility_check() -> None:
 
 def test_tuning_defaults_and_overrides() -> None:
     d = hp.tuning_defaults("predictive")
-    assert d["steps_per_tick"] == 48 and d["fault_decel_fraction"] == 0.9
+    assert d["steps_per_tick"] == 96 and d["fault_decel_fraction"] == 0.9
     assert "gain" in hp.tuning_defaults("paper")
     r = hp.run(MODEL, GOAL, START, duration=0.3, controller="predictive", tuning={"steps_per_tick": 32})
     assert r.ticks == 300
