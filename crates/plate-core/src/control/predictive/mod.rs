@@ -1053,14 +1053,19 @@ impl PredictiveController {
             return;
         };
         let ch = &self.checks;
-        let feasible =
-            (k..=c.motion_ticks).all(|j| ch.limits.brakeable(&c.sample(j, dt), ch.brake));
         // a ramp-down started at the wrong phase of the tilt swing adds its
         // window's slope to the swing: up to half again the Θ̈ the plan
         // checked, enough to lift a disk whose edge it had kept supported.
         // Such a fade waits for a phase where it tilts no harder.
-        let gentle = (k..=c.motion_ticks)
-            .all(|j| abs(c.sample(j, dt).theta_ddot) <= FADE_TILT_SLACK * r.peak_tilt_accel);
+        let (mut feasible, mut gentle) = (true, true);
+        for j in k..=c.motion_ticks {
+            let sp = c.sample(j, dt);
+            feasible &= ch.limits.brakeable(&sp, ch.brake);
+            gentle &= abs(sp.theta_ddot) <= FADE_TILT_SLACK * r.peak_tilt_accel;
+            if !feasible && !gentle {
+                break;
+            }
+        }
         if !feasible || !gentle {
             self.fade_wanted = feasible;
             return;
