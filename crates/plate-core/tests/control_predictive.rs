@@ -84,6 +84,16 @@ fn assert_within_limits(r: &RunResult, l: &ActuatorLimits) {
     }
 }
 
+/// The run settled with nothing lifted (the first lift-off shown), nothing
+/// fallen, and every set-point inside the limits.
+fn assert_settled_safely(r: &RunResult, l: &ActuatorLimits) {
+    let lifted = r.events.iter().find(|e| e.kind == EventKind::LiftOff);
+    assert!(lifted.is_none(), "lift-off: {lifted:?}");
+    assert!(!r.has(EventKind::Fell));
+    assert!(r.settled_tick.is_some(), "never settled");
+    assert_within_limits(r, l);
+}
+
 #[test]
 fn goal_set_single_axes_and_limits_next_to_the_paper_scheme() {
     let mp = ModelParams::paper_disk();
@@ -676,11 +686,7 @@ fn a_slide_braked_over_an_edge_keeps_its_support_at_a_higher_mu() {
         1625,
         15_000,
     );
-    let lifted = r.events.iter().find(|e| e.kind == EventKind::LiftOff);
-    assert!(lifted.is_none(), "lift-off: {lifted:?}");
-    assert!(!r.has(EventKind::Fell));
-    assert!(r.settled_tick.is_some(), "never settled");
-    assert_within_limits(&r, &cp.limits);
+    assert_settled_safely(&r, &cp.limits);
 }
 
 /// A half turn from near the bar axis (x 43 → 22 mm, y 2 → −21 mm,
@@ -714,11 +720,7 @@ fn a_faded_burst_tilts_no_harder_than_it_was_planned() {
         p.faded_bursts() >= 1,
         "no burst was faded: the case is not tested"
     );
-    let lifted = r.events.iter().find(|e| e.kind == EventKind::LiftOff);
-    assert!(lifted.is_none(), "lift-off: {lifted:?}");
-    assert!(!r.has(EventKind::Fell));
-    assert!(r.settled_tick.is_some(), "never settled");
-    assert_within_limits(&r, &cp.limits);
+    assert_settled_safely(&r, &cp.limits);
 }
 
 /// x 28 → 81 mm, y 11 → −8 mm, 150° → 136°: at the goal the disk hangs
