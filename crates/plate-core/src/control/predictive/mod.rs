@@ -195,7 +195,8 @@ pub struct PredictiveTuning {
     /// `reenter_fraction`.
     pub aim_fraction: f64,
     /// Once at the goal, only an error beyond this fraction restarts (default
-    /// 0.8, range [aim_fraction, 1]).
+    /// 0.8, range [aim_fraction, 1]); a turn, only one beyond the whole
+    /// tolerance.
     pub reenter_fraction: f64,
     /// What an x-slide does per second \[m/s\], for choosing which translation
     /// goes first (default 0.08, range (0, 10]).

@@ -939,17 +939,31 @@ impl Choice<'_> {
             self.aim[0]
         }
     }
+
+    /// The fraction of the angle tolerance a heading error must exceed to
+    /// start a turn: the re-entry fraction on the way (the heading a turn
+    /// would be accepted at once done), and once at the goal the whole
+    /// tolerance. Without that gap, a heading that ended just inside the
+    /// threshold restarts a turn on the estimate's noise alone, and a turn
+    /// swings the object along x.
+    fn turn_fraction(&self) -> f64 {
+        if self.was_done {
+            self.aim[1].max(1.0)
+        } else {
+            self.aim[1]
+        }
+    }
 }
 
-/// Whether the heading at `rest` needs a turn: its error exceeds the
-/// re-entry fraction of the tolerance, before the goal is reached as after.
-/// A turn swings the object along x, so a heading that would be accepted
-/// once done is left as it is (x and y start at the aim fraction). A heading
+/// Whether the heading at `rest` needs a turn: its error exceeds
+/// [`Choice::turn_fraction`] of the tolerance. A turn swings the object
+/// along x, so a heading that would be accepted once done is left as it is
+/// (x and y start at the aim fraction). A heading
 /// inside the tolerance is not worth the trip to the close spot that a turn
 /// where the object is could not do without.
 fn needs_turn(rest: &ObjectState, goal: &Goal, c: &Choice) -> bool {
     let e = abs(wrap_angle(goal.theta - rest.theta));
-    c.axes.theta && e > c.aim[1] * c.tol.angle && !(c.tight && e <= c.tol.angle)
+    c.axes.theta && e > c.turn_fraction() * c.tol.angle && !(c.tight && e <= c.tol.angle)
 }
 
 /// A rotation burst's drift along x (towards +x) per radian turned, with
@@ -1103,6 +1117,11 @@ mod tests {
     /// The choice for the paper's disk on the default 100 mm plate, from
     /// `rest` to `goal`, not at the goal yet and with μ confirmed.
     fn choose_for(rest: &ObjectState, goal: &Goal) -> Option<(Step, f64, f64)> {
+        choose_with(rest, goal, false)
+    }
+
+    /// The same, `was_done` telling whether the goal had been reached.
+    fn choose_with(rest: &ObjectState, goal: &Goal, was_done: bool) -> Option<(Step, f64, f64)> {
         let t = PredictiveTuning {
             plate_x: [0.0, 0.1],
             ..PredictiveTuning::default()
@@ -1112,12 +1131,50 @@ mod tests {
             tol: &tol,
             axes: Axes::ALL,
             aim: [t.aim_fraction, t.reenter_fraction],
-            was_done: false,
+            was_done,
             learning: false,
             tight: false,
             radius: 0.034,
         };
         choose(rest, goal, &c, &t)
+    }
+
+    /// The heading has a gap between starting a turn and restarting one:
+    /// on the way, an error beyond 0.8 of the tolerance turns; once at the
+    /// goal, only one beyond the whole tolerance does. At the default 2°
+    /// controller tolerance, a 1.8° error turns on the way and is accepted
+    /// once done (without the gap, the estimate's 0.3° camera noise around
+    /// a 1.6° error restarted a turn that slid the disk 6 mm along x on
+    /// rapier); 2.2° turns either way.
+    #[test]
+    fn a_heading_accepted_at_the_goal_is_not_turned_again_on_noise() {
+        let goal = Goal::from_mm_deg(70.0, 20.0, 120.0);
+        let at = |err_deg: f64| ObjectState::at_rest(0.070, 0.020, (120.0 + err_deg).to_radians());
+        for err in [1.8, -1.8] {
+            assert!(matches!(
+                choose_with(&at(err), &goal, false),
+                Some((Step::Rotate, ..))
+            ));
+            assert_eq!(
+                choose_with(&at(err), &goal, true),
+                None,
+                "{err} deg once done"
+            );
+        }
+        for err in [2.2, -2.2] {
+            assert!(matches!(
+                choose_with(&at(err), &goal, true),
+                Some((Step::Rotate, ..))
+            ));
+        }
+        // x and y keep their own gap: 0.6 mm is left once done (the re-entry
+        // 0.8 mm), chased on the way (the entry 0.5 mm)
+        let off = ObjectState::at_rest(0.0706, 0.020, 120f64.to_radians());
+        assert!(matches!(
+            choose_with(&off, &goal, false),
+            Some((Step::TranslateX, ..))
+        ));
+        assert_eq!(choose_with(&off, &goal, true), None);
     }
 
     fn choice_at(y: f64) -> Option<(Step, f64, f64)> {
