@@ -244,6 +244,50 @@ struct Args {
     /// warrants a narrower one).
     #[arg(long, value_name = "REL")]
     prior_band: Option<f64>,
+    /// Print the seeded pairs (start, goal, plant μ, camera seed; one line
+    /// each, mm and degrees) instead of running them.
+    #[arg(long, conflicts_with = "task")]
+    print_tasks: bool,
+}
+
+/// A start pose, a goal pose (mm, mm, deg) and the plant's μ.
+type Task = ((f64, f64, f64), (f64, f64, f64), f64);
+
+/// `n` seeded start/goal pairs, uniform over the reachable region and
+/// accepted by the paper scheme's goal check, each with its plant μ (drawn
+/// from `mu_band` when one is given).
+fn draw_tasks(
+    n: usize,
+    seed: u64,
+    mu_band: Option<(f64, f64)>,
+    base: &Setup,
+) -> Result<Vec<Task>, String> {
+    let AnyController::Paper(probe) = controller(Kind::Paper, base)? else {
+        unreachable!("controller(Paper) builds the paper's scheme")
+    };
+    let (x_lo, x_hi, y_lo, y_hi) = probe.reachable_region();
+    let mut rng = Rng::new(seed);
+    let mut tasks = Vec::new();
+    for _ in 0..n {
+        let mut pose = || loop {
+            let p = (
+                (x_lo + (x_hi - x_lo) * rng.uniform()) * 1e3,
+                (y_lo + (y_hi - y_lo) * rng.uniform()) * 1e3,
+                -180.0 + 360.0 * rng.uniform(),
+            );
+            if probe.check_goal(&Goal::from_mm_deg(p.0, p.1, p.2)).is_ok() {
+                break p;
+            }
+        };
+        let s = pose();
+        let g = pose();
+        let mu = match mu_band {
+            Some((lo, hi)) => lo + (hi - lo) * rng.uniform(),
+            None => base.model.object.mu,
+        };
+        tasks.push((s, g, mu));
+    }
+    Ok(tasks)
 }
 
 fn main() -> ExitCode {
@@ -295,6 +339,26 @@ fn compare(args: &Args) -> Result<(), String> {
     };
     // bad tuning is reported before any run
     controller(Kind::Predictive, &base)?;
+    if args.print_tasks {
+        // one line a pair, for running the same pairs on another plant
+        println!("# pair x_mm y_mm theta_deg xg_mm yg_mm thetag_deg mu camera_seed");
+        for (k, (s, g, mu)) in draw_tasks(args.pairs, args.seed, mu_band, &base)?
+            .iter()
+            .enumerate()
+        {
+            println!(
+                "{k} {:.3} {:.3} {:.3} {:.3} {:.3} {:.3} {mu:.4} {}",
+                s.0,
+                s.1,
+                s.2,
+                g.0,
+                g.1,
+                g.2,
+                1000 + k
+            );
+        }
+        return Ok(());
+    }
     if let Some(v) = args.task.as_deref() {
         let setup = Setup {
             sensor: SensorParams {
@@ -409,31 +473,7 @@ fn compare(args: &Args) -> Result<(), String> {
     if args.pairs == 0 {
         return Ok(());
     }
-    let AnyController::Paper(probe) = controller(Kind::Paper, &base)? else {
-        unreachable!("controller(Paper) builds the paper's scheme")
-    };
-    let (x_lo, x_hi, y_lo, y_hi) = probe.reachable_region();
-    let mut rng = Rng::new(args.seed);
-    let mut tasks = Vec::new();
-    for _ in 0..args.pairs {
-        let mut pose = || loop {
-            let p = (
-                (x_lo + (x_hi - x_lo) * rng.uniform()) * 1e3,
-                (y_lo + (y_hi - y_lo) * rng.uniform()) * 1e3,
-                -180.0 + 360.0 * rng.uniform(),
-            );
-            if probe.check_goal(&Goal::from_mm_deg(p.0, p.1, p.2)).is_ok() {
-                break p;
-            }
-        };
-        let s = pose();
-        let g = pose();
-        let mu = match mu_band {
-            Some((lo, hi)) => lo + (hi - lo) * rng.uniform(),
-            None => model.object.mu,
-        };
-        tasks.push((s, g, mu));
-    }
+    let tasks = draw_tasks(args.pairs, args.seed, mu_band, &base)?;
     let horizon = if mu_band.is_some() { 15.0 } else { 10.0 };
     for &kind in &kinds {
         let name = kind.name();

@@ -465,7 +465,7 @@ pub fn format_summary(s: &SummaryMsg) -> String {
     format!(
         "result: {reached}{first}; run ended: {}\n\
          time: {:.3} s simulated, {:.3} s wall, {ticks} ticks\n\
-         final error: x {:+.2} mm, y {:+.2} mm, theta {:+.2} deg\n\
+         final error: x {:+.2} mm, y {:+.2} mm, theta {:+.2} deg; lift-off ticks: {}\n\
          deadline misses (> 0.5 ms late): {} ({:.3} %), overruns: {}, skipped deadlines: {}\n\
          wake-up jitter: p50 {}, p99 {}, p99.9 {}, max {}\n\
          tick compute: p50 {}, p99 {}, p99.9 {}, max {}\n\
@@ -477,6 +477,7 @@ pub fn format_summary(s: &SummaryMsg) -> String {
         s.final_err_x_m * 1e3,
         s.final_err_y_m * 1e3,
         s.final_err_theta_rad.to_degrees(),
+        s.lift_off_ticks,
         s.misses,
         100.0 * s.misses as f64 / ticks.max(1) as f64,
         s.overruns,

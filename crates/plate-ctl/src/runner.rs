@@ -30,9 +30,9 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{SyncSender, TrySendError};
 use std::time::Duration;
 
-use plate_core::PlateState;
 use plate_core::control::{ActuatorLimits, Observation, Sensor};
 use plate_core::math::wrap_angle;
+use plate_core::{ContactStatus, PlateState};
 use plate_log::SummaryMsg;
 
 use crate::control::{ControlLaw, Status};
@@ -120,6 +120,9 @@ pub enum Event {
     },
     /// The plant reports that the object fell off the plate.
     Fell,
+    /// The plant reports the object lifting off the plate (part of its
+    /// contact lost): logged at the first such tick, all of them counted.
+    LiftOff,
     /// The goal was first reached (true pose if known, else observed).
     GoalReached,
     /// SIGINT arrived.
@@ -138,6 +141,7 @@ impl Event {
             Event::ControllerFault { .. } => ("error", "fault"),
             Event::Clamped { .. } => ("warn", "clamped"),
             Event::Fell => ("error", "fell"),
+            Event::LiftOff => ("error", "lift_off"),
             Event::GoalReached => ("info", "goal_reached"),
             Event::Sigint => ("warn", "sigint"),
         }
@@ -168,6 +172,7 @@ impl Event {
                 )
             }
             Event::Fell => "the object's centre of mass left the plate".into(),
+            Event::LiftOff => "the object lost (part of) its contact with the plate".into(),
             Event::GoalReached => "goal reached within tolerance".into(),
             Event::Sigint => "SIGINT: ending the run".into(),
         }
@@ -332,7 +337,7 @@ pub fn run_loop(
     let mut meas_stale = false;
 
     let (mut misses, mut overruns, mut skipped_total) = (0u64, 0u64, 0u64);
-    let (mut missed_replies, mut clamped_ticks) = (0u64, 0u64);
+    let (mut missed_replies, mut clamped_ticks, mut lift_off_ticks) = (0u64, 0u64, 0u64);
     let mut silent_ticks = 0u64;
     let mut safe = false;
     let mut done_run = 0u64;
@@ -403,6 +408,12 @@ pub fn run_loop(
         }
         if let Some(t) = truth {
             final_pose = [t.state.x, t.state.y, t.state.theta];
+            if t.contact == Some(ContactStatus::LiftOff) {
+                if lift_off_ticks == 0 {
+                    out.send(LogRecord::Event(tick, Event::LiftOff));
+                }
+                lift_off_ticks += 1;
+            }
             if t.fell {
                 // The centre of mass left the plate: nothing left to control.
                 out.send(LogRecord::Event(tick, Event::Fell));
@@ -595,6 +606,7 @@ pub fn run_loop(
         dropped: out.dropped,
         plant_missed_replies: missed_replies,
         clamped_ticks,
+        lift_off_ticks,
     };
     Ok(LoopResult {
         end,

@@ -26,15 +26,17 @@ use plate_wire::{Command, ObjectPose, PlateSample, Reply};
 /// actuators (what the built-in plant does), answering at most
 /// `answer_setpoints` SetPoint commands.
 fn spawn_plant(answer_setpoints: u64) -> (u16, Arc<AtomicBool>, std::thread::JoinHandle<()>) {
-    spawn_plant_opts(answer_setpoints, u64::MAX, u64::MAX)
+    spawn_plant_opts(answer_setpoints, u64::MAX, u64::MAX, 0..0)
 }
 
 /// As [`spawn_plant`], and reporting the object fallen from step `fell_at`
-/// on, and its own watchdog as having taken over from step `watchdog_at` on.
+/// on, its own watchdog as having taken over from step `watchdog_at` on,
+/// and the object lifting off at the steps in `lift_off`.
 fn spawn_plant_opts(
     answer_setpoints: u64,
     fell_at: u64,
     watchdog_at: u64,
+    lift_off: std::ops::Range<u64>,
 ) -> (u16, Arc<AtomicBool>, std::thread::JoinHandle<()>) {
     let sock = UdpSocket::bind("127.0.0.1:0").unwrap();
     let port = sock.local_addr().unwrap().port();
@@ -88,7 +90,7 @@ fn spawn_plant_opts(
                 },
                 object_pose_valid: true,
                 fell: tick >= fell_at,
-                lift_off: false,
+                lift_off: lift_off.contains(&tick),
                 watchdog: tick >= watchdog_at,
             };
             sock.send_to(&reply.encode().unwrap(), from).unwrap();
@@ -283,7 +285,7 @@ fn no_plant_at_all_is_a_clear_error() {
 fn a_fallen_object_ends_the_run() {
     let _serial = serial();
     let dir = tempfile::tempdir().unwrap();
-    let (port, stop, h) = spawn_plant_opts(u64::MAX, 700, u64::MAX);
+    let (port, stop, h) = spawn_plant_opts(u64::MAX, 700, u64::MAX, 0..0);
     let log_path = dir.path().join("fell.mcap");
     let plant = format!("udp://127.0.0.1:{port}");
     let cfg = paper_config();
@@ -320,11 +322,52 @@ fn a_fallen_object_ends_the_run() {
     assert_eq!(ev.u64("tick").unwrap()[i], 700);
 }
 
+/// A lift-off the plant reports is counted tick by tick (the summary, its
+/// printed line) and logged as an event at its first tick; it does not end
+/// the run, which still reaches the goal (the report does not move the
+/// in-test plant's object).
+#[test]
+fn a_lift_off_the_plant_reports_is_counted_and_logged() {
+    let _serial = serial();
+    let dir = tempfile::tempdir().unwrap();
+    let (port, stop, h) = spawn_plant_opts(u64::MAX, u64::MAX, u64::MAX, 500..520);
+    let log_path = dir.path().join("lift.mcap");
+    let plant = format!("udp://127.0.0.1:{port}");
+    let o = run(&[
+        "run",
+        "--config",
+        s(&paper_config()),
+        "--log",
+        s(&log_path),
+        "--fast",
+        "--quiet",
+        "--plant",
+        &plant,
+    ]);
+    let (out, err) = texts(&o);
+    stop.store(true, Ordering::Relaxed);
+    h.join().unwrap();
+    assert_eq!(o.status.code(), Some(0), "{out}\n{err}");
+    assert!(out.contains("; lift-off ticks: 20\n"), "{out}");
+    let sum: SummaryMsg = read_messages(&log_path).unwrap().remove(0);
+    assert_eq!(sum.lift_off_ticks, 20);
+    let log = read_log(&log_path).unwrap();
+    let ev = log.channel("/events").unwrap();
+    let kinds = ev.text("kind").unwrap();
+    let i = kinds
+        .iter()
+        .position(|k| k == "lift_off")
+        .expect("no lift_off event");
+    assert_eq!(kinds.iter().filter(|k| *k == "lift_off").count(), 1);
+    // the reply to command 499 is plant step 500, the first flagged
+    assert_eq!(ev.u64("tick").unwrap()[i], 500);
+}
+
 #[test]
 fn a_plant_whose_watchdog_took_over_is_not_followed() {
     let _serial = serial();
     let dir = tempfile::tempdir().unwrap();
-    let (port, stop, h) = spawn_plant_opts(u64::MAX, u64::MAX, 600);
+    let (port, stop, h) = spawn_plant_opts(u64::MAX, u64::MAX, 600, 0..0);
     let log_path = dir.path().join("watchdog.mcap");
     let plant = format!("udp://127.0.0.1:{port}");
     let o = run(&[

@@ -593,6 +593,7 @@ json_message! {
         dropped: U64, "-", "log records dropped (queue full), all kinds";
         plant_missed_replies: U64, "-", "ticks without a fresh plant reply";
         clamped_ticks: U64, "-", "ticks in which the limiter clamped the set-point";
+        lift_off_ticks: U64, "-", "ticks in which the plant reported the object lifting off the plate (part of its contact lost)";
     }
 }
 log_message!(SummaryMsg, SUMMARY);
