@@ -284,7 +284,8 @@ class Run(_Columns):
             stayed inside the tolerance to the end, or ``None``.
         final: final true object state ``(6,)``; cycles: primitive cycles
             (paper scheme) or segments (predictive) started.
-        mu_estimate: the controller's own estimate of μ at the end.
+        mu_estimate: the controller's own estimate of μ at the end;
+            mu_estimates: the same after each tick, shape ``(n,)``.
     """
 
     goal: Goal
@@ -305,6 +306,7 @@ class Run(_Columns):
     final: NDArray[np.float64]
     cycles: int
     mu_estimate: float
+    mu_estimates: NDArray[np.float64]
 
     @property
     def reached(self) -> bool:
@@ -394,6 +396,7 @@ def _run_from(d: dict[str, Any], goal: Goal, initial: ObjectState) -> Run:
         final=np.asarray(d["final"], dtype=np.float64),
         cycles=int(d["cycles"]),
         mu_estimate=float(d["mu_estimate"]),
+        mu_estimates=d["mu_estimates"],
     )
 
 

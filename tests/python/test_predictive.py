@@ -29,6 +29,22 @@ def test_goal_set_faster_than_the_paper_scheme() -> None:
     assert abs(p.mu_estimate / 0.6 - 1.0) < 0.05
 
 
+def test_mu_estimate_is_recorded_tick_by_tick() -> None:
+    # plant 0.5, controller starting from 0.6: the per-tick estimate starts
+    # at the prior, ends at the reported estimate, and once the disk has
+    # slipped for 1 s in all it stays within 5 % of the plant's μ (the
+    # acceptance row of the μ band; measured about 2 % at worst here)
+    r = hp.run(MODEL.with_mu(0.5), GOAL, START, tolerance=TOL, duration=8.0, controller="predictive",
+               controller_mu=0.6)
+    assert r.mu_estimates.shape == r.tick.shape
+    assert r.mu_estimates[0] == 0.6
+    assert r.mu_estimates[-1] == r.mu_estimate
+    slipped = np.cumsum(r.status == hp.ContactStatus.SLIP)
+    after = np.flatnonzero(slipped >= 1000)
+    assert after.size > 0, "the disk slid less than 1 s"
+    assert np.max(np.abs(r.mu_estimates[after[0]:] / 0.5 - 1.0)) <= 0.05
+
+
 def test_batch_equals_single_runs_bit_for_bit() -> None:
     init = np.array([[0.03, -0.02, 0.0], [0.06, 0.01, 1.0]])
     mu = np.array([0.5, 0.7])
@@ -40,6 +56,7 @@ def test_batch_equals_single_runs_bit_for_bit() -> None:
                    controller="predictive", controller_mu=0.6, sensor=hp.SensorModel(seed=int(b.seed[i])))
         assert np.array_equal(r.plate, b.runs[i].plate)
         assert r.mu_estimate == b.mu_estimate[i]
+        assert np.array_equal(r.mu_estimates, b.runs[i].mu_estimates)
 
 
 def test_plant_mu_never_reaches_the_feasibility_check() -> None:

@@ -20,7 +20,7 @@ use plate_core::control::{
     PredictiveController, PredictiveTuning, RunOptions, RunResult, Sensor, SensorParams,
     run_closed_loop,
 };
-use plate_core::{Model, ModelParams, ObjectParams, ObjectState, Shape};
+use plate_core::{ContactStatus, Model, ModelParams, ObjectParams, ObjectState, Shape};
 
 #[derive(Clone)]
 struct Setup {
@@ -480,6 +480,8 @@ fn compare(args: &Args) -> Result<(), String> {
         let mut times = Vec::new();
         let (mut fell, mut lifted, mut failed) = (0, 0, 0);
         let mut mu_err = Vec::new();
+        // the worst |μ̂/μ − 1| once the object has slid for 1 s in all
+        let mut mu_err_after = Vec::new();
         let t0 = Instant::now();
         for (k, (s, g, mu)) in tasks.iter().enumerate() {
             let setup = Setup {
@@ -513,6 +515,18 @@ fn compare(args: &Args) -> Result<(), String> {
                 );
             }
             mu_err.push((o.mu / mu - 1.0).abs());
+            if let Some(e) = mu_error_after_sliding(&o.res, *mu, SLID_FOR_TICKS) {
+                mu_err_after.push(e);
+                if e.1 > 0.05 && mu_err_after.iter().filter(|e| e.1 > 0.05).count() <= 10 {
+                    println!(
+                        "  {name} mu off by more than 5 % after 1 s of sliding, #{k}: plant mu {mu:.3}, off {:.3} then, {:.3} at worst, {:.3} at the end (camera seed {})",
+                        e.0,
+                        e.1,
+                        (o.mu / mu - 1.0).abs(),
+                        1000 + k
+                    );
+                }
+            }
             match o.settled {
                 Some(t) if t <= horizon && !o.fell => times.push(t),
                 _ => {
@@ -543,8 +557,45 @@ fn compare(args: &Args) -> Result<(), String> {
             quantile(&mut mu_err, 0.9),
             t0.elapsed().as_secs_f64()
         );
+        let slid = mu_err_after.len();
+        let mut then: Vec<f64> = mu_err_after.iter().map(|e| e.0).collect();
+        let mut worst: Vec<f64> = mu_err_after.iter().map(|e| e.1).collect();
+        let within = |v: &[f64]| v.iter().filter(|&&e| e <= 0.05).count();
+        let (at_mark, after) = (within(&then), within(&worst));
+        println!(
+            "{name:>10} mu after 1 s of sliding ({slid} of {n} pairs slid that long): within 5 % then in {at_mark} ({:.1} %), |mu err| median {:.3} p90 {:.3} max {:.3}; within 5 % from then on in {after} ({:.1} %), worst |mu err| median {:.3} p90 {:.3} max {:.3}",
+            100.0 * at_mark as f64 / slid.max(1) as f64,
+            quantile(&mut then.clone(), 0.5),
+            quantile(&mut then.clone(), 0.9),
+            quantile(&mut then, 1.0),
+            100.0 * after as f64 / slid.max(1) as f64,
+            quantile(&mut worst.clone(), 0.5),
+            quantile(&mut worst.clone(), 0.9),
+            quantile(&mut worst, 1.0),
+        );
     }
     Ok(())
+}
+
+/// Sliding time \[ticks\] after which the μ estimate is judged: 1 s.
+const SLID_FOR_TICKS: usize = 1000;
+
+/// |μ̂/μ − 1| of a run at the tick at which the object has slipped on the
+/// plate for `ticks` ticks in all (the plant's contact status), and the
+/// largest from then to the end; None if it never slipped that long.
+fn mu_error_after_sliding(res: &RunResult, mu: f64, ticks: usize) -> Option<(f64, f64)> {
+    let start = res
+        .records
+        .iter()
+        .enumerate()
+        .filter(|(_, r)| r.status == ContactStatus::Slip)
+        .nth(ticks.checked_sub(1)?)?
+        .0;
+    let w = res.records[start..]
+        .iter()
+        .map(|r| (r.mu_estimate / mu - 1.0).abs())
+        .reduce(f64::max)?;
+    Some(((res.records[start].mu_estimate / mu - 1.0).abs(), w))
 }
 
 fn object_model(object: Object) -> ModelParams {

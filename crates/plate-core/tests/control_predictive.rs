@@ -12,7 +12,7 @@ use plate_core::control::{
     Goal, GoalController, Mode, PredictiveController, PredictiveTuning, RunOptions, RunResult,
     Sensor, SensorParams, run_closed_loop,
 };
-use plate_core::{Model, ModelParams, ObjectState};
+use plate_core::{ContactStatus, Model, ModelParams, ObjectState};
 
 fn params(mp: &ModelParams, axes: Axes, pos: f64, ang_deg: f64) -> ControllerParams {
     let mut cp = ControllerParams::for_model(mp);
@@ -297,6 +297,8 @@ struct Tally {
     lift_offs: usize,
     times: Vec<f64>,
     mu_err: Vec<f64>,
+    /// Per pair that slid 1 s in all: the worst |μ̂/μ − 1| from then on.
+    mu_err_after_1s: Vec<f64>,
 }
 
 fn tally(kind: &str, tasks: &[Task], horizon_s: f64) -> Tally {
@@ -308,6 +310,7 @@ fn tally(kind: &str, tasks: &[Task], horizon_s: f64) -> Tally {
         lift_offs: 0,
         times: vec![],
         mu_err: vec![],
+        mu_err_after_1s: vec![],
     };
     for (i, (s, g, mu)) in tasks.iter().enumerate() {
         let c = if kind == "paper" {
@@ -328,6 +331,19 @@ fn tally(kind: &str, tasks: &[Task], horizon_s: f64) -> Tally {
             println!("{kind}: pair {i} {s:?} -> {g:?} plant mu {mu:.3}: {at:?}");
         }
         t.mu_err.push((c.progress().mu_estimate / mu - 1.0).abs());
+        let slid = r
+            .records
+            .iter()
+            .enumerate()
+            .filter(|(_, k)| k.status == ContactStatus::Slip)
+            .nth(999);
+        if let Some((from, _)) = slid {
+            let worst = r.records[from..]
+                .iter()
+                .map(|k| (k.mu_estimate / mu - 1.0).abs())
+                .fold(0.0, f64::max);
+            t.mu_err_after_1s.push(worst);
+        }
         if let Some(k) = r.settled_tick
             && (k as f64) * 1e-3 <= horizon_s
         {
@@ -345,14 +361,16 @@ fn tally(kind: &str, tasks: &[Task], horizon_s: f64) -> Tally {
         }
     };
     println!(
-        "{kind:>10}: {}/{} within {horizon_s} s, median {:.2} s, p90 {:.2} s, falls {}, lift-offs {}, |mu error| median {:.3}",
+        "{kind:>10}: {}/{} within {horizon_s} s, median {:.2} s, p90 {:.2} s, falls {}, lift-offs {}, |mu error| median {:.3}; after 1 s of sliding within 5 % in {} of {}",
         t.ok,
         tasks.len(),
         q(&t.times, 0.5),
         q(&t.times, 0.9),
         t.falls,
         t.lift_offs,
-        q(&t.mu_err, 0.5)
+        q(&t.mu_err, 0.5),
+        t.mu_err_after_1s.iter().filter(|&&e| e <= 0.05).count(),
+        t.mu_err_after_1s.len()
     );
     t
 }
@@ -387,6 +405,21 @@ fn random_pairs_with_the_plant_mu_in_0_4_to_0_8_never_drop_the_object() {
     assert!(p.ok + 1 >= tasks.len(), "{} of {}", p.ok, tasks.len());
     // the estimate: within 5 % for most runs (measured median 0.4 %)
     assert!(p.mu_err[p.mu_err.len() / 2] < 0.05);
+    // and within 5 % from the end of the object's first second of sliding
+    // on (measured 97.0 % of 958 pairs over 1000 of seed 8; the misses are
+    // x-sawtooth fits, whose response is not monotonic in μ, put right by
+    // the next slide); here measured 27 of 29, asserted at least 85 %
+    let close = p.mu_err_after_1s.iter().filter(|&&e| e <= 0.05).count();
+    assert!(
+        close as f64 >= 0.85 * p.mu_err_after_1s.len() as f64,
+        "{close} of {}",
+        p.mu_err_after_1s.len()
+    );
+    assert!(
+        p.mu_err_after_1s.len() >= 25,
+        "only {} slid 1 s",
+        p.mu_err_after_1s.len()
+    );
 }
 
 #[test]

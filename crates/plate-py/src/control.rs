@@ -313,6 +313,7 @@ fn run_dict<'py>(
     let mode: Vec<u8> = r.records.iter().map(|k| k.mode.code()).collect();
     let fault: Vec<u8> = r.records.iter().map(|k| k.mode.fault_code()).collect();
     let status: Vec<u8> = r.records.iter().map(|k| status_code(k.status)).collect();
+    let mu_estimates: Vec<f64> = r.records.iter().map(|k| k.mu_estimate).collect();
     let frames: Vec<_> = r
         .records
         .iter()
@@ -333,6 +334,7 @@ fn run_dict<'py>(
     d.set_item("mode", Array1::from(mode).into_pyarray(py))?;
     d.set_item("fault", Array1::from(fault).into_pyarray(py))?;
     d.set_item("status", Array1::from(status).into_pyarray(py))?;
+    d.set_item("mu_estimates", Array1::from(mu_estimates).into_pyarray(py))?;
     d.set_item("obs_tick", Array1::from(obs_tick).into_pyarray(py))?;
     d.set_item(
         "obs_capture_tick",

@@ -57,6 +57,9 @@ pub struct TickRecord {
     pub mode: Mode,
     /// The plant's contact status over the tick.
     pub status: ContactStatus,
+    /// The controller's own estimate of μ after the tick
+    /// ([`crate::control::Progress::mu_estimate`]).
+    pub mu_estimate: f64,
 }
 
 /// Kinds of events.
@@ -219,6 +222,7 @@ pub fn run_closed_loop<C: GoalController + ?Sized>(
                 observation: obs,
                 mode,
                 status,
+                mu_estimate: controller.progress().mu_estimate,
             });
         }
         if status == ContactStatus::Fell {

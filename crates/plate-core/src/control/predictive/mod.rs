@@ -610,6 +610,10 @@ pub struct PredictiveController {
     plan_steps: u64,
     /// Planning steps the last update left for [`PredictiveController::think`].
     pending_steps: u32,
+    /// The set-point (and its tick) the μ fit's copies are still to be
+    /// stepped with: they step in [`PredictiveController::think`], off the
+    /// set-point's path.
+    pending_fit: Option<(SetPoint, u64)>,
 }
 
 impl PredictiveController {
@@ -705,6 +709,7 @@ impl PredictiveController {
             goal_since: 0,
             plan_steps: 0,
             pending_steps: 0,
+            pending_fit: None,
         };
         // the rotation burst must fit the limits and be brakeable at all
         if params.axes.theta {
@@ -1203,6 +1208,9 @@ impl PredictiveController {
     /// it runs between the same two updates, on the same state, so the
     /// results are the same bits.
     pub fn think(&mut self) {
+        if let Some((sp, tick)) = self.pending_fit.take() {
+            self.mu_fit.step(&sp, self.params.dt, tick);
+        }
         let mut budget = core::mem::take(&mut self.pending_steps);
         if core::mem::take(&mut self.pending_watch)
             && let Some(Watch::Playing(check, w)) = self.watch.as_mut()
@@ -1292,7 +1300,7 @@ impl PredictiveController {
         if self.observer.initialised {
             self.observer.predict(&sp, self.params.dt);
         }
-        self.mu_fit.step(&sp, self.params.dt, tick);
+        self.pending_fit = Some((sp, tick));
         let plate = super::profile::AxisSample {
             p: sp.theta,
             v: sp.theta_dot,

@@ -1,10 +1,14 @@
-//! The online μ estimate: over each segment, three copies of the model run
-//! from the segment's start with μ̂ (1 − ε), μ̂ and μ̂ (1 + ε) under the
+//! The online μ estimate: over each segment, five copies of the model run
+//! from the segment's start with μ̂ (1 + j ε), j = −2..2, under the
 //! commanded plate motion. Each camera frame adds its squared distance from
 //! each copy's pose at the frame's capture tick. A parabola through the
-//! three sums gives the μ that explains the frames best; it is trusted only
-//! when the copies drifted apart by more than the camera noise (the segment
-//! slid enough to tell).
+//! sums of the best-fitting copy and its two neighbours gives the μ that
+//! explains the frames best; it is trusted only when those copies drifted
+//! apart by more than the camera noise (the segment slid enough to tell).
+//! The outer pair reaches twice as far as the inner: a μ beyond the inner
+//! copies is still bracketed, where a parabola read past its points falls
+//! short (the misfit is far from a parabola there), and the estimate then
+//! needed a second segment to get there.
 
 use super::observer::HISTORY;
 use crate::control::util::wrap_angle;
@@ -25,14 +29,22 @@ pub(crate) struct MuFitResult {
 /// Least summed squared separation of the outer copies, in camera variances.
 const MIN_INFO: f64 = 100.0;
 
+/// Copies of the model, centred on μ̂.
+const COPIES: usize = 5;
+/// The copy at μ̂.
+const MID: usize = COPIES / 2;
+
 #[derive(Debug, Clone)]
 pub(crate) struct MuFit {
-    models: [Model; 3],
-    states: [ObjectState; 3],
-    history: [[[f64; 3]; 3]; HISTORY],
-    mus: [f64; 3],
-    ssr: [f64; 3],
-    info: [f64; 2],
+    models: [Model; COPIES],
+    states: [ObjectState; COPIES],
+    /// A copy that left the plate (or failed a step) stops counting.
+    alive: [bool; COPIES],
+    history: [[[f64; 3]; COPIES]; HISTORY],
+    mus: [f64; COPIES],
+    ssr: [f64; COPIES],
+    /// Summed squared separation of neighbouring copies `k` and `k + 1`.
+    info: [f64; COPIES - 1],
     frames: u32,
     start_tick: u64,
     active: bool,
@@ -44,12 +56,13 @@ pub(crate) struct MuFit {
 impl MuFit {
     pub fn new(model: &Model, spread: f64, radius: f64) -> MuFit {
         MuFit {
-            models: [model.clone(), model.clone(), model.clone()],
-            states: [ObjectState::default(); 3],
-            history: [[[0.0; 3]; 3]; HISTORY],
-            mus: [0.0; 3],
-            ssr: [0.0; 3],
-            info: [0.0; 2],
+            models: core::array::from_fn(|_| model.clone()),
+            states: [ObjectState::default(); COPIES],
+            alive: [false; COPIES],
+            history: [[[0.0; 3]; COPIES]; HISTORY],
+            mus: [0.0; COPIES],
+            ssr: [0.0; COPIES],
+            info: [0.0; COPIES - 1],
             frames: 0,
             start_tick: 0,
             active: false,
@@ -60,21 +73,23 @@ impl MuFit {
     }
 
     /// Starts a fit window at `tick` from `start` with the estimate `mu`.
-    /// `spread` is the copies' relative offset (at least the one given at
-    /// construction): while μ is uncertain the copies span the band, so that
-    /// the fit sees the μ it is looking for, not only a slope near μ̂.
+    /// `spread` is the inner copies' relative offset ε (at least the one
+    /// given at construction, at most 0.45 so that every copy's μ stays
+    /// positive): while μ is uncertain the copies span the band, so that the
+    /// fit sees the μ it is looking for, not only a slope near μ̂.
     pub fn start(&mut self, start: ObjectState, mu: f64, spread: f64, tick: u64) {
-        self.spread = spread.max(self.min_spread);
+        self.spread = spread.max(self.min_spread).min(0.45);
         let e = self.spread;
-        self.mus = [mu * (1.0 - e), mu, mu * (1.0 + e)];
-        for i in 0..3 {
+        for j in 0..COPIES {
+            self.mus[j] = mu * (1.0 + e * (j as f64 - MID as f64));
             // μ stays inside the model's range: the estimate is clamped by the caller
-            let _ = self.models[i].set_mu(self.mus[i]);
-            self.models[i].reset();
-            self.states[i] = start;
+            let _ = self.models[j].set_mu(self.mus[j]);
+            self.models[j].reset();
+            self.states[j] = start;
         }
-        self.ssr = [0.0; 3];
-        self.info = [0.0; 2];
+        self.alive = [true; COPIES];
+        self.ssr = [0.0; COPIES];
+        self.info = [0.0; COPIES - 1];
         self.frames = 0;
         self.start_tick = tick;
         self.active = true;
@@ -89,13 +104,18 @@ impl MuFit {
         for (h, s) in slot.iter_mut().zip(&self.states) {
             *h = [s.x, s.y, s.theta];
         }
-        for i in 0..3 {
-            if self.models[i].step(&mut self.states[i], sp, dt).is_err()
-                || self.models[i].has_fallen()
+        for j in 0..COPIES {
+            if self.alive[j]
+                && (self.models[j].step(&mut self.states[j], sp, dt).is_err()
+                    || self.models[j].has_fallen())
             {
-                // a copy left the plate: this window cannot tell μ
-                self.active = false;
+                self.alive[j] = false;
             }
+        }
+        // the copies next to μ̂ are the fit's core: without them this
+        // window cannot tell μ
+        if !(self.alive[MID - 1] && self.alive[MID] && self.alive[MID + 1]) {
+            self.active = false;
         }
     }
 
@@ -107,15 +127,15 @@ impl MuFit {
         }
         let slot = &self.history[(c % HISTORY as u64) as usize];
         let r = self.radius;
-        for (i, p) in slot.iter().enumerate() {
+        for (j, p) in slot.iter().enumerate() {
             let (dx, dy) = (obs.x - p[0], obs.y - p[1]);
             let dt = r * wrap_angle(obs.theta - p[2]);
-            self.ssr[i] += dx * dx + dy * dy + dt * dt;
+            self.ssr[j] += dx * dx + dy * dy + dt * dt;
         }
-        // how far each outer copy is from the middle one: a side where the
-        // two coincide (no slip either way) can bound μ but not place it
-        for (k, j) in [(0, 0), (1, 2)] {
-            let (a, b) = (slot[1], slot[j]);
+        // how far neighbouring copies are apart: a side where two coincide
+        // (no slip either way) can bound μ but not place it
+        for k in 0..COPIES - 1 {
+            let (a, b) = (slot[k], slot[k + 1]);
             let (dx, dy, dt) = (b[0] - a[0], b[1] - a[1], r * (b[2] - a[2]));
             self.info[k] += dx * dx + dy * dy + dt * dt;
         }
@@ -138,15 +158,26 @@ impl MuFit {
         if !self.active || self.frames < 10 {
             return None;
         }
+        // the three copies the parabola goes through: the best-fitting one
+        // (ties to the middle) and its neighbours, kept inside the row and
+        // among the copies still on the plate
+        let mut c = MID;
+        for j in 1..COPIES - 1 {
+            let usable = self.alive[j - 1] && self.alive[j + 1];
+            if usable && self.ssr[j] < self.ssr[c] {
+                c = j;
+            }
+        }
         // the copies must have drifted apart by more than the camera can
         // blur, summed over the frames (with many frames a small separation
         // still tells)
         let need = MIN_INFO * sigma * sigma;
-        if self.info[0] + self.info[1] < need {
+        let (lo, hi) = (self.info[c - 1], self.info[c]);
+        if lo + hi < need {
             return None;
         }
-        let both_sides = self.info[0] >= 0.25 * need && self.info[1] >= 0.25 * need;
-        let [s0, s1, s2] = self.ssr;
+        let both_sides = lo >= 0.25 * need && hi >= 0.25 * need;
+        let (s0, s1, s2) = (self.ssr[c - 1], self.ssr[c], self.ssr[c + 1]);
         let a = 0.5 * (s0 + s2) - s1;
         let b = 0.5 * (s2 - s0);
         let x = if a > 0.0 {
@@ -163,10 +194,63 @@ impl MuFit {
         } else {
             f64::INFINITY
         };
+        let offset = c as f64 - MID as f64 + x;
         Some(MuFitResult {
-            mu: self.mus[1] * (1.0 + self.spread * x),
+            mu: self.mus[MID] * (1.0 + self.spread * offset),
             confirmed: libm::fabs(x) <= 1.0 && both_sides,
             relative_sigma,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::control::predictive::segments::{SegmentCtx, paper_setup, slide_y};
+
+    /// The fit of one y-slide of the paper's disk (from y −30 mm, a weak
+    /// one sized at μ̂ 0.6 for 10 mm) on a plant at `mu`, from μ̂ 0.6 with
+    /// the inner copies 17.5 % off (half the default starting band), exact
+    /// frames every tick. None when the slide cannot tell μ.
+    fn fit_on(mu: f64) -> Option<MuFitResult> {
+        let (mp, p, t) = paper_setup();
+        let ctx = SegmentCtx::of(&p, &t);
+        let c = slide_y(&ctx, 1.0, 0.2, -0.03, 0.01, 0.6, 0.5, None);
+        let model = Model::new(mp.clone()).unwrap();
+        let mut plant_params = mp;
+        plant_params.object.mu = mu;
+        let mut plant = Model::new(plant_params).unwrap();
+        let mut fit = MuFit::new(&model, t.mu_fit_spread, p.object_radius);
+        let mut s = ObjectState::at_rest(0.05, -0.03, 0.0);
+        fit.start(s, 0.6, 0.175, 0);
+        for k in 0..c.motion_ticks + 200 {
+            let sp = c.sample(k + 1, 1e-3);
+            fit.step(&sp, 1e-3, k);
+            let frame = Observation {
+                x: s.x,
+                y: s.y,
+                theta: s.theta,
+                capture_tick: k,
+            };
+            fit.add(&frame, k);
+            plant.step(&mut s, &sp, 1e-3).unwrap();
+        }
+        fit.finish(t.sigma_position)
+    }
+
+    /// A plant μ beyond the inner copy (0.42–0.48 against 0.495) is
+    /// bracketed by the outer one and placed in the same slide: confirmed,
+    /// within 7 %. Three copies at ±17.5 % said 0.39, unconfirmed, for
+    /// every μ up to 0.5, so a second segment had to find it. The 7 % is
+    /// the parabola's own bias: the misfit rises more steeply towards low μ
+    /// (a slide runs further the less it is held back), so its vertex sits
+    /// above μ, by 5 % at 0.6 itself (measured 0.630).
+    #[test]
+    fn a_mu_beyond_the_inner_copies_is_placed_in_one_segment() {
+        for mu in [0.42, 0.45, 0.48, 0.5, 0.55, 0.6] {
+            let f = fit_on(mu).unwrap_or_else(|| panic!("plant mu {mu}: no fit"));
+            assert!(f.confirmed, "plant mu {mu}: {f:?}");
+            assert!((f.mu / mu - 1.0).abs() <= 0.07, "plant mu {mu}: {f:?}");
+        }
     }
 }
