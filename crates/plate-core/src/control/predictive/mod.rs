@@ -48,11 +48,13 @@
 //!   tilts slowly through the band's friction angles: tilted fast, the
 //!   guard has to brake it before the frames can rule the band's low end
 //!   out.
-//! - **μ** (module `mu`): every segment is also played at μ̂ (1 ± ε) from its
-//!   start, the copies spanning half the band while it is wide; the frames
-//!   pick the μ that explains them best. A fit confirms μ only when both
-//!   outer copies were told apart from the middle one (a tilt that did not
-//!   slide bounds μ but does not place it). A confirmed fit halves the band
+//! - **μ** (module `mu`): every segment is also played at μ̂ (1 + j ε),
+//!   j = −2..2, from its start, the inner copies spanning half the band
+//!   while it is wide and the outer ones all of it; the frames pick the μ
+//!   that explains them best, read between the best copy and its
+//!   neighbours. A fit confirms μ only when those neighbours were told
+//!   apart from it (a tilt that did not slide bounds μ but does not place
+//!   it). A confirmed fit halves the band
 //!   around μ̂, and a fit already precise halfway through a segment replans
 //!   the next one with the narrower band at once.
 //! - **Safety**: a segment is only started if, at the nominal μ̂ and at
