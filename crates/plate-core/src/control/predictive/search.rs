@@ -448,7 +448,7 @@ impl Job {
                 // close spot if that is what is left, else a probe
                 let to_spot = self.tight
                     && choice.is_some_and(|(s, _, _)| s != Step::Rotate)
-                    && needs_turn(&self.rest, &self.goal, &c);
+                    && needs_turn(&self.rest, &self.goal, &c, t);
                 let choice = if self.stuck % 2 == 1 && !to_spot {
                     probe(&self.rest, &self.goal, t)
                 } else {
@@ -958,12 +958,43 @@ impl Choice<'_> {
 /// Whether the heading at `rest` needs a turn: its error exceeds
 /// [`Choice::turn_fraction`] of the tolerance. A turn swings the object
 /// along x, so a heading that would be accepted once done is left as it is
-/// (x and y start at the aim fraction). A heading
-/// inside the tolerance is not worth the trip to the close spot that a turn
-/// where the object is could not do without.
-fn needs_turn(rest: &ObjectState, goal: &Goal, c: &Choice) -> bool {
+/// (x and y start at the aim fraction). A heading inside the tolerance is
+/// not worth the trip to the close spot that a turn where the object is
+/// could not do without; but once at that spot the trip is made, and the
+/// heading is turned as anywhere else. Else a slide back from the spot
+/// that turns the object a little (rapier's do, by up to 1°) sends it
+/// there again, and again.
+fn needs_turn(rest: &ObjectState, goal: &Goal, c: &Choice, t: &PredictiveTuning) -> bool {
     let e = abs(wrap_angle(goal.theta - rest.theta));
-    c.axes.theta && e > c.turn_fraction() * c.tol.angle && !(c.tight && e <= c.tol.angle)
+    let at_spot = || {
+        let (x_spot, y_spot) = turn_spot(rest, goal, t);
+        abs(rest.x - x_spot) <= 2.0 * TIGHT_SPOT && abs(rest.y - y_spot) <= TIGHT_SPOT
+    };
+    c.axes.theta
+        && e > c.turn_fraction() * c.tol.angle
+        && !(c.tight && e <= c.tol.angle && !at_spot())
+}
+
+/// Where a turn from `rest` to `goal`'s heading is best made (x, y) \[m\]:
+/// along x the goal's x, kept within the rotation spot's half-length of
+/// the plate's middle (the burst swings the object along x); along y the
+/// burst turns fastest with the object up to a few mm to the +y side of
+/// the bar axis for a counter-clockwise turn (the −y side for a clockwise
+/// one), and there its drift along x moves from +x to −x the further it
+/// is: the spot is centred on the offset whose drift carries the object
+/// towards the goal's x, at most 0.4 of the spot's half-width out (a burst
+/// started 3.5 mm out drifted to 4.8 mm and lifted the disk there, where
+/// its plan kept 0.22 of the support).
+fn turn_spot(rest: &ObjectState, goal: &Goal, t: &PredictiveTuning) -> (f64, f64) {
+    let xc = 0.5 * (t.plate_x[0] + t.plate_x[1]);
+    let h = 0.5 * t.rot_spot_half_length;
+    let x_spot = (goal.x - xc).clamp(-h, h) + xc;
+    let e = wrap_angle(goal.theta - rest.theta);
+    let turn = abs(e);
+    let want = goal.x - rest.x;
+    let off = ((ROT_DRIFT_PER_RAD * turn - want) / (ROT_DRIFT_PER_Y * turn))
+        .clamp(0.0, 0.4 * t.rot_spot_half_width);
+    (x_spot, sign(e) * off)
 }
 
 /// A rotation burst's drift along x (towards +x) per radian turned, with
@@ -1015,30 +1046,18 @@ pub(crate) fn choose(
     let need = [
         axes.x && abs(e[0]) > f * tol.position,
         axes.y && abs(e[1]) > f * tol.position,
-        needs_turn(rest, goal, c),
+        needs_turn(rest, goal, c, t),
     ];
     if need[2] {
         let xc = 0.5 * (t.plate_x[0] + t.plate_x[1]);
-        let h = 0.5 * t.rot_spot_half_length;
-        let x_spot = (goal.x - xc).clamp(-h, h) + xc;
+        let (x_spot, y_spot) = turn_spot(rest, goal, t);
         let recentre_x = axes.x
             && if c.tight {
                 abs(rest.x - x_spot) > 2.0 * TIGHT_SPOT
             } else {
                 abs(e[2]) > SMALL_TURN && abs(rest.x - xc) > t.rot_spot_half_length
             };
-        // the burst turns fastest with the object up to a few mm to the +y
-        // side of the bar axis for a counter-clockwise turn (the −y side for
-        // a clockwise one), and there its drift along x moves from +x to −x
-        // the further it is: the spot is centred on the offset whose drift
-        // carries the object towards the goal's x, at most 0.4 of the spot's
-        // half-width out (a burst started 3.5 mm out drifted to 4.8 mm and
-        // lifted the disk there, where its plan kept 0.22 of the support)
         let turn = abs(e[2]);
-        let want = goal.x - rest.x;
-        let off = ((ROT_DRIFT_PER_RAD * turn - want) / (ROT_DRIFT_PER_Y * turn))
-            .clamp(0.0, 0.4 * t.rot_spot_half_width);
-        let y_spot = sign(e[2]) * off;
         // towards the slow side only a little: there the burst is weaker and
         // drifts far
         let rel = sign(e[2]) * (rest.y - y_spot);
@@ -1122,6 +1141,17 @@ mod tests {
 
     /// The same, `was_done` telling whether the goal had been reached.
     fn choose_with(rest: &ObjectState, goal: &Goal, was_done: bool) -> Option<(Step, f64, f64)> {
+        choose_full(rest, goal, was_done, false)
+    }
+
+    /// The same, `tight` telling whether a turn found no safe burst where
+    /// the object was.
+    fn choose_full(
+        rest: &ObjectState,
+        goal: &Goal,
+        was_done: bool,
+        tight: bool,
+    ) -> Option<(Step, f64, f64)> {
         let t = PredictiveTuning {
             plate_x: [0.0, 0.1],
             ..PredictiveTuning::default()
@@ -1133,7 +1163,7 @@ mod tests {
             aim: [t.aim_fraction, t.reenter_fraction],
             was_done,
             learning: false,
-            tight: false,
+            tight,
             radius: 0.034,
         };
         choose(rest, goal, &c, &t)
@@ -1175,6 +1205,30 @@ mod tests {
             Some((Step::TranslateX, ..))
         ));
         assert_eq!(choose_with(&off, &goal, true), None);
+    }
+
+    /// After a turn found no safe burst where the object was, a heading
+    /// error inside the tolerance (1.8° of 2°) is left as it is away from
+    /// the turn's spot, not worth the trip; at the spot, where the trip is
+    /// made, it is turned (beyond 0.8 of the tolerance, as anywhere else).
+    /// Without that, a y-slide back from the spot that turned the disk by a
+    /// degree on rapier sent it to the spot and back for seconds.
+    #[test]
+    fn a_heading_is_turned_once_the_trip_to_the_spot_is_made() {
+        let goal = Goal::from_mm_deg(69.4, -26.7, 2.7);
+        let heading = (2.7f64 - 1.8).to_radians();
+        let t = PredictiveTuning {
+            plate_x: [0.0, 0.1],
+            ..PredictiveTuning::default()
+        };
+        let far = ObjectState::at_rest(0.0694, -0.0267, heading);
+        assert_eq!(choose_full(&far, &goal, false, true), None);
+        let (x_spot, y_spot) = turn_spot(&far, &goal, &t);
+        let there = ObjectState::at_rest(x_spot, y_spot, heading);
+        assert!(matches!(
+            choose_full(&there, &goal, false, true),
+            Some((Step::Rotate, ..))
+        ));
     }
 
     fn choice_at(y: f64) -> Option<(Step, f64, f64)> {
