@@ -966,13 +966,20 @@ impl Choice<'_> {
 /// there again, and again.
 fn needs_turn(rest: &ObjectState, goal: &Goal, c: &Choice, t: &PredictiveTuning) -> bool {
     let e = abs(wrap_angle(goal.theta - rest.theta));
-    let at_spot = || {
-        let (x_spot, y_spot) = turn_spot(rest, goal, t);
-        abs(rest.x - x_spot) <= 2.0 * TIGHT_SPOT && abs(rest.y - y_spot) <= TIGHT_SPOT
-    };
+    let at_spot = || off_tight_spot(rest, turn_spot(rest, goal, t)) == [false; 2];
     c.axes.theta
         && e > c.turn_fraction() * c.tol.angle
         && !(c.tight && e <= c.tol.angle && !at_spot())
+}
+
+/// Whether `rest` is further from the turn's `spot` than [`TIGHT_SPOT`]
+/// allows, along x (twice it) and along y: where a turn that found no safe
+/// burst further out is prepared.
+fn off_tight_spot(rest: &ObjectState, spot: (f64, f64)) -> [bool; 2] {
+    [
+        abs(rest.x - spot.0) > 2.0 * TIGHT_SPOT,
+        abs(rest.y - spot.1) > TIGHT_SPOT,
+    ]
 }
 
 /// Where a turn from `rest` to `goal`'s heading is best made (x, y) \[m\]:
@@ -1051,9 +1058,10 @@ pub(crate) fn choose(
     if need[2] {
         let xc = 0.5 * (t.plate_x[0] + t.plate_x[1]);
         let (x_spot, y_spot) = turn_spot(rest, goal, t);
+        let off = off_tight_spot(rest, (x_spot, y_spot));
         let recentre_x = axes.x
             && if c.tight {
-                abs(rest.x - x_spot) > 2.0 * TIGHT_SPOT
+                off[0]
             } else {
                 abs(e[2]) > SMALL_TURN && abs(rest.x - xc) > t.rot_spot_half_length
             };
@@ -1063,7 +1071,7 @@ pub(crate) fn choose(
         let rel = sign(e[2]) * (rest.y - y_spot);
         let recentre_y = axes.y
             && if c.tight {
-                abs(rel) > TIGHT_SPOT
+                off[1]
             } else {
                 turn > SMALL_TURN
                     && (rel > t.rot_spot_half_width
