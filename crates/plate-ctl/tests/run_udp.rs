@@ -99,27 +99,38 @@ fn spawn_plant_opts(
     (port, stop, h)
 }
 
-#[test]
-fn udp_plant_reaches_the_goal_like_the_builtin_one() {
-    let _serial = serial();
-    let dir = tempfile::tempdir().unwrap();
-    let (port, stop, h) = spawn_plant(u64::MAX);
-    let (udp_log, builtin_log) = (dir.path().join("udp.mcap"), dir.path().join("builtin.mcap"));
-    let plant = format!("udp://127.0.0.1:{port}");
+/// `plate-ctl run` of the paper config, `--fast --quiet`, against the
+/// in-test plant `plant` (stopped and joined once the run ends), logging
+/// to `log`: the output, its stdout and its stderr.
+fn run_against(
+    plant: (u16, Arc<AtomicBool>, std::thread::JoinHandle<()>),
+    log: &std::path::Path,
+) -> (std::process::Output, String, String) {
+    let (port, stop, h) = plant;
+    let url = format!("udp://127.0.0.1:{port}");
     let o = run(&[
         "run",
         "--config",
         s(&paper_config()),
         "--log",
-        s(&udp_log),
+        s(log),
         "--fast",
         "--quiet",
         "--plant",
-        &plant,
+        &url,
     ]);
     let (out, err) = texts(&o);
     stop.store(true, Ordering::Relaxed);
     h.join().unwrap();
+    (o, out, err)
+}
+
+#[test]
+fn udp_plant_reaches_the_goal_like_the_builtin_one() {
+    let _serial = serial();
+    let dir = tempfile::tempdir().unwrap();
+    let (udp_log, builtin_log) = (dir.path().join("udp.mcap"), dir.path().join("builtin.mcap"));
+    let (o, out, err) = run_against(spawn_plant(u64::MAX), &udp_log);
     assert_eq!(o.status.code(), Some(0), "{out}\n{err}");
     assert!(out.contains("goal REACHED"), "{out}");
     let o = run(&[
@@ -285,24 +296,8 @@ fn no_plant_at_all_is_a_clear_error() {
 fn a_fallen_object_ends_the_run() {
     let _serial = serial();
     let dir = tempfile::tempdir().unwrap();
-    let (port, stop, h) = spawn_plant_opts(u64::MAX, 700, u64::MAX, 0..0);
     let log_path = dir.path().join("fell.mcap");
-    let plant = format!("udp://127.0.0.1:{port}");
-    let cfg = paper_config();
-    let o = run(&[
-        "run",
-        "--config",
-        s(&cfg),
-        "--log",
-        s(&log_path),
-        "--fast",
-        "--quiet",
-        "--plant",
-        &plant,
-    ]);
-    let (out, err) = texts(&o);
-    stop.store(true, Ordering::Relaxed);
-    h.join().unwrap();
+    let (o, out, err) = run_against(spawn_plant_opts(u64::MAX, 700, u64::MAX, 0..0), &log_path);
     assert_eq!(o.status.code(), Some(5), "{out}\n{err}");
     assert!(err.contains("left the plate"), "{err}");
     let log = read_log(&log_path).unwrap();
@@ -330,23 +325,11 @@ fn a_fallen_object_ends_the_run() {
 fn a_lift_off_the_plant_reports_is_counted_and_logged() {
     let _serial = serial();
     let dir = tempfile::tempdir().unwrap();
-    let (port, stop, h) = spawn_plant_opts(u64::MAX, u64::MAX, u64::MAX, 500..520);
     let log_path = dir.path().join("lift.mcap");
-    let plant = format!("udp://127.0.0.1:{port}");
-    let o = run(&[
-        "run",
-        "--config",
-        s(&paper_config()),
-        "--log",
-        s(&log_path),
-        "--fast",
-        "--quiet",
-        "--plant",
-        &plant,
-    ]);
-    let (out, err) = texts(&o);
-    stop.store(true, Ordering::Relaxed);
-    h.join().unwrap();
+    let (o, out, err) = run_against(
+        spawn_plant_opts(u64::MAX, u64::MAX, u64::MAX, 500..520),
+        &log_path,
+    );
     assert_eq!(o.status.code(), Some(0), "{out}\n{err}");
     assert!(out.contains("; lift-off ticks: 20\n"), "{out}");
     let sum: SummaryMsg = read_messages(&log_path).unwrap().remove(0);
@@ -367,23 +350,8 @@ fn a_lift_off_the_plant_reports_is_counted_and_logged() {
 fn a_plant_whose_watchdog_took_over_is_not_followed() {
     let _serial = serial();
     let dir = tempfile::tempdir().unwrap();
-    let (port, stop, h) = spawn_plant_opts(u64::MAX, u64::MAX, 600, 0..0);
     let log_path = dir.path().join("watchdog.mcap");
-    let plant = format!("udp://127.0.0.1:{port}");
-    let o = run(&[
-        "run",
-        "--config",
-        s(&paper_config()),
-        "--log",
-        s(&log_path),
-        "--fast",
-        "--quiet",
-        "--plant",
-        &plant,
-    ]);
-    let (out, err) = texts(&o);
-    stop.store(true, Ordering::Relaxed);
-    h.join().unwrap();
+    let (o, out, err) = run_against(spawn_plant_opts(u64::MAX, u64::MAX, 600, 0..0), &log_path);
     // Its flagged replies are not used: the loop faults as on a silent
     // plant and brings the set-point to rest.
     assert_eq!(o.status.code(), Some(3), "{out}\n{err}");
