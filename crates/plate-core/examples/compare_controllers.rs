@@ -18,9 +18,9 @@ use plate_core::control::sensor::Rng;
 use plate_core::control::{
     AnyController, Axes, Controller, ControllerParams, EventKind, Goal, GoalController,
     PredictiveController, PredictiveTuning, RunOptions, RunResult, Sensor, SensorParams,
-    run_closed_loop,
+    TickRecord, run_closed_loop,
 };
-use plate_core::{ContactStatus, Model, ModelParams, ObjectParams, ObjectState, Shape};
+use plate_core::{Model, ModelParams, ObjectParams, ObjectState, Shape};
 
 #[derive(Clone)]
 struct Setup {
@@ -480,8 +480,10 @@ fn compare(args: &Args) -> Result<(), String> {
         let mut times = Vec::new();
         let (mut fell, mut lifted, mut failed) = (0, 0, 0);
         let mut mu_err = Vec::new();
-        // the worst |μ̂/μ − 1| once the object has slid for 1 s in all
+        // |μ̂/μ − 1| once the object has slid for 1 s in all, and the worst
+        // from then on; and how many pairs were over 5 % by then
         let mut mu_err_after = Vec::new();
+        let mut mu_misses = 0;
         let t0 = Instant::now();
         for (k, (s, g, mu)) in tasks.iter().enumerate() {
             let setup = Setup {
@@ -517,7 +519,8 @@ fn compare(args: &Args) -> Result<(), String> {
             mu_err.push((o.mu / mu - 1.0).abs());
             if let Some(e) = mu_error_after_sliding(&o.res, *mu, SLID_FOR_TICKS) {
                 mu_err_after.push(e);
-                if e.1 > 0.05 && mu_err_after.iter().filter(|e| e.1 > 0.05).count() <= 10 {
+                mu_misses += (e.1 > 0.05) as usize;
+                if e.1 > 0.05 && mu_misses <= 10 {
                     println!(
                         "  {name} mu off by more than 5 % after 1 s of sliding, #{k}: plant mu {mu:.3}, off {:.3} then, {:.3} at worst, {:.3} at the end (camera seed {})",
                         e.0,
@@ -584,18 +587,9 @@ const SLID_FOR_TICKS: usize = 1000;
 /// plate for `ticks` ticks in all (the plant's contact status), and the
 /// largest from then to the end; None if it never slipped that long.
 fn mu_error_after_sliding(res: &RunResult, mu: f64, ticks: usize) -> Option<(f64, f64)> {
-    let start = res
-        .records
-        .iter()
-        .enumerate()
-        .filter(|(_, r)| r.status == ContactStatus::Slip)
-        .nth(ticks.checked_sub(1)?)?
-        .0;
-    let w = res.records[start..]
-        .iter()
-        .map(|r| (r.mu_estimate / mu - 1.0).abs())
-        .reduce(f64::max)?;
-    Some(((res.records[start].mu_estimate / mu - 1.0).abs(), w))
+    let err = |r: &TickRecord| (r.mu_estimate / mu - 1.0).abs();
+    let after = &res.records[res.slid_for(ticks)?..];
+    Some((err(&after[0]), after.iter().map(err).fold(0.0, f64::max)))
 }
 
 fn object_model(object: Object) -> ModelParams {

@@ -12,7 +12,7 @@ use plate_core::control::{
     Goal, GoalController, Mode, PredictiveController, PredictiveTuning, RunOptions, RunResult,
     Sensor, SensorParams, run_closed_loop,
 };
-use plate_core::{ContactStatus, Model, ModelParams, ObjectState};
+use plate_core::{Model, ModelParams, ObjectState};
 
 fn params(mp: &ModelParams, axes: Axes, pos: f64, ang_deg: f64) -> ControllerParams {
     let mut cp = ControllerParams::for_model(mp);
@@ -331,13 +331,7 @@ fn tally(kind: &str, tasks: &[Task], horizon_s: f64) -> Tally {
             println!("{kind}: pair {i} {s:?} -> {g:?} plant mu {mu:.3}: {at:?}");
         }
         t.mu_err.push((c.progress().mu_estimate / mu - 1.0).abs());
-        let slid = r
-            .records
-            .iter()
-            .enumerate()
-            .filter(|(_, k)| k.status == ContactStatus::Slip)
-            .nth(999);
-        if let Some((from, _)) = slid {
+        if let Some(from) = r.slid_for(1000) {
             let worst = r.records[from..]
                 .iter()
                 .map(|k| (k.mu_estimate / mu - 1.0).abs())

@@ -114,6 +114,19 @@ impl RunResult {
             (a, b) => a == b,
         })
     }
+
+    /// The index into [`RunResult::records`] of the tick at which the object
+    /// has slipped on the plate for `ticks` ticks in all (the plant's
+    /// contact status), if it slipped that long and the run was recorded:
+    /// where "after the first second of sliding" begins, for `ticks` = 1000.
+    pub fn slid_for(&self, ticks: usize) -> Option<usize> {
+        self.records
+            .iter()
+            .enumerate()
+            .filter(|(_, r)| r.status == ContactStatus::Slip)
+            .nth(ticks.checked_sub(1)?)
+            .map(|(i, _)| i)
+    }
 }
 
 fn within<C: GoalController + ?Sized>(ctrl: &C, o: &ObjectState) -> bool {
